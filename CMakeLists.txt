@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.16)
+project(mcmotion VERSION 0.1.0 LANGUAGES CXX)
+
+# Header-only library: multi-contact motion generation with passive joints.
+option(MCMOTION_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(MCMOTION_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
+option(MCMOTION_BUILD_EXAMPLES "Build the examples" ON)
+option(MCMOTION_NATIVE "Compile tests, examples and benchmarks with -march=native" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(mcmotionDependencies)
+
+add_library(mcmotion INTERFACE)
+add_library(mcmotion::mcmotion ALIAS mcmotion)
+target_compile_features(mcmotion INTERFACE cxx_std_17)
+target_include_directories(mcmotion INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(mcmotion INTERFACE Eigen3::Eigen tinyxml2::tinyxml2)
+
+# Flags for the project's own binaries (not propagated to users).
+add_library(mcmotion_build_flags INTERFACE)
+target_compile_options(mcmotion_build_flags INTERFACE -Wall -Wextra -Wpedantic)
+if(MCMOTION_NATIVE)
+  target_compile_options(mcmotion_build_flags INTERFACE -O3 -march=native)
+endif()
+
+if(MCMOTION_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(MCMOTION_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MCMOTION_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+
+include(mcmotionInstall)

@@ -1,0 +1,5 @@
+find_package(benchmark REQUIRED)
+add_executable(mcmotion_bench_dynamics bench_dynamics.cpp)
+target_link_libraries(mcmotion_bench_dynamics PRIVATE mcmotion::mcmotion mcmotion_build_flags benchmark::benchmark_main)
+target_include_directories(mcmotion_bench_dynamics PRIVATE ${MCMOTION_CERES_JET_INCLUDE_DIR})
+target_compile_definitions(mcmotion_bench_dynamics PRIVATE MCMOTION_MODEL_DIR="${PROJECT_SOURCE_DIR}/tests/data")

@@ -1,0 +1,5 @@
+add_executable(mcmotion_inverse_dynamics inverse_dynamics.cpp)
+target_link_libraries(mcmotion_inverse_dynamics PRIVATE mcmotion::mcmotion mcmotion_build_flags)
+# The example reads the project's own copy of the model.
+target_compile_definitions(mcmotion_inverse_dynamics PRIVATE
+  MCMOTION_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/tests/data/human38.urdf")

@@ -1,0 +1,21 @@
+#pragma once
+/// \file
+/// \brief Umbrella header of mcmotion.
+
+#include "mcmotion/algorithm/center_of_mass.hpp"
+#include "mcmotion/algorithm/crba.hpp"
+#include "mcmotion/algorithm/frames.hpp"
+#include "mcmotion/algorithm/jacobian.hpp"
+#include "mcmotion/algorithm/kinematics.hpp"
+#include "mcmotion/algorithm/rnea.hpp"
+#include "mcmotion/math/rotation.hpp"
+#include "mcmotion/math/scalar.hpp"
+#include "mcmotion/multibody/data.hpp"
+#include "mcmotion/multibody/lock_joints.hpp"
+#include "mcmotion/multibody/model.hpp"
+#include "mcmotion/multibody/sample_models.hpp"
+#include "mcmotion/multibody/urdf.hpp"
+#include "mcmotion/spatial/spatial.hpp"
+#if __has_include(<ceres/jet.h>)
+#include "mcmotion/math/jet.hpp"
+#endif

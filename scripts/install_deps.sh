@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Installs the Debian packages mcmotion needs (only those missing). Run as root or with sudo.
+set -euo pipefail
+pkgs=(g++ cmake make pkg-config ccache libeigen3-dev libceres-dev libtinyxml2-dev libgtest-dev libbenchmark-dev)
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  sudo=""
+  [ "$(id -u)" -ne 0 ] && sudo="sudo"
+  echo "installing: ${missing[*]}"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y --no-install-recommends -o DPkg::Lock::Timeout=600 "${missing[@]}"
+fi

@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.16)
+project(mcmotion_downstream LANGUAGES CXX)
+find_package(mcmotion CONFIG REQUIRED)
+add_executable(downstream_app main.cpp)
+target_link_libraries(downstream_app PRIVATE mcmotion::mcmotion)
