@@ -18,7 +18,7 @@ inline const typename DataTpl<Scalar>::Matrix6x& compute_joint_jacobians(const M
     const auto& jm = model.joint(i);
     auto& js = data.joints[i];
     joint_calc(jm, q.data() + jm.idx_v, data.zero_v.data() + jm.idx_v, js);
-    data.liMi[i] = model.joint_placement(i) * js.M;
+    compose_joint_placement(model.joint_placement(i), model.placement_is_translation(i), js.M, data.liMi[i]);
     const int p = model.parent(i);
     data.oMi[i] = p > 0 ? data.oMi[p] * data.liMi[i] : data.liMi[i];
     for (int k = 0; k < jm.nv; ++k)

@@ -16,7 +16,7 @@ inline void forward_kinematics(const ModelTpl<Scalar>& model, DataTpl<Scalar>& d
   for (int i = 1; i < model.nbodies(); ++i) {
     const auto& jm = model.joint(i);
     data.joints[i].M = joint_transform(jm, q.data() + jm.idx_v);
-    data.liMi[i] = model.joint_placement(i) * data.joints[i].M;
+    compose_joint_placement(model.joint_placement(i), model.placement_is_translation(i), data.joints[i].M, data.liMi[i]);
     const int p = model.parent(i);
     data.oMi[i] = p > 0 ? data.oMi[p] * data.liMi[i] : data.liMi[i];
   }
@@ -30,11 +30,11 @@ inline void forward_kinematics_impl(const ModelTpl<Scalar>& model, DataTpl<Scala
     const auto& jm = model.joint(i);
     auto& js = data.joints[i];
     joint_calc(jm, q + jm.idx_v, v + jm.idx_v, js);
-    data.liMi[i] = model.joint_placement(i) * js.M;
+    compose_joint_placement(model.joint_placement(i), model.placement_is_translation(i), js.M, data.liMi[i]);
     const int p = model.parent(i);
     data.oMi[i] = p > 0 ? data.oMi[p] * data.liMi[i] : data.liMi[i];
     data.v[i] = data.liMi[i].actInv(data.v[p]) + js.vJ;
-    const MotionTpl<Scalar> bias = js.cJ + data.v[i].cross(js.vJ);
+    const MotionTpl<Scalar> bias = js.cJ + velocity_product(jm, data.v[i], js.vJ);
     data.a_drift[i] = data.liMi[i].actInv(data.a_drift[p]) + bias;
     if (WithAcceleration) data.a[i] = data.liMi[i].actInv(data.a[p]) + joint_motion(jm, js, a + jm.idx_v) + bias;
   }

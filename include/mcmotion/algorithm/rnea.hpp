@@ -21,19 +21,19 @@ inline const typename DataTpl<Scalar>::VectorX& rnea_impl(const ModelTpl<Scalar>
     const auto& jm = model.joint(i);
     auto& js = data.joints[i];
     const int iv = jm.idx_v;
-    joint_calc(jm, q + iv, v + iv, js);
-    data.liMi[i] = model.joint_placement(i) * js.M;
     const int p = model.parent(i);
-    data.v[i] = data.liMi[i].actInv(data.v[p]) + js.vJ;
-    data.a_gf[i] = data.liMi[i].actInv(data.a_gf[p]) + joint_motion(jm, js, a + iv) + js.cJ + data.v[i].cross(js.vJ);
     const auto& I = model.inertia(i);
+    joint_calc(jm, q + iv, v + iv, js);
+    compose_joint_placement(model.joint_placement(i), model.placement_is_translation(i), js.M, data.liMi[i]);
+    data.v[i] = data.liMi[i].actInv(data.v[p]) + js.vJ;
+    data.a_gf[i] = data.liMi[i].actInv(data.a_gf[p]) + joint_motion(jm, js, a + iv) + js.cJ + velocity_product(jm, data.v[i], js.vJ);
     data.f[i] = I * data.a_gf[i] + data.v[i].cross(I * data.v[i]);
     if (fext) data.f[i] -= (*fext)[i];
   }
   for (int i = nb - 1; i > 0; --i) {
     const auto& jm = model.joint(i);
-    joint_force_projection(jm, data.joints[i], data.f[i], data.tau.data() + jm.idx_v);
     const int p = model.parent(i);
+    joint_force_projection(jm, data.joints[i], data.f[i], data.tau.data() + jm.idx_v);
     if (p > 0) data.f[p] += data.liMi[i].act(data.f[i]);
   }
   return data.tau;

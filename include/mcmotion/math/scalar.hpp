@@ -7,6 +7,13 @@
 #include <cmath>
 #include <type_traits>
 
+/// Force inlining of the small spatial operations of the hot loops (GCC otherwise outlines some).
+#if defined(__GNUC__) || defined(__clang__)
+#define MCMOTION_INLINE inline __attribute__((always_inline))
+#else
+#define MCMOTION_INLINE inline
+#endif
+
 namespace mcmotion {
 
 /// \brief Customization point for scalar types. Specialize `value` for every non-builtin scalar

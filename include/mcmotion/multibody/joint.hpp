@@ -50,20 +50,25 @@ inline int principal_axis_index(const Eigen::Vector3d& a) {
   return -1;
 }
 
-/// exp([a] angle) with a fast path for a principal axis.
+/// Rotation about e_k with cosine c and sine s.
 template <typename Scalar>
-inline Matrix3Tpl<Scalar> axis_rotation(const Vector3Tpl<Scalar>& a, int principal, const Scalar& angle) {
-  using std::cos;
-  using std::sin;
-  if (principal < 0) return rotation_about_axis(a, angle);
-  const Scalar s = sin(angle), c = cos(angle);
+MCMOTION_INLINE Matrix3Tpl<Scalar> principal_rotation(int k, const Scalar& c, const Scalar& s) {
   Matrix3Tpl<Scalar> R;
-  switch (principal) {
+  switch (k) {
     case 0: R << Scalar(1), Scalar(0), Scalar(0), Scalar(0), c, -s, Scalar(0), s, c; break;
     case 1: R << c, Scalar(0), s, Scalar(0), Scalar(1), Scalar(0), -s, Scalar(0), c; break;
     default: R << c, -s, Scalar(0), s, c, Scalar(0), Scalar(0), Scalar(0), Scalar(1); break;
   }
   return R;
+}
+
+/// exp([a] angle) with a fast path for a principal axis.
+template <typename Scalar>
+MCMOTION_INLINE Matrix3Tpl<Scalar> axis_rotation(const Vector3Tpl<Scalar>& a, int principal, const Scalar& angle) {
+  using std::cos;
+  using std::sin;
+  if (principal < 0) return rotation_about_axis(a, angle);
+  return principal_rotation<Scalar>(principal, cos(angle), sin(angle));
 }
 }  // namespace detail
 
@@ -194,7 +199,7 @@ inline SE3Tpl<Scalar> joint_transform(const JointModelTpl<Scalar>& jm, const Sca
 
 /// \brief Full joint calc: X_J, S, vJ and cJ from the joint's slice of q and qd.
 template <typename Scalar>
-inline void joint_calc(const JointModelTpl<Scalar>& jm, const Scalar* q, const Scalar* qd, JointStateTpl<Scalar>& js) {
+MCMOTION_INLINE void joint_calc(const JointModelTpl<Scalar>& jm, const Scalar* q, const Scalar* qd, JointStateTpl<Scalar>& js) {
   using Vector3 = Vector3Tpl<Scalar>;
   using Matrix3 = Matrix3Tpl<Scalar>;
   switch (jm.type) {
@@ -248,9 +253,33 @@ inline void joint_calc(const JointModelTpl<Scalar>& jm, const Scalar* q, const S
   }
 }
 
+/// \brief parent_T_child = parent_T_joint * X_J, skipping the rotation product when parent_T_joint
+/// is a pure translation (the common case of URDF models).
+template <typename Scalar>
+MCMOTION_INLINE void compose_joint_placement(const SE3Tpl<Scalar>& placement, bool pure_translation,
+                                             const SE3Tpl<Scalar>& XJ, SE3Tpl<Scalar>& out) {
+  if (pure_translation) {
+    out.rotation = XJ.rotation;
+    out.translation = placement.translation + XJ.translation;
+  } else {
+    out = placement * XJ;
+  }
+}
+
+/// \brief v x vJ, the velocity-product term of the body acceleration, using the joint's structure.
+template <typename Scalar>
+MCMOTION_INLINE MotionTpl<Scalar> velocity_product(const JointModelTpl<Scalar>& jm, const MotionTpl<Scalar>& v,
+                                                   const MotionTpl<Scalar>& vJ) {
+  if (jm.type == JointType::Revolute)  // vJ = (0, w_J)
+    return MotionTpl<Scalar>(v.linear.cross(vJ.angular), v.angular.cross(vJ.angular));
+  if (jm.type == JointType::Prismatic)  // vJ = (v_J, 0)
+    return MotionTpl<Scalar>(v.angular.cross(vJ.linear), Vector3Tpl<Scalar>::Zero());
+  return v.cross(vJ);
+}
+
 /// \brief S * qdd for the joint (qdd points at the joint's first coordinate).
 template <typename Scalar>
-inline MotionTpl<Scalar> joint_motion(const JointModelTpl<Scalar>& jm, const JointStateTpl<Scalar>& js, const Scalar* qdd) {
+MCMOTION_INLINE MotionTpl<Scalar> joint_motion(const JointModelTpl<Scalar>& jm, const JointStateTpl<Scalar>& js, const Scalar* qdd) {
   switch (jm.type) {
     case JointType::Revolute: return MotionTpl<Scalar>(Vector3Tpl<Scalar>::Zero(), jm.axes.col(0) * qdd[0]);
     case JointType::Prismatic: return MotionTpl<Scalar>(jm.axes.col(0) * qdd[0], Vector3Tpl<Scalar>::Zero());
@@ -263,7 +292,7 @@ inline MotionTpl<Scalar> joint_motion(const JointModelTpl<Scalar>& jm, const Joi
 
 /// \brief tau_J = S^T f, written to tau[0 .. nv).
 template <typename Scalar>
-inline void joint_force_projection(const JointModelTpl<Scalar>& jm, const JointStateTpl<Scalar>& js,
+MCMOTION_INLINE void joint_force_projection(const JointModelTpl<Scalar>& jm, const JointStateTpl<Scalar>& js,
                                    const ForceTpl<Scalar>& f, Scalar* tau) {
   switch (jm.type) {
     case JointType::Revolute: tau[0] = jm.axes.col(0).dot(f.angular); return;

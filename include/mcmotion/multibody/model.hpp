@@ -48,6 +48,8 @@ class ModelTpl {
   const JointModel& joint(int body) const { return joints_[body]; }
   /// parent_T_joint: the joint frame in the parent body frame (the child frame at q = 0).
   const SE3& joint_placement(int body) const { return placements_[body]; }
+  /// True when joint_placement(body) has an identity rotation (lets the hot loops skip a product).
+  bool placement_is_translation(int body) const { return placement_is_translation_[body] != 0; }
   const Inertia& inertia(int body) const { return inertias_[body]; }
   const std::string& body_name(int body) const { return body_names_[body]; }
   const std::string& joint_name(int body) const { return joint_names_[body]; }
@@ -96,6 +98,7 @@ class ModelTpl {
     m.parents_ = parents_;
     m.children_ = children_;
     m.subtree_end_ = subtree_end_;
+    m.placement_is_translation_ = placement_is_translation_;
     m.body_names_ = body_names_;
     m.joint_names_ = joint_names_;
     m.coordinate_names_ = coordinate_names_;
@@ -129,6 +132,7 @@ class ModelTpl {
 
   int nv_ = 0;
   std::vector<int> parents_, subtree_end_, coordinate_body_;
+  std::vector<char> placement_is_translation_;
   std::vector<std::vector<int>> children_;
   std::vector<JointModel> joints_;
   std::vector<SE3> placements_;

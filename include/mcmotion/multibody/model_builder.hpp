@@ -111,6 +111,8 @@ class ModelBuilderTpl {
       m.joint_names_.push_back(m_.joint_names_[b]);
       lims.push_back(lim_[b]);
     }
+    for (const auto& P : m.placements_)
+      m.placement_is_translation_.push_back(P.rotation == Matrix3Tpl<Scalar>::Identity() ? 1 : 0);
     m.children_.assign(nb, {});
     for (int i = 1; i < nb; ++i) m.children_[m.parents_[i]].push_back(i);
     m.subtree_end_.assign(nb, 0);

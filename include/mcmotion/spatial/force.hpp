@@ -36,23 +36,23 @@ struct ForceTpl {
     return r;
   }
 
-  ForceTpl operator+(const ForceTpl& o) const { return ForceTpl(linear + o.linear, angular + o.angular); }
-  ForceTpl operator-(const ForceTpl& o) const { return ForceTpl(linear - o.linear, angular - o.angular); }
-  ForceTpl operator-() const { return ForceTpl(-linear, -angular); }
-  ForceTpl& operator+=(const ForceTpl& o) {
+  MCMOTION_INLINE ForceTpl operator+(const ForceTpl& o) const { return ForceTpl(linear + o.linear, angular + o.angular); }
+  MCMOTION_INLINE ForceTpl operator-(const ForceTpl& o) const { return ForceTpl(linear - o.linear, angular - o.angular); }
+  MCMOTION_INLINE ForceTpl operator-() const { return ForceTpl(-linear, -angular); }
+  MCMOTION_INLINE ForceTpl& operator+=(const ForceTpl& o) {
     linear += o.linear;
     angular += o.angular;
     return *this;
   }
-  ForceTpl& operator-=(const ForceTpl& o) {
+  MCMOTION_INLINE ForceTpl& operator-=(const ForceTpl& o) {
     linear -= o.linear;
     angular -= o.angular;
     return *this;
   }
-  ForceTpl operator*(const Scalar& s) const { return ForceTpl(linear * s, angular * s); }
+  MCMOTION_INLINE ForceTpl operator*(const Scalar& s) const { return ForceTpl(linear * s, angular * s); }
 
   /// \brief Power pairing <m, f> = v.f + w.n (the duality between motions and forces).
-  Scalar dot(const MotionTpl<Scalar>& m) const { return linear.dot(m.linear) + angular.dot(m.angular); }
+  MCMOTION_INLINE Scalar dot(const MotionTpl<Scalar>& m) const { return linear.dot(m.linear) + angular.dot(m.angular); }
 
   template <typename NewScalar>
   ForceTpl<NewScalar> cast() const {

@@ -31,13 +31,13 @@ struct InertiaTpl {
   static InertiaTpl Zero() { return InertiaTpl(Scalar(0), Vector3::Zero(), Matrix3::Zero()); }
 
   /// \brief Momentum I * v (Featherstone eq. 2.63 in our (linear, angular) ordering).
-  Force operator*(const Motion& v) const {
+  MCMOTION_INLINE Force operator*(const Motion& v) const {
     const Vector3 f = mass * (v.linear - lever.cross(v.angular));
     return Force(f, inertia * v.angular + lever.cross(f));
   }
 
   /// \brief Composite inertia of two bodies expressed in the same frame.
-  InertiaTpl operator+(const InertiaTpl& o) const {
+  MCMOTION_INLINE InertiaTpl operator+(const InertiaTpl& o) const {
     const Scalar m = mass + o.mass;
     if (scalar_value(m) == 0.0) return InertiaTpl(m, Vector3::Zero(), inertia + o.inertia);
     const Vector3 c = (mass * lever + o.mass * o.lever) / m;

@@ -37,23 +37,23 @@ struct MotionTpl {
     return r;
   }
 
-  MotionTpl operator+(const MotionTpl& o) const { return MotionTpl(linear + o.linear, angular + o.angular); }
-  MotionTpl operator-(const MotionTpl& o) const { return MotionTpl(linear - o.linear, angular - o.angular); }
-  MotionTpl operator-() const { return MotionTpl(-linear, -angular); }
-  MotionTpl& operator+=(const MotionTpl& o) {
+  MCMOTION_INLINE MotionTpl operator+(const MotionTpl& o) const { return MotionTpl(linear + o.linear, angular + o.angular); }
+  MCMOTION_INLINE MotionTpl operator-(const MotionTpl& o) const { return MotionTpl(linear - o.linear, angular - o.angular); }
+  MCMOTION_INLINE MotionTpl operator-() const { return MotionTpl(-linear, -angular); }
+  MCMOTION_INLINE MotionTpl& operator+=(const MotionTpl& o) {
     linear += o.linear;
     angular += o.angular;
     return *this;
   }
-  MotionTpl& operator-=(const MotionTpl& o) {
+  MCMOTION_INLINE MotionTpl& operator-=(const MotionTpl& o) {
     linear -= o.linear;
     angular -= o.angular;
     return *this;
   }
-  MotionTpl operator*(const Scalar& s) const { return MotionTpl(linear * s, angular * s); }
+  MCMOTION_INLINE MotionTpl operator*(const Scalar& s) const { return MotionTpl(linear * s, angular * s); }
 
   /// \brief Motion cross product self x m (Featherstone's crm(self) m).
-  MotionTpl cross(const MotionTpl& m) const {
+  MCMOTION_INLINE MotionTpl cross(const MotionTpl& m) const {
     return MotionTpl(angular.cross(m.linear) + linear.cross(m.angular), angular.cross(m.angular));
   }
   /// \brief Dual cross product self x* f (Featherstone's crf(self) f).
@@ -89,7 +89,7 @@ using Motion = MotionTpl<double>;
 
 namespace mcmotion {
 template <typename Scalar>
-inline ForceTpl<Scalar> MotionTpl<Scalar>::cross(const ForceTpl<Scalar>& f) const {
+MCMOTION_INLINE ForceTpl<Scalar> MotionTpl<Scalar>::cross(const ForceTpl<Scalar>& f) const {
   return ForceTpl<Scalar>(angular.cross(f.linear), angular.cross(f.angular) + linear.cross(f.linear));
 }
 }  // namespace mcmotion

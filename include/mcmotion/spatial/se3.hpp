@@ -30,34 +30,34 @@ struct SE3Tpl {
   }
 
   /// a_T_b * b_T_c = a_T_c
-  SE3Tpl operator*(const SE3Tpl& o) const { return SE3Tpl(rotation * o.rotation, rotation * o.translation + translation); }
+  MCMOTION_INLINE SE3Tpl operator*(const SE3Tpl& o) const { return SE3Tpl(rotation * o.rotation, rotation * o.translation + translation); }
   SE3Tpl inverse() const {
     const Matrix3 Rt = rotation.transpose();
     return SE3Tpl(Rt, -(Rt * translation));
   }
   /// b_T_a^{-1} * ... : this^{-1} * o without forming the inverse.
-  SE3Tpl actInv(const SE3Tpl& o) const {
+  MCMOTION_INLINE SE3Tpl actInv(const SE3Tpl& o) const {
     return SE3Tpl(rotation.transpose() * o.rotation, rotation.transpose() * (o.translation - translation));
   }
 
   /// \brief Point x_b -> x_a.
-  Vector3 act(const Vector3& x) const { return rotation * x + translation; }
-  Vector3 actInv(const Vector3& x) const { return rotation.transpose() * (x - translation); }
+  MCMOTION_INLINE Vector3 act(const Vector3& x) const { return rotation * x + translation; }
+  MCMOTION_INLINE Vector3 actInv(const Vector3& x) const { return rotation.transpose() * (x - translation); }
 
   /// \brief Motion in b -> motion in a (Featherstone's X_{a<-b}).
-  Motion act(const Motion& m) const {
+  MCMOTION_INLINE Motion act(const Motion& m) const {
     const Vector3 w = rotation * m.angular;
     return Motion(rotation * m.linear + translation.cross(w), w);
   }
-  Motion actInv(const Motion& m) const {
+  MCMOTION_INLINE Motion actInv(const Motion& m) const {
     return Motion(rotation.transpose() * (m.linear - translation.cross(m.angular)), rotation.transpose() * m.angular);
   }
   /// \brief Force in b -> force in a (the dual action X_{a<-b}^*).
-  Force act(const Force& f) const {
+  MCMOTION_INLINE Force act(const Force& f) const {
     const Vector3 lin = rotation * f.linear;
     return Force(lin, rotation * f.angular + translation.cross(lin));
   }
-  Force actInv(const Force& f) const {
+  MCMOTION_INLINE Force actInv(const Force& f) const {
     return Force(rotation.transpose() * f.linear, rotation.transpose() * (f.angular - translation.cross(f.linear)));
   }
 
