@@ -16,6 +16,8 @@
 #include "mcmotion/multibody/sample_models.hpp"
 #include "mcmotion/multibody/urdf.hpp"
 #include "mcmotion/spatial/spatial.hpp"
+#include "mcmotion/trajectory/trajectory.hpp"
+#include "mcmotion/math/gauss_legendre.hpp"
 #if __has_include(<ceres/jet.h>)
 #include "mcmotion/math/jet.hpp"
 #endif
