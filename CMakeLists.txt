@@ -31,7 +31,8 @@ target_link_libraries(mcmotion INTERFACE Eigen3::Eigen tinyxml2::tinyxml2)
 add_library(mcmotion_build_flags INTERFACE)
 target_compile_options(mcmotion_build_flags INTERFACE -Wall -Wextra -Wpedantic)
 if(MCMOTION_NATIVE)
-  target_compile_options(mcmotion_build_flags INTERFACE -O3 -march=native)
+  # -Wno-maybe-uninitialized: false positives from GCC 12 inside its AVX-512 intrinsics headers.
+  target_compile_options(mcmotion_build_flags INTERFACE -O3 -march=native -Wno-maybe-uninitialized)
 endif()
 
 if(MCMOTION_BUILD_EXAMPLES)

@@ -1,0 +1,60 @@
+// Jet derivatives of the distributed forces and torques with respect to q, v, a and beta.
+#include "contact_fixtures.hpp"
+
+using namespace mcmotion;
+using test::Jet8;
+
+TEST(ForceDistributionJet, DerivativesMatchCentralDifferences) {
+  const Model model = test::human38();
+  const auto contacts = test::humanoid_contacts(model);
+  const ForceDistribution fd(model, contacts, {"l_knee", "r_knee"});
+  const auto mj = model.cast<Jet8>();
+  std::vector<ContactTpl<Jet8>> cj;
+  for (const auto& c : contacts) cj.push_back(c.cast<Jet8>());
+  const ForceDistributionTpl<Jet8> fdj(mj, cj, {"l_knee", "r_knee"});
+  Data data(model);
+  DataTpl<Jet8> dj(mj);
+  ForceDistributionData out(fd);
+  ForceDistributionDataTpl<Jet8> outj(fdj);
+  const int nv = model.nv();
+  std::mt19937 rng(1);
+  Eigen::VectorXd x(3 * nv + 4);  // q, v, a, beta
+  x << test::random_vector(nv, rng), test::random_vector(nv, rng), test::random_vector(nv, rng),
+      (test::random_vector(4, rng).array() + 2.0).matrix();
+  const Eigen::Vector2d targets(15.0, 25.0);
+  auto eval = [&](const Eigen::VectorXd& y) {
+    EXPECT_TRUE(fd.compute(model, data, y.segment(0, nv), y.segment(nv, nv), y.segment(2 * nv, nv), y.tail(4), targets, out));
+    Eigen::VectorXd r(3 * fd.n_points() + nv);
+    for (int i = 0; i < fd.n_points(); ++i) r.segment<3>(3 * i) = out.forces[i];
+    r.tail(nv) = out.tau;
+    return r;
+  };
+  const Eigen::VectorXd y0 = eval(x);
+  const int m = static_cast<int>(y0.size());
+  double worst = 0, scale = 1;
+  // A sample of directions covering q, v, a and beta (all 118 would be slow in a unit test).
+  std::vector<int> dirs;
+  for (int k = 0; k < 3 * nv + 4; k += 5) dirs.push_back(k);
+  for (int k = 3 * nv; k < 3 * nv + 4; ++k) dirs.push_back(k);
+  for (std::size_t c0 = 0; c0 < dirs.size(); c0 += 8) {
+    Eigen::Matrix<Jet8, Eigen::Dynamic, 1> xj = x.cast<Jet8>();
+    for (std::size_t k = 0; k < 8 && c0 + k < dirs.size(); ++k) xj[dirs[c0 + k]].v[k] = 1.0;
+    const Eigen::Matrix<Jet8, Eigen::Dynamic, 1> Tj = targets.cast<Jet8>();
+    ASSERT_TRUE(fdj.compute(mj, dj, xj.segment(0, nv), xj.segment(nv, nv), xj.segment(2 * nv, nv), xj.tail(4), Tj, outj));
+    for (std::size_t k = 0; k < 8 && c0 + k < dirs.size(); ++k) {
+      const double h = 1e-6;
+      Eigen::VectorXd xp = x, xm = x;
+      xp[dirs[c0 + k]] += h;
+      xm[dirs[c0 + k]] -= h;
+      const Eigen::VectorXd fdiff = (eval(xp) - eval(xm)) / (2 * h);
+      for (int i = 0; i < m; ++i) {
+        const double jet = i < 3 * fd.n_points() ? outj.forces[i / 3][i % 3].v[k] : outj.tau[i - 3 * fd.n_points()].v[k];
+        worst = std::max(worst, std::abs(jet - fdiff[i]));
+        scale = std::max(scale, std::abs(fdiff[i]));
+      }
+    }
+  }
+  EXPECT_LT(worst, 1e-5 * scale);
+  // The constant-torque rows are exact in the derivative parts too: d(Gamma_e) = 0.
+  for (int k = 0; k < 8; ++k) EXPECT_NEAR(outj.tau[model.idx_v("l_knee")].v[k], 0.0, 1e-9);
+}
