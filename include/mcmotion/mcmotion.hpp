@@ -11,6 +11,8 @@
 #include "mcmotion/contact/contact.hpp"
 #include "mcmotion/contact/force_distribution.hpp"
 #include "mcmotion/contact/friction.hpp"
+#include "mcmotion/human/anthropometry.hpp"
+#include "mcmotion/human/human_model.hpp"
 #include "mcmotion/math/rotation.hpp"
 #include "mcmotion/math/scalar.hpp"
 #include "mcmotion/multibody/data.hpp"

@@ -30,6 +30,7 @@ class ModelBuilderTpl {
     m_.body_names_.push_back("world");
     m_.joint_names_.push_back("universe");
     lim_.push_back(JointLimits{});
+    names_.push_back({});
   }
 
   int nbodies() const { return static_cast<int>(m_.parents_.size()); }
@@ -43,8 +44,14 @@ class ModelBuilderTpl {
   /// \param parent_T_joint the joint frame in the parent body frame; the body frame is the joint
   ///        frame moved by the joint, X_J(q).
   /// \param I the body's inertia in its own frame.
+  /// \param coordinate_names optional names of the joint's coordinates (default: joint name, or joint
+  ///        name + axis suffix for multi-dof joints)
   int add_joint(int parent, const JointModel& joint, const SE3& parent_T_joint, const std::string& joint_name,
-                const std::string& body_name, const Inertia& I, const JointLimits& limits = {}) {
+                const std::string& body_name, const Inertia& I, const JointLimits& limits = {},
+                const std::vector<std::string>& coordinate_names = {}) {
+    if (!coordinate_names.empty() && static_cast<int>(coordinate_names.size()) != joint.nv)
+      throw std::invalid_argument("joint '" + joint_name + "': " + std::to_string(coordinate_names.size()) +
+                                  " coordinate names for " + std::to_string(joint.nv) + " coordinates");
     check_parent(parent, "joint '" + joint_name + "'");
     check_rotation(parent_T_joint.rotation, "joint '" + joint_name + "' placement");
     if (!parent_T_joint.translation.allFinite()) throw std::invalid_argument("joint '" + joint_name + "' placement: non-finite translation");
@@ -57,6 +64,7 @@ class ModelBuilderTpl {
     m_.body_names_.push_back(body_name);
     m_.joint_names_.push_back(joint_name);
     lim_.push_back(limits);
+    names_.push_back(coordinate_names);
     return nbodies() - 1;
   }
 
@@ -102,7 +110,9 @@ class ModelBuilderTpl {
     m.name = m_.name;
     m.gravity_ = m_.gravity_;
     std::vector<JointLimits> lims;
+    std::vector<std::vector<std::string>> cnames;
     for (int b : order) {
+      cnames.push_back(names_[b]);
       m.parents_.push_back(b == 0 ? -1 : new_id[m_.parents_[b]]);
       m.joints_.push_back(m_.joints_[b]);
       m.placements_.push_back(m_.placements_[b]);
@@ -139,7 +149,7 @@ class ModelBuilderTpl {
       if (l.velocity.size()) vel.segment(j.idx_v, j.nv) = l.velocity;
       if (l.effort.size()) eff.segment(j.idx_v, j.nv) = l.effort;
       for (int k = 0; k < j.nv; ++k) {
-        m.coordinate_names_.push_back(coordinate_name(m.joint_names_[i], j, k));
+        m.coordinate_names_.push_back(cnames[i].empty() ? coordinate_name(m.joint_names_[i], j, k) : cnames[i][k]);
         m.coordinate_body_.push_back(i);
       }
     }
@@ -199,6 +209,7 @@ class ModelBuilderTpl {
 
   Model m_;
   std::vector<JointLimits> lim_;
+  std::vector<std::vector<std::string>> names_;
   std::vector<FrameTpl<Scalar>> extra_frames_;
 };
 

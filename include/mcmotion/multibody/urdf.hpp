@@ -304,7 +304,9 @@ class TreeBuilder {
     Inertia I = links_[last].inertia;
     for (int k = 0; k + 1 < n; ++k) I += links_[link_index_.at(joints_[c[k]].child)].inertia;  // light links
     const JointModel jm = type == JointType::Floating ? JointModel::floating(axes) : JointModel::spherical(axes);
-    const int b = builder_.add_joint(body, jm, placement, common_name(c, joints_), links_[last].name, I, lim);
+    std::vector<std::string> names;
+    for (int j : c) names.push_back(joints_[j].name);
+    const int b = builder_.add_joint(body, jm, placement, common_name(c, joints_), links_[last].name, I, lim, names);
     children(last, b, SE3::Identity());
   }
 

@@ -1,0 +1,170 @@
+// The Table II-A human model built from de Leva (1996).
+#include "test_utils.hpp"
+
+using namespace mcmotion;
+using namespace mcmotion::human;
+
+TEST(Anthropometry, MassFractionsSumToOneHundredPercent) {
+  EXPECT_NEAR(total_mass_percent(Sex::Male), 100.0, 1e-9);
+  EXPECT_NEAR(total_mass_percent(Sex::Female), 99.99, 1e-9);
+  // Trunk subsegments add up to de Leva's whole trunk (mass and suprasternale -> mid-hip length).
+  for (Sex s : {Sex::Male, Sex::Female}) {
+    const auto& t = de_leva_table(s);
+    EXPECT_NEAR(t[kUpperTrunk].mass_percent + t[kMidTrunk].mass_percent + t[kLowerTrunk].mass_percent, s == Sex::Male ? 43.46 : 42.57, 1e-9);
+    EXPECT_NEAR(t[kUpperTrunk].length_mm + t[kMidTrunk].length_mm + t[kLowerTrunk].length_mm, s == Sex::Male ? 531.9 : 529.3, 1e-9);
+  }
+}
+
+TEST(HumanModel, DegreesOfFreedomOfTableIIA) {
+  const HumanModel h = build_model(Subject{});
+  EXPECT_EQ(h.model.nv(), 6 + 32);
+  int spherical = 0, revolute = 0;
+  for (int b = 1; b < h.model.nbodies(); ++b) {
+    spherical += h.model.joint(b).type == JointType::Spherical;
+    revolute += h.model.joint(b).type == JointType::Revolute;
+  }
+  EXPECT_EQ(spherical, 1 + 1 + 2 + 2 + 2);  // torso, head, shoulders, hips, ankles
+  EXPECT_EQ(revolute, 2 * 4);               // elbows, forearms, wrists, knees
+  BuildOptions o;
+  o.lock_head = true;
+  const HumanModel locked = build_model(Subject{}, o);
+  EXPECT_EQ(locked.model.nv(), 6 + 32 - 3);
+  EXPECT_FALSE(locked.model.has_joint("neck"));
+  EXPECT_TRUE(locked.model.has_frame("head_top"));
+  EXPECT_NEAR(locked.model.total_mass(), 75.0, 1e-9);
+  for (const char* n : {"l_palm", "r_palm", "l_sole", "r_sole", "seat", "l_sole_heel_lateral", "r_sole_toe_medial", "l_shoulder_center",
+                        "r_elbow_center", "l_wrist_center", "r_hip_center", "l_knee_center", "r_ankle_center"})
+    EXPECT_TRUE(h.model.has_frame(n)) << n;
+  for (const char* n : {"l_knee", "r_shoulder_flexion", "l_hip_abduction", "r_ankle_dorsiflexion", "lumbar_rotation", "l_pronation", "r_wrist"})
+    EXPECT_NO_THROW(h.model.idx_v(n)) << n;
+}
+
+TEST(HumanModel, SegmentMassesAndLengthsFollowTheTable) {
+  for (const Subject& s : {Subject{75.0, 1.75, Sex::Male, {}, {}}, Subject{58.0, 1.62, Sex::Female, {}, {}}}) {
+    const HumanModel h = build_model(s);
+    const auto& t = de_leva_table(s.sex);
+    const double k = s.height / reference_subject(s.sex).height_m;
+    EXPECT_NEAR(h.model.total_mass(), s.mass * total_mass_percent(s.sex) / 100.0, 1e-9);
+    const Model& m = h.model;
+    EXPECT_NEAR(m.inertia(m.body_id("l_thigh")).mass, t[kThigh].mass_percent / 100 * s.mass, 1e-12);
+    EXPECT_NEAR(m.inertia(m.body_id("r_shank")).mass, t[kShank].mass_percent / 100 * s.mass, 1e-12);
+    EXPECT_NEAR(m.inertia(m.body_id("head")).mass, t[kHead].mass_percent / 100 * s.mass, 1e-12);
+    EXPECT_NEAR(m.inertia(m.body_id("torso")).mass, (t[kUpperTrunk].mass_percent + t[kMidTrunk].mass_percent) / 100 * s.mass, 1e-12);
+    EXPECT_NEAR(m.inertia(m.body_id("pelvis")).mass, t[kLowerTrunk].mass_percent / 100 * s.mass, 1e-12);
+    // Lengths: joint-to-joint distances scale with height.
+    EXPECT_NEAR(m.joint_placement(m.joint_id("l_knee")).translation.norm(), t[kThigh].length_mm / 1000 * k, 1e-12);
+    EXPECT_NEAR(m.joint_placement(m.joint_id("r_ankle")).translation.norm(), t[kShank].length_mm / 1000 * k, 1e-12);
+    EXPECT_NEAR(m.joint_placement(m.joint_id("l_elbow")).translation.norm(), t[kUpperArm].length_mm / 1000 * k, 1e-12);
+    EXPECT_NEAR(m.joint_placement(m.joint_id("r_wrist")).translation.norm(), t[kForearm].length_mm / 1000 * k, 1e-12);
+    // Thigh inertia from the radii of gyration about its centre of mass.
+    const Inertia& I = m.inertia(m.body_id("l_thigh"));
+    const double Lt = t[kThigh].length_mm / 1000 * k, mt = I.mass;
+    EXPECT_NEAR(I.inertia(2, 2), mt * std::pow(t[kThigh].r_longitudinal / 100 * Lt, 2), 1e-12);
+    EXPECT_NEAR(I.inertia(0, 0), mt * std::pow(t[kThigh].r_sagittal / 100 * Lt, 2), 1e-12);
+    EXPECT_NEAR(I.lever.z(), -t[kThigh].com_percent / 100 * Lt, 1e-12);
+  }
+}
+
+TEST(HumanModel, StandingCentreOfMassAndPostures) {
+  for (const Subject& s : {Subject{75.0, 1.75, Sex::Male, {}, {}}, Subject{58.0, 1.62, Sex::Female, {}, {}}}) {
+    const HumanModel h = build_model(s);
+    Data d(h.model);
+    const Eigen::Vector3d c = center_of_mass(h.model, d, h.standing);
+    EXPECT_GT(c.z() / s.height, 0.54);
+    EXPECT_LT(c.z() / s.height, 0.58);
+    EXPECT_NEAR(c.y(), 0.0, 1e-12);
+    update_frame_placements(h.model, d);
+    for (const char* f : {"l_sole", "r_sole", "l_sole_heel_lateral", "r_sole_toe_medial"})
+      EXPECT_NEAR(d.oMf[h.model.frame_id(f)].translation.z(), 0.0, 1e-12) << f;
+    EXPECT_NEAR(d.oMf[h.model.frame_id("head_top")].translation.z(), s.height, 1e-12);
+    // Sitting: feet flat on the floor below the knees, thighs horizontal, seat frame horizontal.
+    forward_kinematics(h.model, d, h.sitting);
+    update_frame_placements(h.model, d);
+    for (const char* f : {"l_sole", "r_sole"}) {
+      const SE3& M = d.oMf[h.model.frame_id(f)];
+      EXPECT_NEAR(M.translation.z(), 0.0, 1e-12);
+      EXPECT_NEAR(M.translation.x(), 0.0, 1e-12);
+      EXPECT_TRUE(M.rotation.isApprox(Eigen::Matrix3d::Identity(), 1e-12));
+    }
+    const SE3& seat = d.oMf[h.model.frame_id("seat")];
+    EXPECT_NEAR(seat.translation.z(), h.seat_height, 1e-12);
+    EXPECT_GT(h.seat_height, 0.3);
+    EXPECT_LT(h.seat_height, 0.5);
+    const Eigen::Vector3d knee = d.oMf[h.model.frame_id("l_knee_center")].translation, hip = d.oMf[h.model.frame_id("l_hip_center")].translation;
+    EXPECT_NEAR(knee.z(), hip.z(), 1e-12);
+    EXPECT_GT(knee.x(), hip.x() + 0.3);
+  }
+}
+
+TEST(HumanModel, LeftRightSymmetry) {
+  const HumanModel h = build_model(Subject{});
+  Data d(h.model);
+  std::mt19937 rng(1);
+  for (int k = 0; k < 5; ++k) {
+    const Eigen::VectorXd q = test::random_vector(h.model.nv(), rng, 0.8), v = test::random_vector(h.model.nv(), rng),
+                          a = test::random_vector(h.model.nv(), rng);
+    const Eigen::VectorXd tau = rnea(h.model, d, q, v, a);
+    const Eigen::VectorXd tau_m = rnea(h.model, d, mirror_configuration(h.model, q), mirror_configuration(h.model, v), mirror_configuration(h.model, a));
+    EXPECT_LT((tau_m - mirror_configuration(h.model, tau)).norm(), 1e-9);
+    // The mirrored posture puts the left palm where the right one was, reflected.
+    forward_kinematics(h.model, d, q);
+    const Eigen::Vector3d pr = frame_placement(h.model, d, h.model.frame_id("r_palm")).translation;
+    forward_kinematics(h.model, d, mirror_configuration(h.model, q));
+    const Eigen::Vector3d pl = frame_placement(h.model, d, h.model.frame_id("l_palm")).translation;
+    EXPECT_LT((pl - Eigen::Vector3d(pr.x(), -pr.y(), pr.z())).norm(), 1e-12);
+  }
+}
+
+TEST(HumanModel, UrdfExportLoadsBackWithTheSameDynamics) {
+  const HumanModel h = build_model(Subject{80.0, 1.80, Sex::Male, {}, {}});
+  const Model back = urdf::load_from_string(urdf::to_string(h.model));
+  ASSERT_EQ(back.nv(), h.model.nv());
+  for (int k = 0; k < back.nv(); ++k) EXPECT_EQ(back.coordinate_name(k), h.model.coordinate_name(k));
+  Data d1(h.model), d2(back);
+  std::mt19937 rng(2);
+  const Eigen::VectorXd q = test::random_vector(back.nv(), rng), v = test::random_vector(back.nv(), rng), a = test::random_vector(back.nv(), rng);
+  EXPECT_LT((rnea(h.model, d1, q, v, a) - rnea(back, d2, q, v, a)).norm(), 1e-9);
+  EXPECT_EQ(back.upper_position_limit()[back.idx_v("l_knee")], h.model.upper_position_limit()[h.model.idx_v("l_knee")]);
+}
+
+TEST(HumanModel, LimitsAreAnatomical) {
+  const HumanModel h = build_model(Subject{});
+  const Model& m = h.model;
+  EXPECT_NEAR(m.upper_position_limit()[m.idx_v("l_knee")], 135 * M_PI / 180, 1e-12);
+  EXPECT_NEAR(m.lower_position_limit()[m.idx_v("r_elbow")], 0.0, 1e-12);
+  EXPECT_NEAR(m.effort_limit()[m.idx_v("r_knee")], 250.0, 1e-9);
+  EXPECT_TRUE(std::isinf(m.effort_limit()[0]));
+  for (int k = 6; k < m.nv(); ++k) {
+    EXPECT_LE(m.lower_position_limit()[k], 0.0) << m.coordinate_name(k);  // the standing posture is admissible
+    EXPECT_GE(m.upper_position_limit()[k], 0.0) << m.coordinate_name(k);
+    EXPECT_GT(m.effort_limit()[k], 0.0);
+  }
+  const HumanModel f = build_model(Subject{75.0, 1.75, Sex::Female, {}, {}});
+  EXPECT_NEAR(f.model.effort_limit()[f.model.idx_v("l_knee")], 250.0 * 0.66, 1e-9);
+}
+
+TEST(HumanModel, BadInputIsRejected) {
+  EXPECT_THROW(build_model(Subject{0.0, 1.75, Sex::Male, {}, {}}), std::invalid_argument);
+  EXPECT_THROW(build_model(Subject{-70.0, 1.75, Sex::Male, {}, {}}), std::invalid_argument);
+  EXPECT_THROW(build_model(Subject{70.0, 0.0, Sex::Male, {}, {}}), std::invalid_argument);
+  EXPECT_THROW(build_model(Subject{std::nan(""), 1.75, Sex::Male, {}, {}}), std::invalid_argument);
+  EXPECT_THROW(build_model(Subject{70.0, std::nan(""), Sex::Male, {}, {}}), std::invalid_argument);
+  Subject s;
+  s.length_override["tail"] = 0.3;
+  try {
+    build_model(s);
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown segment 'tail'"), std::string::npos);
+  }
+  Subject t;
+  t.mass_override["thigh"] = std::nan("");
+  EXPECT_THROW(build_model(t), std::invalid_argument);
+  Subject u;
+  u.length_override["thigh"] = 0.5;
+  const HumanModel h = build_model(u);
+  EXPECT_NEAR(h.model.joint_placement(h.model.joint_id("l_knee")).translation.norm(), 0.5, 1e-12);
+  Subject w;
+  w.mass_override["head"] = 6.0;
+  EXPECT_NEAR(build_model(w).model.total_mass(), 75.0 - 0.0694 * 75.0 + 6.0, 1e-9);
+}
