@@ -25,7 +25,7 @@ target_compile_features(mcmotion INTERFACE cxx_std_17)
 target_include_directories(mcmotion INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(mcmotion INTERFACE Eigen3::Eigen tinyxml2::tinyxml2)
+target_link_libraries(mcmotion INTERFACE Eigen3::Eigen tinyxml2::tinyxml2 Threads::Threads mcmotion::ipopt)
 
 # Flags for the project's own binaries (not propagated to users).
 add_library(mcmotion_build_flags INTERFACE)

@@ -14,4 +14,5 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/mcmotionConfigVersi
   COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mcmotionConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/mcmotionConfigVersion.cmake
+              ${CMAKE_CURRENT_SOURCE_DIR}/cmake/mcmotionIpopt.cmake
         DESTINATION ${CMAKE_INSTALL_DATADIR}/mcmotion/cmake)

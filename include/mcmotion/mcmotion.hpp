@@ -1,6 +1,7 @@
 #pragma once
 /// \file
-/// \brief Umbrella header of mcmotion.
+/// \brief Umbrella header of mcmotion (everything but the motion optimization: include
+/// <mcmotion/nlp/motion_problem.hpp> and <mcmotion/nlp/ipopt_solver.hpp> for it, they are heavy to compile).
 
 #include "mcmotion/algorithm/center_of_mass.hpp"
 #include "mcmotion/algorithm/crba.hpp"

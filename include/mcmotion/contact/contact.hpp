@@ -44,6 +44,7 @@ struct ContactTpl {
   std::vector<ContactPointTpl<Scalar>> points;
   SE3Tpl<Scalar> world_T_environment = SE3Tpl<Scalar>::Identity();  ///< where the contact frame must be
   OrientationMatch orientation = OrientationMatch::Yaw;
+  Eigen::Matrix<bool, 3, 1> position_mask = Eigen::Matrix<bool, 3, 1>::Constant(true);  ///< world axes of the position rows
 
   template <typename NewScalar>
   ContactTpl<NewScalar> cast() const {
@@ -53,6 +54,7 @@ struct ContactTpl {
     for (const auto& p : points) c.points.push_back(p.template cast<NewScalar>());
     c.world_T_environment = world_T_environment.template cast<NewScalar>();
     c.orientation = orientation;
+    c.position_mask = position_mask;
     return c;
   }
 };
@@ -73,29 +75,40 @@ inline Contact make_contact(const Model& model, const std::string& name, const s
     if (!p.offset.allFinite()) throw std::invalid_argument("contact '" + name + "': non-finite point offset");
   }
   check_rotation(world_T_environment.rotation, "contact '" + name + "' environment frame");
-  return Contact{name, model.frame_id(frame_name), std::move(points), world_T_environment, orientation};
+  Contact c;
+  c.name = name;
+  c.frame = model.frame_id(frame_name);
+  c.points = std::move(points);
+  c.world_T_environment = world_T_environment;
+  c.orientation = orientation;
+  return c;
+}
+
+/// \brief Number of rows of contact_placement_residual.
+template <typename Scalar>
+inline int contact_placement_dim(const ContactTpl<Scalar>& c) {
+  return static_cast<int>(c.position_mask.count()) +
+         (c.orientation == OrientationMatch::None ? 0 : (c.orientation == OrientationMatch::Normal ? 2 : 3));
 }
 
 /// \brief Residual of the contact placement (zero when the contact frame is on its environment frame):
-/// 3 position rows (world), then 0, 2 or 3 orientation rows by `orientation`. Needs data.oMi.
-template <typename Scalar>
-inline Eigen::Matrix<Scalar, Eigen::Dynamic, 1, 0, 6, 1> contact_placement_residual(const ModelTpl<Scalar>& model,
-                                                                                    const DataTpl<Scalar>& data,
-                                                                                    const ContactTpl<Scalar>& c) {
+/// the masked position rows (world axes), then 0, 2 or 3 orientation rows by `orientation`. Needs data.oMi.
+template <typename Scalar, typename Out>
+inline void contact_placement_residual(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data, const ContactTpl<Scalar>& c,
+                                       Out&& r) {
   const auto& fr = model.frame(c.frame);
   const SE3Tpl<Scalar> oMc = data.oMi[fr.body] * fr.body_T_frame;
   const Matrix3Tpl<Scalar>& Re = c.world_T_environment.rotation;
-  const int n_rot = c.orientation == OrientationMatch::None ? 0 : (c.orientation == OrientationMatch::Normal ? 2 : 3);
-  Eigen::Matrix<Scalar, Eigen::Dynamic, 1, 0, 6, 1> r(3 + n_rot);
-  r.template head<3>() = oMc.translation - c.world_T_environment.translation;
-  if (n_rot == 0) return r;
+  int k = 0;
+  for (int a = 0; a < 3; ++a)
+    if (c.position_mask[a]) r[k++] = oMc.translation[a] - c.world_T_environment.translation[a];
+  if (c.orientation == OrientationMatch::None) return;
   // Contact axes in the environment frame: R = Re^T Rc. Normal: the x, y components of R e_z vanish;
-  // yaw: additionally the y component of R e_x.
+  // yaw: additionally the y component of R e_x (near the target orientation).
   const Matrix3Tpl<Scalar> R = Re.transpose() * oMc.rotation;
-  r[3] = R(0, 2);
-  r[4] = R(1, 2);
-  if (n_rot == 3) r[5] = R(1, 0);
-  return r;
+  r[k++] = R(0, 2);
+  r[k++] = R(1, 2);
+  if (c.orientation == OrientationMatch::Yaw) r[k++] = R(1, 0);
 }
 
 }  // namespace mcmotion

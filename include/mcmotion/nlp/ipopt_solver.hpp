@@ -1,0 +1,232 @@
+#pragma once
+/// \file
+/// \brief The Ipopt adapter: a thin TNLP that delegates to a MotionProblem (the only file including
+/// Ipopt). MUMPS, limited-memory Hessian by default; user options pass through; warm start from any X;
+/// one progress line per iteration (iteration, cost, infeasibility, time) through a callback that can
+/// stop the solve.
+
+#include <IpIpoptApplication.hpp>
+#include <IpTNLP.hpp>
+#include <chrono>
+#include <functional>
+#include <map>
+#include <string>
+
+#include "mcmotion/nlp/motion_problem.hpp"
+
+namespace mcmotion {
+namespace nlp {
+
+struct IterationInfo {
+  int iteration;
+  double cost, infeasibility, dual_infeasibility, seconds;
+};
+
+struct SolverOptions {
+  int max_iterations = 500;
+  double tolerance = 1e-6;
+  double acceptable_tolerance = 1e-4;
+  int print_level = 0;
+  std::map<std::string, std::string> string_options;  ///< passed to Ipopt as is
+  std::map<std::string, double> numeric_options;
+  std::map<std::string, int> integer_options;
+  /// Called every iteration; return false to stop the solve.
+  std::function<bool(const IterationInfo&)> callback;
+};
+
+struct SolveResult {
+  std::string status;    ///< "converged", "acceptable", or Ipopt's reason
+  bool success = false;  ///< converged or acceptable
+  int iterations = 0;
+  double seconds = 0.0;
+  double cost = 0.0;
+  Eigen::Vector3d cost_terms = Eigen::Vector3d::Zero();
+  double max_violation = 0.0;  ///< at the returned X on the optimization samples
+  Eigen::VectorXd x;
+  Eigen::VectorXd z_lower, z_upper, lambda;  ///< multipliers (bounds, constraints), for warm starts
+};
+
+namespace detail {
+inline std::string status_name(Ipopt::SolverReturn s) {
+  switch (s) {
+    case Ipopt::SUCCESS: return "converged";
+    case Ipopt::STOP_AT_ACCEPTABLE_POINT: return "acceptable";
+    case Ipopt::MAXITER_EXCEEDED: return "maximum iterations reached";
+    case Ipopt::CPUTIME_EXCEEDED: return "time limit reached";
+    case Ipopt::STOP_AT_TINY_STEP: return "stopped at a tiny step";
+    case Ipopt::LOCAL_INFEASIBILITY: return "locally infeasible";
+    case Ipopt::USER_REQUESTED_STOP: return "stopped by the callback";
+    case Ipopt::DIVERGING_ITERATES: return "diverging iterates";
+    case Ipopt::RESTORATION_FAILURE: return "restoration failed";
+    case Ipopt::ERROR_IN_STEP_COMPUTATION: return "error in step computation";
+    case Ipopt::INVALID_NUMBER_DETECTED: return "invalid number detected";
+    case Ipopt::INTERNAL_ERROR: return "Ipopt internal error";
+    default: return "Ipopt failure (" + std::to_string(static_cast<int>(s)) + ")";
+  }
+}
+
+class MotionTNLP : public Ipopt::TNLP {
+ public:
+  MotionTNLP(MotionProblem& p, const Eigen::VectorXd& x0, const SolverOptions& o, const SolveResult* warm)
+      : p_(p), x0_(x0), o_(o), warm_(warm) {
+    start_ = std::chrono::steady_clock::now();
+  }
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h, IndexStyleEnum& style) override {
+    n = p_.n_variables();
+    m = p_.n_constraints();
+    nnz_jac = p_.jacobian_nnz();
+    nnz_h = 0;
+    style = C_STYLE;
+    return true;
+  }
+  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* xl, Ipopt::Number* xu, Ipopt::Index m, Ipopt::Number* gl, Ipopt::Number* gu) override {
+    Eigen::VectorXd lo, hi;
+    p_.variable_bounds(lo, hi);
+    Eigen::Map<Eigen::VectorXd>(xl, n) = lo;
+    Eigen::Map<Eigen::VectorXd>(xu, n) = hi;
+    p_.constraint_bounds(lo, hi);
+    Eigen::Map<Eigen::VectorXd>(gl, m) = lo;
+    Eigen::Map<Eigen::VectorXd>(gu, m) = hi;
+    return true;
+  }
+  bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z, Ipopt::Number* zl, Ipopt::Number* zu, Ipopt::Index m,
+                          bool init_lambda, Ipopt::Number* lambda) override {
+    if (init_x) Eigen::Map<Eigen::VectorXd>(x, n) = x0_;
+    if (init_z || init_lambda) {
+      if (!warm_ || warm_->z_lower.size() != n || warm_->lambda.size() != m) return false;
+      if (init_z) {
+        Eigen::Map<Eigen::VectorXd>(zl, n) = warm_->z_lower;
+        Eigen::Map<Eigen::VectorXd>(zu, n) = warm_->z_upper;
+      }
+      if (init_lambda) Eigen::Map<Eigen::VectorXd>(lambda, m) = warm_->lambda;
+    }
+    return true;
+  }
+  bool eval_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number& f) override {
+    return guard([&] { f = p_.cost(Eigen::Map<const Eigen::VectorXd>(x, n)); });
+  }
+  bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number* g) override {
+    return guard([&] {
+      Eigen::VectorXd grad;
+      p_.cost_gradient(Eigen::Map<const Eigen::VectorXd>(x, n), grad);
+      Eigen::Map<Eigen::VectorXd>(g, n) = grad;
+    });
+  }
+  bool eval_g(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Index m, Ipopt::Number* g) override {
+    return guard([&] {
+      Eigen::VectorXd gv;
+      p_.constraints(Eigen::Map<const Eigen::VectorXd>(x, n), gv);
+      Eigen::Map<Eigen::VectorXd>(g, m) = gv;
+    });
+  }
+  bool eval_jac_g(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Index nele, Ipopt::Index* iRow, Ipopt::Index* jCol,
+                  Ipopt::Number* values) override {
+    if (!values) {
+      std::vector<int> r, c;
+      p_.jacobian_structure(r, c);
+      for (Ipopt::Index e = 0; e < nele; ++e) {
+        iRow[e] = r[e];
+        jCol[e] = c[e];
+      }
+      return true;
+    }
+    return guard([&] {
+      Eigen::VectorXd v;
+      p_.constraint_jacobian(Eigen::Map<const Eigen::VectorXd>(x, n), v);
+      Eigen::Map<Eigen::VectorXd>(values, nele) = v;
+    });
+  }
+  bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number obj, Ipopt::Number inf_pr, Ipopt::Number inf_du,
+                             Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Index,
+                             const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    iterations_ = iter;
+    if (!o_.callback) return true;
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    return o_.callback(IterationInfo{iter, obj, inf_pr, inf_du, t});
+  }
+  void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number* zl, const Ipopt::Number* zu,
+                         Ipopt::Index m, const Ipopt::Number* g, const Ipopt::Number* lambda, Ipopt::Number obj, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
+    result_.z_lower = Eigen::Map<const Eigen::VectorXd>(zl, n);
+    result_.z_upper = Eigen::Map<const Eigen::VectorXd>(zu, n);
+    result_.lambda = Eigen::Map<const Eigen::VectorXd>(lambda, m);
+    result_.status = status_name(status);
+    result_.success = status == Ipopt::SUCCESS || status == Ipopt::STOP_AT_ACCEPTABLE_POINT;
+    result_.x = Eigen::Map<const Eigen::VectorXd>(x, n);
+    result_.cost = obj;
+    Eigen::VectorXd lo, hi;
+    p_.constraint_bounds(lo, hi);
+    double viol = 0.0;
+    for (Ipopt::Index i = 0; i < m; ++i) viol = std::max({viol, lo[i] - g[i], g[i] - hi[i]});
+    result_.max_violation = viol;
+  }
+  SolveResult result_;
+  int iterations_ = 0;
+
+ private:
+  template <typename F>
+  bool guard(F f) {
+    try {
+      f();
+      return true;
+    } catch (const MotionProblem::EvaluationError&) {
+      return false;  // Ipopt cuts the step back
+    }
+  }
+  MotionProblem& p_;
+  Eigen::VectorXd x0_;
+  SolverOptions o_;
+  const SolveResult* warm_;
+  std::chrono::steady_clock::time_point start_;
+};
+}  // namespace detail
+
+/// \brief Solves the problem from x0. Warm start: pass a previous result as `warm` (its multipliers are
+/// used and Ipopt starts with a small barrier parameter), x0 may then be its x.
+inline SolveResult solve(MotionProblem& problem, const Eigen::VectorXd& x0, const SolverOptions& options = {},
+                         const SolveResult* warm = nullptr) {
+  if (x0.size() != problem.n_variables()) throw std::invalid_argument("solve: x0 has the wrong size");
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  app->Options()->SetStringValue("sb", "yes");
+  app->Options()->SetIntegerValue("print_level", options.print_level);
+  app->Options()->SetStringValue("linear_solver", "mumps");
+  app->Options()->SetStringValue("hessian_approximation", "limited-memory");
+  app->Options()->SetIntegerValue("max_iter", options.max_iterations);
+  app->Options()->SetNumericValue("tol", options.tolerance);
+  app->Options()->SetNumericValue("acceptable_tol", options.acceptable_tolerance);
+  app->Options()->SetStringValue("mu_strategy", "adaptive");
+  if (warm && warm->lambda.size() == problem.n_constraints()) {
+    app->Options()->SetStringValue("warm_start_init_point", "yes");
+    app->Options()->SetNumericValue("mu_init", 1e-6);
+    app->Options()->SetNumericValue("warm_start_bound_push", 1e-9);
+    app->Options()->SetNumericValue("warm_start_mult_bound_push", 1e-9);
+    app->Options()->SetStringValue("mu_strategy", "monotone");
+  }
+  for (const auto& [k, v] : options.string_options) app->Options()->SetStringValue(k, v);
+  for (const auto& [k, v] : options.numeric_options) app->Options()->SetNumericValue(k, v);
+  for (const auto& [k, v] : options.integer_options) app->Options()->SetIntegerValue(k, v);
+  if (app->Initialize() != Ipopt::Solve_Succeeded) throw std::runtime_error("solve: Ipopt failed to initialize (bad option?)");
+  detail::MotionTNLP* raw = new detail::MotionTNLP(problem, x0, options, warm);
+  Ipopt::SmartPtr<Ipopt::TNLP> nlp = raw;
+  const auto t0 = std::chrono::steady_clock::now();
+  const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(nlp);
+  SolveResult r = raw->result_;
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.iterations = raw->iterations_;
+  if (r.x.size() == 0) {  // Ipopt stopped before finalize (e.g. invalid option or failing start)
+    r.x = x0;
+    r.status = "Ipopt returned " + std::to_string(static_cast<int>(st));
+    r.success = false;
+  }
+  try {
+    r.cost = problem.cost(r.x);
+    r.cost_terms = problem.cost_terms();
+  } catch (const MotionProblem::EvaluationError& e) {
+    r.status += std::string(" (final point not evaluable: ") + e.what() + ")";
+    r.success = false;
+  }
+  return r;
+}
+
+}  // namespace nlp
+}  // namespace mcmotion

@@ -1,0 +1,219 @@
+#pragma once
+/// \file
+/// \brief Terms of a motion problem evaluated at one time sample. One evaluation of a sample computes
+/// kinematics, dynamics and contact forces once (SampleView); terms only read them. Terms are written
+/// once as a template `compute<Scalar>` (Crocoddyl-style extension point) and instantiated for double
+/// (values) and for the Jet used for the derivatives.
+
+#include <memory>
+#include <string>
+
+#include "mcmotion/contact/force_distribution.hpp"
+#include "mcmotion/contact/friction.hpp"
+#include "mcmotion/math/jet.hpp"
+
+namespace mcmotion {
+namespace nlp {
+
+/// Jet width of the derivative passes (widths other than 4, 8, 16 compile badly with GCC 12).
+constexpr int kJetWidth = 8;
+using Jet = ceres::Jet<double, kJetWidth>;
+
+/// \brief Everything known at one sample, for any scalar.
+template <typename Scalar>
+struct SampleView {
+  using VectorX = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  const ModelTpl<Scalar>& model;
+  const DataTpl<Scalar>& data;  ///< after rnea and compute_joint_jacobians
+  const ForceDistributionTpl<Scalar>& distribution;
+  const ForceDistributionDataTpl<Scalar>& forces;  ///< forces and Γ (forces.tau)
+  const VectorX &q, &v, &a;
+  double s;     ///< normalized time of the sample
+  int sample;   ///< its index
+  bool first, last;  ///< s = 0, s = 1
+};
+
+/// \brief Where a sample sits: s, its index, whether it is an end, and which quadrature node of its span.
+struct SampleInfo {
+  double s;
+  int index;
+  bool first, last;
+  int node;            ///< index of the Gauss node within its knot span (-1 at the ends)
+  int nodes_per_span;
+};
+
+/// \brief A vector of constraint rows lower <= c(sample) <= upper at the samples where it is active.
+class ConstraintTerm {
+ public:
+  virtual ~ConstraintTerm() = default;
+  virtual std::string name() const = 0;
+  virtual int dim() const = 0;
+  /// Bounds of the rows (size dim()).
+  virtual void bounds(Eigen::VectorXd& lower, Eigen::VectorXd& upper) const = 0;
+  virtual bool active(const SampleInfo& info) const {
+    (void)info;
+    return true;
+  }
+  virtual std::string row_label(int row) const { return std::to_string(row); }
+  virtual void calc(const SampleView<double>& view, Eigen::Ref<Eigen::VectorXd> out) const = 0;
+  virtual void calc(const SampleView<Jet>& view, Eigen::Ref<Eigen::Matrix<Jet, Eigen::Dynamic, 1>> out) const = 0;
+};
+
+/// \brief Implements both calc overloads from `template <typename S> void compute(view, out) const`.
+template <class Derived>
+class ConstraintTermT : public ConstraintTerm {
+ public:
+  void calc(const SampleView<double>& view, Eigen::Ref<Eigen::VectorXd> out) const final {
+    static_cast<const Derived*>(this)->compute(view, out);
+  }
+  void calc(const SampleView<Jet>& view, Eigen::Ref<Eigen::Matrix<Jet, Eigen::Dynamic, 1>> out) const final {
+    static_cast<const Derived*>(this)->compute(view, out);
+  }
+};
+
+/// \brief Every contact frame on its environment frame (equalities). A spline with a few control points
+/// cannot keep a closed chain exactly closed at every sample (more equations than unknowns), so the rows
+/// are imposed at the middle Gauss node of every knot span (`every_node` = false) or at every node, and at
+/// the ends if `at_ends`; the report checks them on a fine grid.
+class ContactPlacementConstraint : public ConstraintTermT<ContactPlacementConstraint> {
+ public:
+  explicit ContactPlacementConstraint(std::vector<Contact> contacts, bool every_node = false, bool at_ends = false)
+      : contacts_(std::move(contacts)), every_node_(every_node), at_ends_(at_ends) {
+    for (const auto& c : contacts_) dim_ += contact_placement_dim(c);
+    for (const auto& c : contacts_) jet_contacts_.push_back(c.cast<Jet>());
+  }
+  std::string name() const override { return "contact_placement"; }
+  bool active(const SampleInfo& i) const override {
+    if (i.first || i.last) return at_ends_;
+    return every_node_ || i.node == i.nodes_per_span / 2;
+  }
+  int dim() const override { return dim_; }
+  void bounds(Eigen::VectorXd& lo, Eigen::VectorXd& hi) const override {
+    lo.setZero(dim_);
+    hi.setZero(dim_);
+  }
+  std::string row_label(int row) const override {
+    for (const auto& c : contacts_) {
+      const int d = contact_placement_dim(c);
+      if (row < d) return c.name + " row " + std::to_string(row);
+      row -= d;
+    }
+    return "?";
+  }
+  template <typename S, typename Out>
+  void compute(const SampleView<S>& v, Out& out) const {
+    int r = 0;
+    for (std::size_t k = 0; k < contacts_.size(); ++k) {
+      const auto& c = contacts_of<S>()[k];
+      const int d = contact_placement_dim(c);
+      contact_placement_residual(v.model, v.data, c, out.segment(r, d));
+      r += d;
+    }
+  }
+
+ private:
+  template <typename S>
+  const std::vector<ContactTpl<S>>& contacts_of() const {
+    if constexpr (std::is_same<S, double>::value) return contacts_;
+    else return jet_contacts_;
+  }
+  std::vector<Contact> contacts_;
+  std::vector<ContactTpl<Jet>> jet_contacts_;
+  bool every_node_, at_ends_;
+  int dim_ = 0;
+};
+
+/// \brief Friction cones and unilaterality of every point force (eq. 5): μ²F_n² − |F_t|² ≥ 0, F_n ≥ ε.
+class FrictionConstraint : public ConstraintTermT<FrictionConstraint> {
+ public:
+  FrictionConstraint(const ForceDistribution& fd, double epsilon) : epsilon_(epsilon) {
+    for (int i = 0; i < fd.n_points(); ++i) {
+      const auto& c = fd.contacts()[fd.point_contact(i)];
+      int k = i;
+      for (int j = 0; j < fd.point_contact(i); ++j) k -= static_cast<int>(fd.contacts()[j].points.size());
+      mu_.push_back(c.points[k].mu);
+      labels_.push_back(c.name + " point " + std::to_string(k));
+    }
+  }
+  std::string name() const override { return "friction"; }
+  int dim() const override { return 2 * static_cast<int>(mu_.size()); }
+  void bounds(Eigen::VectorXd& lo, Eigen::VectorXd& hi) const override {
+    lo.setZero(dim());
+    hi.setConstant(dim(), 2e19);
+  }
+  std::string row_label(int row) const override { return labels_[row / 2] + (row % 2 ? " unilaterality" : " cone"); }
+  template <typename S, typename Out>
+  void compute(const SampleView<S>& v, Out& out) const {
+    for (std::size_t i = 0; i < mu_.size(); ++i) {
+      out[2 * i] = friction_cone<S>(v.forces.forces[i], S(mu_[i]));
+      out[2 * i + 1] = unilaterality<S>(v.forces.forces[i], S(epsilon_));
+    }
+  }
+
+ private:
+  double epsilon_;
+  std::vector<double> mu_;
+  std::vector<std::string> labels_;
+};
+
+/// \brief |Γ_k| ≤ effort limit for the given coordinates.
+class TorqueLimitConstraint : public ConstraintTermT<TorqueLimitConstraint> {
+ public:
+  TorqueLimitConstraint(const Model& model, std::vector<int> coordinates) : coords_(std::move(coordinates)) {
+    for (int k : coords_) {
+      limit_.push_back(model.effort_limit()[k]);
+      labels_.push_back(model.coordinate_name(k));
+    }
+  }
+  std::string name() const override { return "torque_limit"; }
+  int dim() const override { return static_cast<int>(coords_.size()); }
+  void bounds(Eigen::VectorXd& lo, Eigen::VectorXd& hi) const override {
+    hi = Eigen::Map<const Eigen::VectorXd>(limit_.data(), dim());
+    lo = -hi;
+  }
+  std::string row_label(int row) const override { return labels_[row]; }
+  template <typename S, typename Out>
+  void compute(const SampleView<S>& v, Out& out) const {
+    for (std::size_t r = 0; r < coords_.size(); ++r) out[r] = v.forces.tau[coords_[r]];
+  }
+
+ private:
+  std::vector<int> coords_;
+  std::vector<double> limit_;
+  std::vector<std::string> labels_;
+};
+
+/// \brief A frame on a target placement at the first sample, the last sample, or every sample.
+class FramePlacementConstraint : public ConstraintTermT<FramePlacementConstraint> {
+ public:
+  enum class When { Start, End, Always };
+  FramePlacementConstraint(const Model& model, const std::string& name, const std::string& frame, const SE3& target,
+                           OrientationMatch orientation, When when)
+      : name_(name), when_(when) {
+    contact_ = make_contact(model, name, frame, {ContactPoint{}}, target, orientation);
+    jet_contact_ = contact_.cast<Jet>();
+  }
+  std::string name() const override { return name_; }
+  int dim() const override { return contact_placement_dim(contact_); }
+  void bounds(Eigen::VectorXd& lo, Eigen::VectorXd& hi) const override {
+    lo.setZero(dim());
+    hi.setZero(dim());
+  }
+  bool active(const SampleInfo& i) const override {
+    return when_ == When::Always || (when_ == When::Start && i.first) || (when_ == When::End && i.last);
+  }
+  template <typename S, typename Out>
+  void compute(const SampleView<S>& v, Out& out) const {
+    if constexpr (std::is_same<S, double>::value) contact_placement_residual(v.model, v.data, contact_, out);
+    else contact_placement_residual(v.model, v.data, jet_contact_, out);
+  }
+
+ private:
+  std::string name_;
+  When when_;
+  Contact contact_;
+  ContactTpl<Jet> jet_contact_;
+};
+
+}  // namespace nlp
+}  // namespace mcmotion

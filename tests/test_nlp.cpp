@@ -1,0 +1,211 @@
+// The motion problem: exact sparse derivatives against finite differences, Ipopt's derivative checker,
+// convergence of the small example, thread independence, reports and error paths.
+#include <cstdio>
+#include <fstream>
+#include <mcmotion/nlp/ipopt_solver.hpp>
+#include <mcmotion/nlp/report.hpp>
+#include <sstream>
+
+#include "../examples/planar_transfer.hpp"
+#include "test_utils.hpp"
+
+using namespace mcmotion;
+
+namespace {
+nlp::MotionProblemSettings small_settings() {
+  nlp::MotionProblemSettings s;
+  s.degree = 5;
+  s.n_ctrl = 9;
+  return s;
+}
+
+// The human model with feet (4 sole corners) and palms on fixed targets, both knees at constant torque.
+nlp::MotionProblem humanoid_problem(int threads, Eigen::VectorXd& x0) {
+  human::BuildOptions o;
+  o.lock_head = true;
+  const human::HumanModel h = human::build_model(human::Subject{}, o);
+  Data d(h.model);
+  forward_kinematics(h.model, d, h.sitting);
+  update_frame_placements(h.model, d);
+  std::vector<Contact> contacts;
+  for (const char* side : {"l_", "r_"}) {
+    std::vector<ContactPoint> sole;
+    for (const char* c : {"heel_lateral", "heel_medial", "toe_lateral", "toe_medial"}) {
+      const SE3& M = d.oMf[h.model.frame_id(std::string(side) + "sole_" + c)];
+      sole.push_back(ContactPoint{d.oMf[h.model.frame_id(std::string(side) + "sole")].actInv(M.translation), 0.8, 1.0});
+    }
+    contacts.push_back(make_contact(h.model, std::string(side) + "foot", std::string(side) + "sole", sole,
+                                    d.oMf[h.model.frame_id(std::string(side) + "sole")]));
+    contacts.push_back(make_contact(h.model, std::string(side) + "hand", std::string(side) + "palm", {ContactPoint{Eigen::Vector3d::Zero(), 0.7, 1.0}},
+                                    d.oMf[h.model.frame_id(std::string(side) + "palm")]));
+  }
+  nlp::MotionProblemSettings s;
+  s.degree = 5;
+  s.n_ctrl = 7;
+  s.nodes_per_span = 2;
+  s.threads = threads;
+  nlp::MotionProblem p(h.model, contacts, {"l_knee", "r_knee"}, Eigen::Vector2d(-10.0, -10.0), s);
+  std::mt19937 rng(3);
+  Eigen::MatrixXd P = h.sitting.replicate(1, s.n_ctrl);
+  P += 0.02 * Eigen::MatrixXd::Random(P.rows(), P.cols());
+  x0 = p.pack(P, Eigen::Vector4d(1.0, 1.3, 0.8, 1.1), 1.4);
+  return p;
+}
+
+struct Dense {
+  Eigen::MatrixXd J;
+};
+Eigen::MatrixXd dense_jacobian(nlp::MotionProblem& p, const Eigen::VectorXd& x) {
+  std::vector<int> r, c;
+  p.jacobian_structure(r, c);
+  Eigen::VectorXd v;
+  p.constraint_jacobian(x, v);
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(p.n_constraints(), p.n_variables());
+  for (std::size_t e = 0; e < r.size(); ++e) J(r[e], c[e]) += v[e];
+  return J;
+}
+
+void check_derivatives(nlp::MotionProblem& p, const Eigen::VectorXd& x, double tol) {
+  const Eigen::MatrixXd J = dense_jacobian(p, x);
+  Eigen::VectorXd grad;
+  p.cost_gradient(x, grad);
+  std::vector<int> r, c;
+  p.jacobian_structure(r, c);
+  Eigen::MatrixXi structure = Eigen::MatrixXi::Zero(p.n_constraints(), p.n_variables());
+  for (std::size_t e = 0; e < r.size(); ++e) structure(r[e], c[e]) = 1;
+  double worst_j = 0, worst_g = 0, outside = 0, scale_j = 1, scale_g = 1;
+  for (int k = 0; k < p.n_variables(); ++k) {
+    const double h = 1e-6 * std::max(1.0, std::abs(x[k]));
+    Eigen::VectorXd xp = x, xm = x, gp, gm;
+    xp[k] += h;
+    xm[k] -= h;
+    p.constraints(xp, gp);
+    const double fp = p.cost(xp);
+    p.constraints(xm, gm);
+    const double fm = p.cost(xm);
+    const Eigen::VectorXd col = (gp - gm) / (2 * h);
+    for (int i = 0; i < col.size(); ++i) {
+      if (!structure(i, k)) outside = std::max(outside, std::abs(col[i]));
+      worst_j = std::max(worst_j, std::abs(col[i] - J(i, k)));
+      scale_j = std::max(scale_j, std::abs(col[i]));
+    }
+    worst_g = std::max(worst_g, std::abs((fp - fm) / (2 * h) - grad[k]));
+    scale_g = std::max(scale_g, std::abs(grad[k]));
+  }
+  EXPECT_LT(worst_j, tol * scale_j) << "Jacobian";
+  EXPECT_LT(worst_g, tol * scale_g) << "gradient";
+  EXPECT_LT(outside, 1e-6) << "a finite-difference nonzero lies outside the sparsity structure";
+}
+}  // namespace
+
+TEST(MotionProblem, DerivativesMatchFiniteDifferencesOnThePlanarExample) {
+  Eigen::Vector3d qa, qb;
+  nlp::MotionProblem p = planar::problem(2.0, small_settings(), &qa, &qb);
+  Eigen::VectorXd x = planar::initial_guess(p, qa, qb);
+  x.head(x.size() - 1) += 0.05 * Eigen::VectorXd::Random(x.size() - 1);
+  check_derivatives(p, x, 1e-6);
+}
+
+TEST(MotionProblem, DerivativesMatchFiniteDifferencesOnTheHumanoidWithFourContacts) {
+  Eigen::VectorXd x;
+  nlp::MotionProblem p = humanoid_problem(1, x);
+  EXPECT_EQ(p.distribution().n_rows(), 8);
+  check_derivatives(p, x, 2e-6);
+}
+
+TEST(MotionProblem, OneAndTwoThreadsGiveBitIdenticalResults) {
+  Eigen::VectorXd x;
+  nlp::MotionProblem p1 = humanoid_problem(1, x);
+  nlp::MotionProblem p2 = humanoid_problem(2, x);
+  Eigen::VectorXd g1, g2, j1, j2, d1, d2;
+  p1.constraints(x, g1);
+  p2.constraints(x, g2);
+  p1.constraint_jacobian(x, j1);
+  p2.constraint_jacobian(x, j2);
+  p1.cost_gradient(x, d1);
+  p2.cost_gradient(x, d2);
+  EXPECT_TRUE(g1 == g2);
+  EXPECT_TRUE(j1 == j2);
+  EXPECT_TRUE(d1 == d2);
+  EXPECT_EQ(p1.cost(x), p2.cost(x));
+}
+
+TEST(MotionProblem, IpoptDerivativeCheckerFindsNoError) {
+  Eigen::Vector3d qa, qb;
+  nlp::MotionProblem p = planar::problem(2.0, small_settings(), &qa, &qb);
+  nlp::SolverOptions o;
+  const std::string log = testing::TempDir() + "/mcmotion_derivative_test.txt";
+  o.string_options["derivative_test"] = "first-order";
+  o.string_options["output_file"] = log;
+  o.integer_options["file_print_level"] = 5;
+  o.max_iterations = 0;
+  nlp::solve(p, planar::initial_guess(p, qa, qb), o);
+  std::ifstream in(log);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_NE(ss.str().find("No errors detected by derivative checker"), std::string::npos) << ss.str().substr(0, 3000);
+  std::remove(log.c_str());
+}
+
+TEST(MotionProblem, PlanarExampleConvergesAndSatisfiesItsConstraints) {
+  Eigen::Vector3d qa, qb;
+  nlp::MotionProblem p = planar::problem(2.0, small_settings(), &qa, &qb);
+  const nlp::SolveResult r = nlp::solve(p, planar::initial_guess(p, qa, qb));
+  ASSERT_TRUE(r.success) << r.status;
+  EXPECT_EQ(r.status, "converged");
+  EXPECT_LT(r.max_violation, 1e-6);
+  const nlp::ConstraintReport rep = nlp::check_constraints(p, r.x);
+  for (const auto& e : rep.worst) {
+    if (e.term == "contact_placement") {
+      EXPECT_LT(e.violation, 2e-3) << rep.summary();  // between the placement nodes (m)
+    } else {
+      EXPECT_LT(e.violation, 1e-6) << rep.summary();
+    }
+  }
+  // The passive joint holds its torque everywhere on the fine grid.
+  for (double s : {0.0, 0.33, 0.71, 1.0}) EXPECT_NEAR(p.evaluate_at(r.x, s).tau[1], 2.0, 1e-9);
+  // Warm start from the solution and its multipliers converges at once.
+  const nlp::SolveResult again = nlp::solve(p, r.x, {}, &r);
+  EXPECT_TRUE(again.success) << again.status;
+  EXPECT_LE(again.iterations, 5);
+  EXPECT_NEAR(again.cost, r.cost, 1e-6 * std::abs(r.cost));
+}
+
+TEST(MotionProblem, FailuresAreReportedNotThrown) {
+  Eigen::Vector3d qa, qb;
+  nlp::MotionProblem p = planar::problem(2.0, small_settings(), &qa, &qb);
+  nlp::SolverOptions o;
+  o.max_iterations = 2;
+  const nlp::SolveResult r = nlp::solve(p, planar::initial_guess(p, qa, qb), o);
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.status, "maximum iterations reached");
+  int calls = 0;
+  o.max_iterations = 100;
+  o.callback = [&](const nlp::IterationInfo&) { return ++calls < 3; };
+  const nlp::SolveResult s = nlp::solve(p, planar::initial_guess(p, qa, qb), o);
+  EXPECT_EQ(s.status, "stopped by the callback");
+  EXPECT_THROW(nlp::solve(p, Eigen::VectorXd::Zero(3)), std::invalid_argument);
+}
+
+TEST(MotionProblem, BadProblemsAreRejected) {
+  const Model m = planar::model();
+  const Contact tip = make_contact(m, "tip", "tip", {ContactPoint{}});
+  // Wrong number of target torques; joint not in a closed chain; contradictory boundary conditions.
+  EXPECT_THROW(nlp::MotionProblem(m, {tip}, {"joint2"}, Eigen::VectorXd::Zero(2), small_settings()), std::invalid_argument);
+  ModelBuilder b;
+  const int l1 = b.add_joint(0, JointModel::revolute(Eigen::Vector3d::UnitY()), SE3::Identity(), "j1", "l1",
+                             Inertia(1, Eigen::Vector3d(0, 0, 0.3), Eigen::Matrix3d::Identity() * 0.01));
+  b.add_joint(0, JointModel::revolute(Eigen::Vector3d::UnitY()), SE3::Identity(), "j2", "l2",
+              Inertia(1, Eigen::Vector3d(0, 0, 0.3), Eigen::Matrix3d::Identity() * 0.01));
+  b.add_frame("t1", l1, SE3::Identity());
+  const Model two = b.build();
+  EXPECT_THROW(nlp::MotionProblem(two, {make_contact(two, "c", "t1", {ContactPoint{}})}, {"j2"}, Eigen::VectorXd::Zero(1), small_settings()),
+               std::invalid_argument);
+  std::vector<CoordinateConditions> bc(3);
+  bc[0].start = {0.0, true, true};
+  bc[0].end = {1.0, true, true};
+  nlp::MotionProblemSettings tiny = small_settings();
+  tiny.n_ctrl = 4;
+  tiny.degree = 3;  // start ties p0..p2, end ties p1..p3: one group, two positions
+  EXPECT_THROW(nlp::MotionProblem(m, {tip}, {"joint2"}, Eigen::VectorXd::Zero(1), tiny, bc), std::invalid_argument);
+}
