@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "../examples/planar_transfer.hpp"
+#include "../examples/seated_humanoid.hpp"
 #include "test_utils.hpp"
 
 using namespace mcmotion;
@@ -19,42 +20,19 @@ nlp::MotionProblemSettings small_settings() {
   return s;
 }
 
-// The human model with feet (4 sole corners) and palms on fixed targets, both knees at constant torque.
+// The seated humanoid with four contacts (examples/seated_humanoid.hpp), small spline.
 nlp::MotionProblem humanoid_problem(int threads, Eigen::VectorXd& x0) {
-  human::BuildOptions o;
-  o.lock_head = true;
-  const human::HumanModel h = human::build_model(human::Subject{}, o);
-  Data d(h.model);
-  forward_kinematics(h.model, d, h.sitting);
-  update_frame_placements(h.model, d);
-  std::vector<Contact> contacts;
-  for (const char* side : {"l_", "r_"}) {
-    std::vector<ContactPoint> sole;
-    for (const char* c : {"heel_lateral", "heel_medial", "toe_lateral", "toe_medial"}) {
-      const SE3& M = d.oMf[h.model.frame_id(std::string(side) + "sole_" + c)];
-      sole.push_back(ContactPoint{d.oMf[h.model.frame_id(std::string(side) + "sole")].actInv(M.translation), 0.8, 1.0});
-    }
-    contacts.push_back(make_contact(h.model, std::string(side) + "foot", std::string(side) + "sole", sole,
-                                    d.oMf[h.model.frame_id(std::string(side) + "sole")]));
-    contacts.push_back(make_contact(h.model, std::string(side) + "hand", std::string(side) + "palm", {ContactPoint{Eigen::Vector3d::Zero(), 0.7, 1.0}},
-                                    d.oMf[h.model.frame_id(std::string(side) + "palm")]));
-  }
+  static const human::HumanModel h = seated::model();
   nlp::MotionProblemSettings s;
   s.degree = 5;
   s.n_ctrl = 7;
   s.nodes_per_span = 2;
   s.threads = threads;
-  nlp::MotionProblem p(h.model, contacts, {"l_knee", "r_knee"}, Eigen::Vector2d(-10.0, -10.0), s);
-  std::mt19937 rng(3);
-  Eigen::MatrixXd P = h.sitting.replicate(1, s.n_ctrl);
-  P += 0.02 * Eigen::MatrixXd::Random(P.rows(), P.cols());
-  x0 = p.pack(P, Eigen::Vector4d(1.0, 1.3, 0.8, 1.1), 1.4);
+  nlp::MotionProblem p = seated::problem(h, s);
+  x0 = seated::perturbed_sitting(h, p);
   return p;
 }
 
-struct Dense {
-  Eigen::MatrixXd J;
-};
 Eigen::MatrixXd dense_jacobian(nlp::MotionProblem& p, const Eigen::VectorXd& x) {
   std::vector<int> r, c;
   p.jacobian_structure(r, c);
@@ -109,6 +87,9 @@ TEST(MotionProblem, DerivativesMatchFiniteDifferencesOnThePlanarExample) {
 TEST(MotionProblem, DerivativesMatchFiniteDifferencesOnTheHumanoidWithFourContacts) {
   Eigen::VectorXd x;
   nlp::MotionProblem p = humanoid_problem(1, x);
+  p.add_constraint(std::make_shared<nlp::CenterOfMassConstraint>(Eigen::Vector3d(-1, -1, 0.3), Eigen::Vector3d(1, 1, 2)));
+  p.add_constraint(std::make_shared<nlp::FramePlacementConstraint>(p.model(), "seat_start", "seat", SE3::Identity(), OrientationMatch::Yaw,
+                                                                   nlp::FramePlacementConstraint::When::Start));
   EXPECT_EQ(p.distribution().n_rows(), 8);
   check_derivatives(p, x, 2e-6);
 }

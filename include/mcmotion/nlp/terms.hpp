@@ -215,5 +215,34 @@ class FramePlacementConstraint : public ConstraintTermT<FramePlacementConstraint
   ContactTpl<Jet> jet_contact_;
 };
 
+/// \brief Box bounds on the centre of mass (world) at every sample (use ±inf for free axes).
+class CenterOfMassConstraint : public ConstraintTermT<CenterOfMassConstraint> {
+ public:
+  CenterOfMassConstraint(const Eigen::Vector3d& lower, const Eigen::Vector3d& upper) : lo_(lower), hi_(upper) {
+    if ((lower.array() > upper.array()).any()) throw std::invalid_argument("centre-of-mass constraint: lower above upper");
+  }
+  std::string name() const override { return "center_of_mass"; }
+  int dim() const override { return 3; }
+  void bounds(Eigen::VectorXd& lo, Eigen::VectorXd& hi) const override {
+    lo = lo_.cwiseMax(-2e19);
+    hi = hi_.cwiseMin(2e19);
+  }
+  std::string row_label(int row) const override { return std::string(1, "xyz"[row]); }
+  template <typename S, typename Out>
+  void compute(const SampleView<S>& v, Out& out) const {
+    Vector3Tpl<S> c = Vector3Tpl<S>::Zero();
+    S m(0);
+    for (int b = 1; b < v.model.nbodies(); ++b) {
+      const auto& I = v.model.inertia(b);
+      c += I.mass * v.data.oMi[b].act(I.lever);
+      m += I.mass;
+    }
+    out = c / m;
+  }
+
+ private:
+  Eigen::Vector3d lo_, hi_;
+};
+
 }  // namespace nlp
 }  // namespace mcmotion

@@ -1,0 +1,64 @@
+// One full evaluation of the SPT-sized motion problem (35 dof, 4 contacts / 10 point forces, N_e = 2,
+// degree 5, 10 control points, 3 Gauss nodes per span: 17 samples): values only (f, g) and with
+// derivatives (∇f, sparse Jacobian), beside one double RNEA of the same model in the same run.
+#include <benchmark/benchmark.h>
+
+#include "../examples/seated_humanoid.hpp"
+
+using namespace mcmotion;
+
+namespace {
+struct Fixture {
+  human::HumanModel h = seated::model();
+  nlp::MotionProblem p;
+  Eigen::VectorXd x0, x1;
+  explicit Fixture(int threads) : p(seated::problem(h, settings(threads))) {
+    x0 = seated::perturbed_sitting(h, p);
+    x1 = x0;
+    x1[0] += 1e-9;  // alternate two points so that the evaluation cache never hits
+  }
+  static nlp::MotionProblemSettings settings(int threads) {
+    nlp::MotionProblemSettings s;
+    s.degree = 5;
+    s.n_ctrl = 10;
+    s.nodes_per_span = 3;
+    s.threads = threads;
+    return s;
+  }
+};
+
+void BM_RneaBaseline(benchmark::State& st) {
+  Fixture f(1);
+  Data d(f.h.model);
+  const Eigen::VectorXd q = f.h.sitting, v = Eigen::VectorXd::Ones(q.size()) * 0.1;
+  for (auto _ : st) benchmark::DoNotOptimize(rnea(f.h.model, d, q, v, v).data());
+}
+void BM_EvaluateValues(benchmark::State& st) {
+  Fixture f(static_cast<int>(st.range(0)));
+  Eigen::VectorXd g;
+  bool flip = false;
+  for (auto _ : st) {
+    const Eigen::VectorXd& x = (flip = !flip) ? f.x0 : f.x1;
+    benchmark::DoNotOptimize(f.p.cost(x));
+    f.p.constraints(x, g);
+    benchmark::DoNotOptimize(g.data());
+  }
+  st.counters["samples"] = f.p.n_samples();
+}
+void BM_EvaluateWithDerivatives(benchmark::State& st) {
+  Fixture f(static_cast<int>(st.range(0)));
+  Eigen::VectorXd grad, jac;
+  bool flip = false;
+  for (auto _ : st) {
+    const Eigen::VectorXd& x = (flip = !flip) ? f.x0 : f.x1;
+    f.p.cost_gradient(x, grad);
+    f.p.constraint_jacobian(x, jac);
+    benchmark::DoNotOptimize(jac.data());
+  }
+  st.counters["nnz"] = f.p.jacobian_nnz();
+}
+}  // namespace
+
+BENCHMARK(BM_RneaBaseline);
+BENCHMARK(BM_EvaluateValues)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EvaluateWithDerivatives)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
