@@ -84,6 +84,21 @@ TEST(MotionProblem, DerivativesMatchFiniteDifferencesOnThePlanarExample) {
   check_derivatives(p, x, 1e-6);
 }
 
+TEST(MotionProblem, UserIntegrandTermsEnterCostAndGradient) {
+  Eigen::Vector3d qa, qb;
+  nlp::MotionProblem p = planar::problem(2.0, small_settings(), &qa, &qb);
+  Eigen::VectorXd x = planar::initial_guess(p, qa, qb);
+  const double before = p.cost(x);
+  p.add_integrand(std::make_shared<nlp::ContactForceSquaredIntegrand>(p.distribution(), std::vector<std::string>{"tip"}, 1e-3));
+  const double after = p.cost(x);
+  ASSERT_EQ(p.integrand_values().size(), 2);
+  EXPECT_NEAR(after - before, p.integrand_values()[1], 1e-12 * std::abs(after));
+  EXPECT_GT(p.integrand_values()[1], 0.0);
+  x.head(x.size() - 1) += 0.05 * Eigen::VectorXd::Random(x.size() - 1);
+  check_derivatives(p, x, 1e-6);
+  EXPECT_THROW(nlp::ContactForceSquaredIntegrand(p.distribution(), {"no_such_contact"}, 1.0), std::invalid_argument);
+}
+
 TEST(MotionProblem, DerivativesMatchFiniteDifferencesOnTheHumanoidWithFourContacts) {
   Eigen::VectorXd x;
   nlp::MotionProblem p = humanoid_problem(1, x);

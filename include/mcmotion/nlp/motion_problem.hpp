@@ -5,8 +5,8 @@
 /// Decision vector X = [free control points (ControlPointParameterization), β (one per contact, if
 /// optimized), T]. Samples sit at fixed normalized times s_k (Gauss–Legendre nodes of every knot span, plus
 /// s = 0 and s = 1), so q(s_k) does not depend on T and q̇ = q'(s)/T, q̈ = q''(s)/T².
-/// Cost (eq. 14): a T Σ_k w_k Σ_j Γ_j(s_k)² (exact quadrature of ∫ΣΓ² dt for the spline's polynomial
-/// pieces up to the rule's order) + b T⁻⁵ Σ pᵀ G p (exact) + c T.
+/// Cost (eq. 14): Σ_terms weight · T Σ_k w_k L(s_k) (Gauss–Legendre per span; by default L = Σ_j Γ_j² with
+/// weight a) + b T⁻⁵ Σ pᵀ G p (exact) + c T.
 /// Constraints: the sample terms at every sample where they are active, and the exact linear velocity
 /// bounds of the spline (convex hull, for all t). Joint position limits are bounds on the control points.
 ///
@@ -82,8 +82,10 @@ class MotionProblem {
     const auto& rows = fd_.row_coordinates();
     for (int k = 0; k < model.nv(); ++k)
       if (std::find(rows.begin(), rows.end(), k) == rows.end() && std::isfinite(model.effort_limit()[k])) actuated.push_back(k);
+    std::vector<int> cost_coords;
     for (int k = 0; k < model.nv(); ++k)
-      if (std::find(rows.begin(), rows.end(), k) == rows.end()) cost_coords_.push_back(k);
+      if (std::find(rows.begin(), rows.end(), k) == rows.end()) cost_coords.push_back(k);
+    add_integrand(std::make_shared<TorqueSquaredIntegrand>(cost_coords, settings.a));
     add_constraint(std::make_shared<ContactPlacementConstraint>(contacts_, settings.placement_every_node, settings.placement_at_ends));
     add_constraint(std::make_shared<FrictionConstraint>(fd_, settings.unilateral_epsilon));
     if (!actuated.empty()) add_constraint(std::make_shared<TorqueLimitConstraint>(model, actuated));
@@ -91,6 +93,15 @@ class MotionProblem {
       vel_ = velocity_bounds(knots_, model.velocity_limit());
     }
   }
+
+  /// \brief Adds a cost integrand weight · ∫ L dt (the torque term of eq. 14 is there by default).
+  void add_integrand(std::shared_ptr<IntegrandTerm> term) {
+    integrands_.push_back(std::move(term));
+    cached_x_.resize(0);
+  }
+  const std::vector<std::shared_ptr<IntegrandTerm>>& integrands() const { return integrands_; }
+  /// \brief Weighted integral of each integrand at the last evaluated X (same order as integrands()).
+  const VectorX& integrand_values() const { return integrand_values_; }
 
   /// \brief Adds a sample constraint term (call before solving).
   void add_constraint(std::shared_ptr<ConstraintTerm> term) {
@@ -371,7 +382,7 @@ class MotionProblem {
     const VectorX bt = beta(x);
     const int ns = n_samples(), nthreads = std::min(settings_.threads, ns);
     while (static_cast<int>(workspaces_.size()) < nthreads) workspaces_.push_back(std::make_unique<Workspace>(*this));
-    std::vector<double> sample_cost(ns, 0.0);
+    std::vector<VectorX> sample_cost(ns);
     std::vector<VectorX> sample_cost_grad(ns);
     std::vector<std::string> errors(nthreads);
     auto work = [&](int tid) {
@@ -394,17 +405,17 @@ class MotionProblem {
         throw EvaluationError(e);
       }
     // Cost (summed in sample order: independent of the thread count).
-    double torque = 0.0;
+    integrand_values_.setZero(static_cast<Eigen::Index>(integrands_.size()));
     if (derivatives) grad_.setZero(n_vars_);
     for (int k = 0; k < ns; ++k) {
-      torque += sample_cost[k];
+      integrand_values_ += sample_cost[k];
       if (derivatives)
         for (std::size_t i = 0; i < local_vars_[k].size(); ++i) grad_[local_vars_[k][i]] += sample_cost_grad[k][i];
     }
     Eigen::MatrixXd dP;
     double dT = 0.0;
     const double jerk = jerk_integral<double>(gram_, P, T, &dP, &dT);
-    cost_terms_ << torque, settings_.b * jerk, settings_.c * T;
+    cost_terms_ << integrand_values_.sum(), settings_.b * jerk, settings_.c * T;
     cost_ = cost_terms_.sum();
     if (derivatives) {
       for (int j = 0; j < model_.nv(); ++j)
@@ -427,7 +438,7 @@ class MotionProblem {
   }
 
   void evaluate_sample(int k, const Eigen::MatrixXd& P, double T, const VectorX& bt, bool derivatives, Workspace& ws,
-                       double& cost, VectorX& cost_grad) {
+                       VectorX& cost, VectorX& cost_grad) {
     const int nv = model_.nv(), nc = fd_.n_contacts();
     const Sample& smp = samples_[k];
     const int K = knots_.degree(), first = smp.basis.first;
@@ -455,9 +466,17 @@ class MotionProblem {
         r += t->dim();
       }
     }
-    double tau2 = 0.0;
-    for (int c : cost_coords_) tau2 += ws.fdd.tau[c] * ws.fdd.tau[c];
-    cost = settings_.a * T * smp.w * tau2;
+    // Integrands: L = Σ weight · L_term; the sample contributes T w_k L.
+    cost.resize(static_cast<Eigen::Index>(integrands_.size()));
+    double L = 0.0;
+    {
+      const SampleView<double> view{model_, ws.data, fd_, ws.fdd, ws.q, ws.v, ws.a, smp.s, k, is_first, is_last};
+      for (std::size_t t = 0; t < integrands_.size(); ++t) {
+        const double l = integrands_[t]->weight() * integrands_[t]->calc(view);
+        cost[t] = T * smp.w * l;
+        L += l;
+      }
+    }
     if (!derivatives) return;
     // Jacobian of y = [sample rows; Σ Γ²] w.r.t. z = (q, q̇, q̈, β) by chunks of Jet directions.
     const int nz = 3 * nv + nc;
@@ -485,9 +504,9 @@ class MotionProblem {
         t->calc(view, ws.yj.segment(r, t->dim()));
         r += t->dim();
       }
-      Jet t2(0.0);
-      for (int c : cost_coords_) t2 += ws.fdd_j.tau[c] * ws.fdd_j.tau[c];
-      ws.yj[rows] = t2;
+      Jet lj(0.0);
+      for (const auto& it : integrands_) lj += it->weight() * it->calc(view);
+      ws.yj[rows] = lj;
       for (int d = 0; d < kJetWidth && z0 + d < nz; ++d)
         for (int i = 0; i <= rows; ++i) ws.dy(i, z0 + d) = ws.yj[i].v[d];
     }
@@ -507,8 +526,8 @@ class MotionProblem {
     int e = sample_nnz0_[k];
     for (int r = 0; r < rows; ++r)
       for (std::size_t c = 0; c < vars.size(); ++c) jac_values_[e++] = dX(r, c);
-    cost_grad = settings_.a * T * smp.w * dX.row(rows).transpose();
-    cost_grad[col_of(duration_index())] += settings_.a * smp.w * tau2;
+    cost_grad = T * smp.w * dX.row(rows).transpose();
+    cost_grad[col_of(duration_index())] += smp.w * L;
   }
 
   Model model_;
@@ -524,7 +543,8 @@ class MotionProblem {
   Eigen::MatrixXd gram_;
   std::vector<Sample> samples_;
   std::vector<std::shared_ptr<ConstraintTerm>> terms_;
-  std::vector<int> cost_coords_;
+  std::vector<std::shared_ptr<IntegrandTerm>> integrands_;
+  VectorX integrand_values_;
   SplineLinearBounds vel_;
   int n_ctrl_vars_ = 0, n_beta_ = 0, n_vars_ = 0;
   // layout

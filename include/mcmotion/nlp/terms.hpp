@@ -71,6 +71,67 @@ class ConstraintTermT : public ConstraintTerm {
   }
 };
 
+/// \brief A cost integrand L(sample): the problem adds weight · ∫₀ᵀ L dt (Gauss–Legendre on each knot span).
+class IntegrandTerm {
+ public:
+  virtual ~IntegrandTerm() = default;
+  virtual std::string name() const = 0;
+  virtual double weight() const = 0;
+  virtual double calc(const SampleView<double>& view) const = 0;
+  virtual Jet calc(const SampleView<Jet>& view) const = 0;
+};
+
+/// \brief Implements both calc overloads from `template <typename S> S compute(view) const`.
+template <class Derived>
+class IntegrandTermT : public IntegrandTerm {
+ public:
+  double calc(const SampleView<double>& view) const final { return static_cast<const Derived*>(this)->compute(view); }
+  Jet calc(const SampleView<Jet>& view) const final { return static_cast<const Derived*>(this)->compute(view); }
+};
+
+/// \brief Σ_j Γ_j² over the given coordinates (eq. 14's first term, weight a).
+class TorqueSquaredIntegrand : public IntegrandTermT<TorqueSquaredIntegrand> {
+ public:
+  TorqueSquaredIntegrand(std::vector<int> coordinates, double weight) : coords_(std::move(coordinates)), weight_(weight) {}
+  std::string name() const override { return "torque_squared"; }
+  double weight() const override { return weight_; }
+  template <typename S>
+  S compute(const SampleView<S>& v) const {
+    S t(0);
+    for (int c : coords_) t += v.forces.tau[c] * v.forces.tau[c];
+    return t;
+  }
+
+ private:
+  std::vector<int> coords_;
+  double weight_;
+};
+
+/// \brief Σ_i |F_i|² over the point forces of the given contacts (e.g. to penalize hand loads).
+class ContactForceSquaredIntegrand : public IntegrandTermT<ContactForceSquaredIntegrand> {
+ public:
+  ContactForceSquaredIntegrand(const ForceDistribution& fd, const std::vector<std::string>& contact_names, double weight) : weight_(weight) {
+    for (const auto& n : contact_names) {
+      bool found = false;
+      for (int i = 0; i < fd.n_points(); ++i)
+        if (fd.contacts()[fd.point_contact(i)].name == n) points_.push_back(i), found = true;
+      if (!found) throw std::invalid_argument("contact force integrand: unknown contact '" + n + "'");
+    }
+  }
+  std::string name() const override { return "contact_force_squared"; }
+  double weight() const override { return weight_; }
+  template <typename S>
+  S compute(const SampleView<S>& v) const {
+    S t(0);
+    for (int i : points_) t += v.forces.forces[i].squaredNorm();
+    return t;
+  }
+
+ private:
+  std::vector<int> points_;
+  double weight_;
+};
+
 /// \brief Every contact frame on its environment frame (equalities). A spline with a few control points
 /// cannot keep a closed chain exactly closed at every sample (more equations than unknowns), so the rows
 /// are imposed at the middle Gauss node of every knot span (`every_node` = false) or at every node, and at
