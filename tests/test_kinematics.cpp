@@ -132,6 +132,20 @@ TEST(Kinematics, CenterOfMassJacobianAndVelocity) {
   }
 }
 
+TEST(Kinematics, RneaAndJacobiansInOnePassEqualsTheTwoAlgorithms) {
+  std::mt19937 rng(5);
+  for (const Model& model : models()) {
+    Data d1(model), d2(model);
+    const Eigen::VectorXd q = test::random_vector(model.nv(), rng, 1.5), v = test::random_vector(model.nv(), rng),
+                          a = test::random_vector(model.nv(), rng);
+    const Eigen::VectorXd tau = rnea(model, d1, q, v, a);
+    compute_joint_jacobians(model, d1, q);
+    EXPECT_LT((rnea_and_jacobians(model, d2, q, v, a) - tau).norm(), 1e-12);
+    EXPECT_LT((d2.J - d1.J).norm(), 1e-12);
+    for (int b = 1; b < model.nbodies(); ++b) EXPECT_TRUE(d2.oMi[b].isApprox(d1.oMi[b], 1e-12));
+  }
+}
+
 TEST(Kinematics, SizeErrorsAreReported) {
   const Model model = sample_models::double_pendulum();
   Data data(model);
@@ -139,6 +153,7 @@ TEST(Kinematics, SizeErrorsAreReported) {
   EXPECT_THROW(forward_kinematics(model, data, q3), std::invalid_argument);
   EXPECT_THROW(rnea(model, data, q2, q2, q3), std::invalid_argument);
   EXPECT_THROW(crba(model, data, q3), std::invalid_argument);
+  EXPECT_THROW(rnea_and_jacobians(model, data, q2, q3, q2), std::invalid_argument);
   EXPECT_THROW(frame_velocity(model, data, 99), std::invalid_argument);
   Eigen::MatrixXd J(6, 3);
   compute_joint_jacobians(model, data, q2);

@@ -73,6 +73,7 @@ long allocations_of_all_algorithms(const ModelTpl<S>& model) {
   compute_frame_jacobian(model, data, q, f, ReferenceFrame::World, J);
   rnea(model, data, q, v, a);
   rnea(model, data, q, v, a, fext);
+  rnea_and_jacobians(model, data, q, v, a);
   nonlinear_effects(model, data, q, v);
   compute_generalized_gravity(model, data, q);
   crba(model, data, q);

@@ -13,7 +13,7 @@ namespace detail {
 template <typename Scalar>
 inline const typename DataTpl<Scalar>::VectorX& rnea_impl(const ModelTpl<Scalar>& model, DataTpl<Scalar>& data,
                                                           const Scalar* q, const Scalar* v, const Scalar* a,
-                                                          const std::vector<ForceTpl<Scalar>>* fext) {
+                                                          const std::vector<ForceTpl<Scalar>>* fext, bool with_jacobians = false) {
   const int nb = model.nbodies();
   data.v[0].setZero();
   data.a_gf[0] = -model.gravity();
@@ -25,6 +25,10 @@ inline const typename DataTpl<Scalar>::VectorX& rnea_impl(const ModelTpl<Scalar>
     const auto& I = model.inertia(i);
     joint_calc(jm, q + iv, v + iv, js);
     compose_joint_placement(model.joint_placement(i), model.placement_is_translation(i), js.M, data.liMi[i]);
+    if (with_jacobians) {  // as compute_joint_jacobians, sharing this pass's joint calc
+      data.oMi[i] = p > 0 ? data.oMi[p] * data.liMi[i] : data.liMi[i];
+      for (int k = 0; k < jm.nv; ++k) data.J.col(iv + k) = data.oMi[i].act(MotionTpl<Scalar>(js.S.col(k))).toVector();
+    }
     data.v[i] = data.liMi[i].actInv(data.v[p]) + js.vJ;
     data.a_gf[i] = data.liMi[i].actInv(data.a_gf[p]) + joint_motion(jm, js, a + iv) + js.cJ + velocity_product(jm, data.v[i], js.vJ);
     data.f[i] = I * data.a_gf[i] + data.v[i].cross(I * data.v[i]);
@@ -69,6 +73,19 @@ inline const typename DataTpl<Scalar>::VectorX& rnea(const ModelTpl<Scalar>& mod
     throw std::invalid_argument("rnea: fext has " + std::to_string(fext.size()) + " entries, expected nbodies = " +
                                 std::to_string(model.nbodies()));
   return detail::rnea_impl<Scalar>(model, data, q.data(), v.data(), a.data(), &fext);
+}
+
+/// \brief rnea(q, v, a) that also fills data.oMi and data.J as compute_joint_jacobians(q) would, in the
+/// same pass (what the force distribution needs).
+template <typename Scalar>
+inline const typename DataTpl<Scalar>::VectorX& rnea_and_jacobians(const ModelTpl<Scalar>& model, DataTpl<Scalar>& data,
+                                                                   const ConstVectorRef<Scalar>& q, const ConstVectorRef<Scalar>& v,
+                                                                   const ConstVectorRef<Scalar>& a) {
+  detail::check_data(model, data, "rnea_and_jacobians");
+  detail::check_size<Scalar>(q, model.nv(), "rnea_and_jacobians", "q");
+  detail::check_size<Scalar>(v, model.nv(), "rnea_and_jacobians", "v");
+  detail::check_size<Scalar>(a, model.nv(), "rnea_and_jacobians", "a");
+  return detail::rnea_impl<Scalar>(model, data, q.data(), v.data(), a.data(), nullptr, true);
 }
 
 /// \brief Nonlinear effects C(q, v) + G(q) into data.nle.

@@ -217,13 +217,12 @@ class ForceDistributionTpl {
     return true;
   }
 
-  /// \brief Convenience: rnea(q, v, a) and compute_joint_jacobians(q), then solve.
+  /// \brief Convenience: rnea(q, v, a) with the joint Jacobians of q (one pass), then solve.
   bool compute(const ModelTpl<Scalar>& model, DataTpl<Scalar>& data, const ConstVectorRef<Scalar>& q,
                const ConstVectorRef<Scalar>& v, const ConstVectorRef<Scalar>& a, const VectorX& beta,
                const VectorX& targets, Data& fd) const {
-    const VectorX D = rnea(model, data, q, v, a);
-    compute_joint_jacobians(model, data, q);
-    return solve(model, data, D, beta, targets, fd);
+    rnea_and_jacobians(model, data, q, v, a);
+    return solve(model, data, data.tau, beta, targets, fd);
   }
 
  private:
