@@ -43,27 +43,23 @@ inline PostureResult solve_posture(const Model& model, const std::vector<Contact
   Data d(model);
   std::vector<ContactTpl<Jet>> tj;
   for (const auto& t : targets) tj.push_back(t.cast<Jet>());
-  auto residual = [&](const Eigen::VectorXd& q, Eigen::VectorXd& r) {
-    forward_kinematics(model, d, q);
+  // Stacked placement residuals of every target, for any scalar (one code for values and Jacobians).
+  auto stack = [](const auto& m, auto& data, const auto& q, const auto& tgts, auto& r) {
+    forward_kinematics(m, data, q);
     int k = 0;
-    for (const auto& t : targets) {
+    for (const auto& t : tgts) {
       const int n = contact_placement_dim(t);
-      contact_placement_residual(model, d, t, r.segment(k, n));
+      contact_placement_residual(m, data, t, r.segment(k, n));
       k += n;
     }
   };
+  auto residual = [&](const Eigen::VectorXd& q, Eigen::VectorXd& r) { stack(model, d, q, targets, r); };
   auto jacobian = [&](const Eigen::VectorXd& q, Eigen::MatrixXd& J) {
     Eigen::Matrix<Jet, Eigen::Dynamic, 1> qj(nv), rj(nr);
     for (int c0 = 0; c0 < nv; c0 += kJetWidth) {
       qj = q.cast<Jet>();
       for (int k = 0; k < kJetWidth && c0 + k < nv; ++k) qj[c0 + k].v[k] = 1.0;
-      forward_kinematics(mj, dj, qj);
-      int row = 0;
-      for (const auto& t : tj) {
-        const int n = contact_placement_dim(t);
-        contact_placement_residual(mj, dj, t, rj.segment(row, n));
-        row += n;
-      }
+      stack(mj, dj, qj, tj, rj);
       for (int k = 0; k < kJetWidth && c0 + k < nv; ++k)
         for (int i = 0; i < nr; ++i) J(i, c0 + k) = movable[c0 + k] ? rj[i].v[k] : 0.0;
     }
