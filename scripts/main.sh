@@ -1,6 +1,16 @@
 #!/usr/bin/env bash
-# Sets everything up and runs the main job: for now, inverse dynamics of the humanoid for a random state.
+# Sets everything up and runs the main job: the sitting pivot transfer study (the paper's seven
+# scenarios) with examples/spt/spt_paper.json, then the figures. Results in ./results (or $1).
+# Extra arguments after the folder go to mcmotion-spt (e.g. -s Sc5 --knee-torque 25).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/build.sh --target mcmotion_inverse_dynamics
-./build/examples/mcmotion_inverse_dynamics "$@"
+out="${1:-results}"
+[ $# -gt 0 ] && shift
+bash scripts/build.sh --target mcmotion-spt
+status=0
+./build/examples/mcmotion-spt --config examples/spt/spt_paper.json --output "$out" "$@" || status=$?
+if [ "$status" -le 1 ]; then
+  # Debian's interpreter: python3-matplotlib is installed for it (another python3 may come first in PATH).
+  /usr/bin/python3 examples/spt/plot_spt.py "$out"
+fi
+exit "$status"

@@ -25,3 +25,19 @@ add_test(NAME install_and_find_package
     -DTEST_DATA_DIR=${CMAKE_CURRENT_SOURCE_DIR}/data
     -P ${CMAKE_CURRENT_SOURCE_DIR}/downstream/check_install.cmake)
 set_tests_properties(install_and_find_package PROPERTIES TIMEOUT 600)
+
+# The SPT study end to end (needs nlohmann-json like the example).
+find_package(nlohmann_json 3 CONFIG QUIET)
+if(nlohmann_json_FOUND)
+  mcmotion_add_test(test_spt)
+  target_link_libraries(test_spt PRIVATE nlohmann_json::nlohmann_json)
+  target_include_directories(test_spt PRIVATE ${PROJECT_SOURCE_DIR}/examples/spt)
+  target_compile_definitions(test_spt PRIVATE MCMOTION_SPT_DIR="${PROJECT_SOURCE_DIR}/examples/spt")
+endif()
+if(TARGET mcmotion-spt)
+  # The command line reports bad input with exit code 2 and a message, without crashing.
+  add_test(NAME spt_cli_rejects_missing_config COMMAND mcmotion-spt --config ${CMAKE_CURRENT_BINARY_DIR}/no_such_file.json)
+  set_tests_properties(spt_cli_rejects_missing_config PROPERTIES PASS_REGULAR_EXPRESSION "cannot open")
+  add_test(NAME spt_cli_rejects_unknown_scenario COMMAND mcmotion-spt -s Sc9 -o ${CMAKE_CURRENT_BINARY_DIR}/spt_cli)
+  set_tests_properties(spt_cli_rejects_unknown_scenario PROPERTIES PASS_REGULAR_EXPRESSION "unknown scenario 'Sc9'")
+endif()

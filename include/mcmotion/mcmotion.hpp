@@ -16,6 +16,7 @@
 #include "mcmotion/human/human_model.hpp"
 #include "mcmotion/math/rotation.hpp"
 #include "mcmotion/math/scalar.hpp"
+#include "mcmotion/io/atomic_file.hpp"
 #include "mcmotion/multibody/data.hpp"
 #include "mcmotion/multibody/lock_joints.hpp"
 #include "mcmotion/multibody/model.hpp"

@@ -129,6 +129,12 @@ class ForceDistributionTpl {
   /// Coordinate of each row of C (base rows first).
   const std::vector<int>& row_coordinates() const { return rows_; }
   int point_contact(int i) const { return point_contact_[i]; }
+  /// Index of the first point of contact c (its points are consecutive).
+  int contact_first_point(int c) const {
+    int i = 0;
+    for (int k = 0; k < c; ++k) i += static_cast<int>(contacts_.at(k).points.size());
+    return i;
+  }
 
   /// \brief Effects η (the rows of C) and contact geometry, from data.oMi and data.J (after
   /// compute_joint_jacobians for the current q).

@@ -15,6 +15,15 @@ inline Scalar friction_cone(const Vector3Tpl<Scalar>& F, const Scalar& mu) {
   return mu * mu * F[2] * F[2] - (F[0] * F[0] + F[1] * F[1]);
 }
 
+/// \brief mu F_n - sqrt(|F_t|^2 + delta^2) >= 0: the second-order cone, smoothed at its apex by delta > 0
+/// (conservative by delta). Unlike friction_cone its gradient does not vanish when the force does, so an
+/// optimizer's multipliers stay bounded when a contact point is nearly unloaded.
+template <typename Scalar>
+inline Scalar friction_cone_smooth(const Vector3Tpl<Scalar>& F, const Scalar& mu, const Scalar& delta) {
+  using std::sqrt;
+  return mu * F[2] - sqrt(F[0] * F[0] + F[1] * F[1] + delta * delta);
+}
+
 /// \brief F_n - epsilon >= 0 (no pulling, no take-off).
 template <typename Scalar>
 inline Scalar unilaterality(const Vector3Tpl<Scalar>& F, const Scalar& epsilon) {

@@ -90,6 +90,17 @@ class ModelTpl {
   /// Number of coordinates of joint `n`.
   int joint_nv(const std::string& n) const { return joints_[joint_id(n)].nv; }
 
+  /// \brief A copy with the position range of coordinate `n` replaced (lower <= upper; ±inf allowed).
+  ModelTpl with_position_limits(const std::string& n, const Scalar& lower, const Scalar& upper) const {
+    if (!(lower <= upper)) throw std::invalid_argument("model: position limits of '" + n + "' must satisfy lower <= upper");
+    const int k = idx_v(n);
+    if (!coordinate_index_.count(n) && joint_nv(n) != 1) throw std::invalid_argument("model: '" + n + "' has several coordinates; name one");
+    ModelTpl m = *this;
+    m.lower_[k] = lower;
+    m.upper_[k] = upper;
+    return m;
+  }
+
   template <typename NewScalar>
   ModelTpl<NewScalar> cast() const {
     ModelTpl<NewScalar> m;

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "mcmotion/io/atomic_file.hpp"
 #include "mcmotion/multibody/model.hpp"
 
 namespace mcmotion {
@@ -429,14 +430,11 @@ inline std::string to_string(const Model& model) {
 
 /// \brief Writes the URDF of a model to `path` atomically (temporary file, then rename).
 inline void save(const Model& model, const std::string& path) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("urdf: cannot write '" + tmp + "'");
-    out << to_string(model);
-    if (!out.flush()) throw std::runtime_error("urdf: write failed for '" + tmp + "'");
+  try {
+    io::write_file_atomically(path, to_string(model));
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("urdf: ") + e.what());
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("urdf: cannot rename to '" + path + "'");
 }
 
 }  // namespace urdf

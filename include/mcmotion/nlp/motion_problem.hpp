@@ -37,6 +37,8 @@ struct MotionProblemSettings {
   bool optimize_beta = true;
   double beta_min = 0.05, beta_max = 20.0;
   double unilateral_epsilon = 1.0;  ///< N, minimum normal force
+  double friction_scale = 0.0;      ///< N, scale of the friction rows (0: the model's weight)
+  double torque_limit_margin = 0.0; ///< samples keep |Γ| ≤ (1 − margin) · limit (between samples: see the report)
   bool velocity_limits = true;      ///< exact spline velocity bounds from the model's velocity limits
   int threads = 1;
   bool placement_every_node = false;  ///< contact placement at every Gauss node (else the middle one of each span)
@@ -87,8 +89,10 @@ class MotionProblem {
       if (std::find(rows.begin(), rows.end(), k) == rows.end()) cost_coords.push_back(k);
     add_integrand(std::make_shared<TorqueSquaredIntegrand>(cost_coords, settings.a));
     add_constraint(std::make_shared<ContactPlacementConstraint>(contacts_, settings.placement_every_node, settings.placement_at_ends));
-    add_constraint(std::make_shared<FrictionConstraint>(fd_, settings.unilateral_epsilon));
-    if (!actuated.empty()) add_constraint(std::make_shared<TorqueLimitConstraint>(model, actuated));
+    const double weight = scalar_value(model.total_mass()) * model.gravity().linear.norm();
+    add_constraint(std::make_shared<FrictionConstraint>(fd_, settings.unilateral_epsilon,
+                                                        settings.friction_scale > 0.0 ? settings.friction_scale : std::max(weight, 1e-12)));
+    if (!actuated.empty()) add_constraint(std::make_shared<TorqueLimitConstraint>(model, actuated, settings.torque_limit_margin));
     if (settings.velocity_limits) {
       vel_ = velocity_bounds(knots_, model.velocity_limit());
     }
@@ -245,7 +249,7 @@ class MotionProblem {
     const SampleInfo si{s, -1, s == 0.0, s == 1.0, 0, 1};
     for (const auto& t : terms_) {
       VectorX val;
-      if (t->active(si) || dynamic_cast<const ContactPlacementConstraint*>(t.get())) {
+      if (t->active(si) || t->check_everywhere()) {
         val.resize(t->dim());
         t->calc(view, val);
       }

@@ -58,7 +58,7 @@ inline ConstraintReport check_constraints(const MotionProblem& p, const Eigen::V
       const auto& val = pv.terms[t];
       if (val.size() == 0) continue;
       Eigen::VectorXd lo, hi;
-      p.terms()[t]->bounds(lo, hi);
+      p.terms()[t]->check_bounds(lo, hi);
       for (int r = 0; r < val.size(); ++r) {
         const double v = std::max(lo[r] - val[r], val[r] - hi[r]);
         if (!seen[t] || v > worst[t].violation) {

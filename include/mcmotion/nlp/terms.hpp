@@ -54,6 +54,12 @@ class ConstraintTerm {
     (void)info;
     return true;
   }
+  /// Bounds the fine-grid report checks (default: the optimization bounds; a term with a safety margin
+  /// reports against its true limits).
+  virtual void check_bounds(Eigen::VectorXd& lower, Eigen::VectorXd& upper) const { bounds(lower, upper); }
+  /// Whether the fine-grid report checks the term at a time between the samples (default: where it is
+  /// active; terms imposed at a subset of the samples but meant to hold everywhere return true).
+  virtual bool check_everywhere() const { return false; }
   virtual std::string row_label(int row) const { return std::to_string(row); }
   virtual void calc(const SampleView<double>& view, Eigen::Ref<Eigen::VectorXd> out) const = 0;
   virtual void calc(const SampleView<Jet>& view, Eigen::Ref<Eigen::Matrix<Jet, Eigen::Dynamic, 1>> out) const = 0;
@@ -144,6 +150,7 @@ class ContactPlacementConstraint : public ConstraintTermT<ContactPlacementConstr
     for (const auto& c : contacts_) jet_contacts_.push_back(c.cast<Jet>());
   }
   std::string name() const override { return "contact_placement"; }
+  bool check_everywhere() const override { return true; }
   bool active(const SampleInfo& i) const override {
     if (i.first || i.last) return at_ends_;
     return every_node_ || i.node == i.nodes_per_span / 2;
@@ -184,14 +191,20 @@ class ContactPlacementConstraint : public ConstraintTermT<ContactPlacementConstr
   int dim_ = 0;
 };
 
-/// \brief Friction cones and unilaterality of every point force (eq. 5): μ²F_n² − |F_t|² ≥ 0, F_n ≥ ε.
+/// \brief Friction cones and unilaterality of every point force (eq. 5), divided by a force scale s (e.g.
+/// the body weight) so that the rows are O(1) for the solver: the cone as (μF_n − sqrt(|F_t|² + δ²))/s ≥ 0
+/// (Smooth, δ = 1e-3 s: its gradient stays finite at small forces) or (μ²F_n² − |F_t|²)/s² ≥ 0
+/// (Quadratic: degenerate at F = 0, Ipopt's multipliers blow up on nearly unloaded points), and
+/// (F_n − ε)/s ≥ 0.
 class FrictionConstraint : public ConstraintTermT<FrictionConstraint> {
  public:
-  FrictionConstraint(const ForceDistribution& fd, double epsilon) : epsilon_(epsilon) {
+  enum class Cone { Smooth, Quadratic };
+  FrictionConstraint(const ForceDistribution& fd, double epsilon, double force_scale = 1.0, Cone cone = Cone::Smooth)
+      : epsilon_(epsilon), scale_(force_scale), cone_(cone) {
+    if (!(force_scale > 0.0)) throw std::invalid_argument("friction constraint: force scale must be positive");
     for (int i = 0; i < fd.n_points(); ++i) {
       const auto& c = fd.contacts()[fd.point_contact(i)];
-      int k = i;
-      for (int j = 0; j < fd.point_contact(i); ++j) k -= static_cast<int>(fd.contacts()[j].points.size());
+      const int k = i - fd.contact_first_point(fd.point_contact(i));
       mu_.push_back(c.points[k].mu);
       labels_.push_back(c.name + " point " + std::to_string(k));
     }
@@ -205,24 +218,30 @@ class FrictionConstraint : public ConstraintTermT<FrictionConstraint> {
   std::string row_label(int row) const override { return labels_[row / 2] + (row % 2 ? " unilaterality" : " cone"); }
   template <typename S, typename Out>
   void compute(const SampleView<S>& v, Out& out) const {
+    const double inv = 1.0 / scale_;
     for (std::size_t i = 0; i < mu_.size(); ++i) {
-      out[2 * i] = friction_cone<S>(v.forces.forces[i], S(mu_[i]));
-      out[2 * i + 1] = unilaterality<S>(v.forces.forces[i], S(epsilon_));
+      out[2 * i] = cone_ == Cone::Smooth ? friction_cone_smooth<S>(v.forces.forces[i], S(mu_[i]), S(1e-3 * scale_)) * inv
+                                         : friction_cone<S>(v.forces.forces[i], S(mu_[i])) * (inv * inv);
+      out[2 * i + 1] = unilaterality<S>(v.forces.forces[i], S(epsilon_)) * inv;
     }
   }
 
  private:
-  double epsilon_;
+  double epsilon_, scale_;
+  Cone cone_;
   std::vector<double> mu_;
   std::vector<std::string> labels_;
 };
 
-/// \brief |Γ_k| ≤ effort limit for the given coordinates.
+/// \brief |Γ_k| ≤ (1 − margin) · effort limit for the given coordinates. A margin keeps the torque within
+/// its true limit between the samples too (the report checks the true limit).
 class TorqueLimitConstraint : public ConstraintTermT<TorqueLimitConstraint> {
  public:
-  TorqueLimitConstraint(const Model& model, std::vector<int> coordinates) : coords_(std::move(coordinates)) {
+  TorqueLimitConstraint(const Model& model, std::vector<int> coordinates, double margin = 0.0) : coords_(std::move(coordinates)) {
+    if (!(margin >= 0.0 && margin < 1.0)) throw std::invalid_argument("torque limit constraint: margin must be in [0, 1)");
     for (int k : coords_) {
-      limit_.push_back(model.effort_limit()[k]);
+      limit_.push_back((1.0 - margin) * model.effort_limit()[k]);
+      true_limit_.push_back(model.effort_limit()[k]);
       labels_.push_back(model.coordinate_name(k));
     }
   }
@@ -230,6 +249,10 @@ class TorqueLimitConstraint : public ConstraintTermT<TorqueLimitConstraint> {
   int dim() const override { return static_cast<int>(coords_.size()); }
   void bounds(Eigen::VectorXd& lo, Eigen::VectorXd& hi) const override {
     hi = Eigen::Map<const Eigen::VectorXd>(limit_.data(), dim());
+    lo = -hi;
+  }
+  void check_bounds(Eigen::VectorXd& lo, Eigen::VectorXd& hi) const override {
+    hi = Eigen::Map<const Eigen::VectorXd>(true_limit_.data(), dim());
     lo = -hi;
   }
   std::string row_label(int row) const override { return labels_[row]; }
@@ -240,7 +263,7 @@ class TorqueLimitConstraint : public ConstraintTermT<TorqueLimitConstraint> {
 
  private:
   std::vector<int> coords_;
-  std::vector<double> limit_;
+  std::vector<double> limit_, true_limit_;
   std::vector<std::string> labels_;
 };
 
@@ -256,9 +279,24 @@ class FramePlacementConstraint : public ConstraintTermT<FramePlacementConstraint
   }
   std::string name() const override { return name_; }
   int dim() const override { return contact_placement_dim(contact_); }
+  /// \brief Replaces the equalities by lower <= residual <= upper (e.g. a frame anywhere along a seat):
+  /// rows as contact_placement_residual (masked world position rows, then orientation rows).
+  void set_bounds(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+    if (lower.size() != dim() || upper.size() != dim() || (lower.array() > upper.array()).any())
+      throw std::invalid_argument(name_ + ": bounds need " + std::to_string(dim()) + " rows with lower <= upper");
+    lo_ = lower;
+    hi_ = upper;
+  }
   void bounds(Eigen::VectorXd& lo, Eigen::VectorXd& hi) const override {
-    lo.setZero(dim());
-    hi.setZero(dim());
+    lo = lo_.size() ? lo_ : Eigen::VectorXd::Zero(dim());
+    hi = hi_.size() ? hi_ : Eigen::VectorXd::Zero(dim());
+  }
+  std::string row_label(int row) const override {
+    const char* pos[] = {"x", "y", "z"};
+    int k = 0;
+    for (int a = 0; a < 3; ++a)
+      if (contact_.position_mask[a] && k++ == row) return pos[a];
+    return "orientation " + std::to_string(row - k);
   }
   bool active(const SampleInfo& i) const override {
     return when_ == When::Always || (when_ == When::Start && i.first) || (when_ == When::End && i.last);
@@ -272,6 +310,7 @@ class FramePlacementConstraint : public ConstraintTermT<FramePlacementConstraint
  private:
   std::string name_;
   When when_;
+  Eigen::VectorXd lo_, hi_;
   Contact contact_;
   ContactTpl<Jet> jet_contact_;
 };

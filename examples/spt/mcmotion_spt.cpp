@@ -1,0 +1,70 @@
+// mcmotion-spt: the sitting pivot transfer study (paper §IV). Runs all or chosen scenarios of a JSON
+// configuration, writes per-scenario trajectories, solutions and summaries and the study summary into
+// the output folder, and prints a summary table. A scenario that fails is reported and the study goes on.
+#include <CLI/CLI.hpp>
+
+#include "spt_study.hpp"
+
+int main(int argc, char** argv) {
+  struct {
+    std::string config;
+    std::vector<std::string> only;
+    std::optional<double> knee_torque, mass, height;
+    std::optional<int> threads, control_points, max_iterations;
+    bool no_warm_start = false;
+  } opt;
+  spt::RunOptions run;
+  CLI::App app{"mcmotion-spt: optimal sitting pivot transfers with FES-held knees (the paper's seven scenarios)"};
+  app.add_option("-c,--config", opt.config, "study configuration (JSON); default: the paper's settings");
+  app.add_option("-o,--output", run.output, "output folder")->capture_default_str();
+  app.add_option("-s,--scenario", opt.only, "run only these scenarios (e.g. -s Sc1 -s Sc5)");
+  app.add_option("--knee-torque", opt.knee_torque, "override: every passive-knee scenario at this torque (N·m, extension positive)");
+  app.add_option("--mass", opt.mass, "override: subject mass (kg)");
+  app.add_option("--height", opt.height, "override: subject height (m)");
+  app.add_option("-j,--threads", opt.threads, "override: evaluation threads");
+  app.add_option("--control-points", opt.control_points, "override: control points per coordinate");
+  app.add_option("--max-iterations", opt.max_iterations, "override: Ipopt iteration limit");
+  app.add_option("--initial", run.initial, "start from this solution file (a *_solution.json of the same settings)");
+  app.add_option("--progress-every", run.progress_every, "print a progress line every N Ipopt iterations")->capture_default_str();
+  app.add_flag("--no-warm-start", opt.no_warm_start, "start every scenario from the initial guess");
+  app.add_flag("-q,--quiet", run.quiet, "no progress lines");
+  CLI11_PARSE(app, argc, argv);
+  if (run.progress_every < 1) run.progress_every = 1;
+
+  spt::Config cfg;
+  std::vector<spt::Scenario> scenarios;
+  try {
+    if (!opt.config.empty()) cfg = spt::load_config(opt.config);
+    if (opt.mass) cfg.mass = *opt.mass;
+    if (opt.height) cfg.height = *opt.height;
+    if (opt.threads) cfg.threads = *opt.threads;
+    if (opt.control_points) cfg.control_points = *opt.control_points;
+    if (opt.max_iterations) cfg.max_iterations = *opt.max_iterations;
+    if (opt.no_warm_start) cfg.warm_start = false;
+    if (opt.knee_torque)
+      for (auto& s : cfg.scenarios)
+        if (s.knee_torque) s.knee_torque = *opt.knee_torque;
+    cfg.validate();
+    for (const auto& s : cfg.scenarios)
+      if (opt.only.empty() || std::find(opt.only.begin(), opt.only.end(), s.name) != opt.only.end()) scenarios.push_back(s);
+    for (const auto& n : opt.only)
+      if (std::none_of(cfg.scenarios.begin(), cfg.scenarios.end(), [&](const spt::Scenario& s) { return s.name == n; }))
+        throw std::invalid_argument("unknown scenario '" + n + "'");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "mcmotion-spt: %s\n", e.what());
+    return 2;
+  }
+  std::vector<spt::ScenarioResult> results;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    results = spt::run_study(cfg, scenarios, run);
+  } catch (const std::exception& e) {  // only writing the summary can throw here
+    std::fprintf(stderr, "mcmotion-spt: %s\n", e.what());
+    return 2;
+  }
+  const double total = spt::seconds_since(t0);
+  spt::print_table(results);
+  std::printf("study: %zu scenarios in %.1f s; results in %s/\n", results.size(), total, run.output.c_str());
+  const bool all_ok = std::all_of(results.begin(), results.end(), [](const spt::ScenarioResult& r) { return r.success; });
+  return all_ok ? 0 : 1;
+}

@@ -1,0 +1,254 @@
+#pragma once
+// The sitting pivot transfer study as data (paper §IV): subject, contact placements of Table IV-A,
+// friction, α/β, cost weights, spline and grid, solver settings and the scenario list. Read from JSON
+// (nlohmann-json); unknown keys are errors, so a typo never silently falls back to a default.
+#include <nlohmann/json.hpp>
+
+#include <Eigen/Core>
+#include <fstream>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace spt {
+
+struct Placement {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< m, world (x forward, y left, z up)
+  double yaw_deg = 0.0;                                ///< rotation about the vertical (Table IV-A θ_Z)
+};
+
+struct Scenario {
+  std::string name;
+  /// Constant knee torque, N·m, extension positive (both knees passive at this value); empty: healthy,
+  /// knees actuated like every other joint. The model's knee coordinate is flexion-positive, so the
+  /// prescribed Γ_knee is −knee_torque.
+  std::optional<double> knee_torque;
+};
+
+struct Config {
+  // Subject
+  double mass = 75.0, height = 1.75;
+  std::string sex = "male";
+  bool lock_head = true;  // the head moves with the torso (its 3 dof only carry their own torques)
+  // Table IV-A
+  Placement right_foot{{0.0, -0.05, 0.0}, 0.0}, left_foot{{0.0, 0.05, 0.0}, 0.0};
+  Placement right_hand{{-0.05, -0.35, 0.5}, 20.0}, left_hand{{-0.05, 0.35, 0.5}, -20.0};
+  Placement initial_back{{-0.2, -0.2, 0.4}, 35.0}, final_back{{-0.2, 0.2, 0.4}, -35.0};
+  /// m: the back may sit up to this far behind the back points when they are out of reach (a seat is a surface).
+  double seat_depth = 0.3;
+  /// m: where the initial guess puts the back behind those points (a comfortable knee angle for the subject).
+  double back_shift_guess = 0.15;
+  // Contacts: friction coefficients and α (eq. 10 weights) per point.
+  double mu_feet = 0.8, mu_hands = 1.0;
+  double alpha_feet = 1.0, alpha_hands = 1.0;
+  // β: one weight per contact, optimized within bounds (paper §III-A).
+  bool optimize_beta = true;
+  double beta_min = 0.05, beta_max = 20.0, beta_initial = 1.0;
+  double unilateral_epsilon = 1.0;  ///< N, smallest normal force of a point
+  /// the samples keep joint torques within (1 − margin) of their limits, so that they stay within the
+  /// limits between the samples (checked on the fine grid)
+  double torque_limit_margin = 0.1;
+  // Cost (eq. 14)
+  double a = 1e-2, b = 1e-5, c = 4.0;
+  // Trajectory and samples
+  int degree = 5, control_points = 11, nodes_per_span = 3;
+  double duration_min = 0.3, duration_max = 6.0, duration_initial = 1.5;
+  double lift_height = 0.05;
+  bool rest_acceleration = false;  ///< also q̈ = 0 at both ends (static seat-off and seat-on)  ///< m, rise of the back frame at mid-motion in the initial guess
+  // Solver
+  int max_iterations = 1500;
+  double tolerance = 1e-6, acceptable_tolerance = 1e-4;
+  /// largest violation on the fine grid (10x the samples) of any constraint, in its own unit (m or rad of
+  /// contact placement, body-weight units of the friction rows, N·m of torque limits) for a scenario to be accepted
+  double acceptable_violation = 0.02;
+  int threads = 2;
+  bool warm_start = true;  ///< start a scenario from the solution of the neighbouring knee torque
+  std::vector<Scenario> scenarios = {{"Sc1", std::nullopt}, {"Sc2", 0.0},  {"Sc3", 10.0}, {"Sc4", 20.0},
+                                     {"Sc5", 30.0},         {"Sc6", 40.0}, {"Sc7", 50.0}};
+
+  void validate() const {
+    auto need = [](bool ok, const std::string& what) {
+      if (!ok) throw std::invalid_argument("spt config: " + what);
+    };
+    need(mass > 0 && height > 0, "subject mass and height must be positive");
+    need(sex == "male" || sex == "female", "subject sex must be \"male\" or \"female\"");
+    need(seat_depth >= 0 && back_shift_guess >= 0 && back_shift_guess <= seat_depth, "contacts: need 0 <= back_shift_guess <= seat_depth");
+    need(mu_feet > 0 && mu_hands > 0, "friction coefficients must be positive");
+    need(alpha_feet > 0 && alpha_hands > 0, "alpha must be positive");
+    need(beta_min > 0 && beta_max >= beta_min && beta_initial >= beta_min && beta_initial <= beta_max, "beta bounds/initial value");
+    need(a >= 0 && b >= 0 && c >= 0, "cost weights must be non-negative");
+    need(degree >= 3 && degree <= 7, "spline degree must be in 3..7 (jerk and zero end accelerations)");
+    need(control_points >= degree + 5, "control_points must be at least degree + 5 (the ends tie 2 or 3 control points each)");
+    need(nodes_per_span >= 1 && nodes_per_span <= 8, "nodes_per_span must be in 1..8");
+    need(duration_min > 0 && duration_max >= duration_min && duration_initial >= duration_min && duration_initial <= duration_max,
+         "duration bounds/initial value");
+    need(threads >= 1, "threads must be >= 1");
+    need(torque_limit_margin >= 0 && torque_limit_margin < 1, "solver.torque_limit_margin must be in [0, 1)");
+    need(max_iterations >= 1, "max_iterations must be >= 1");
+    need(!scenarios.empty(), "no scenario");
+    std::set<std::string> names;
+    for (const auto& s : scenarios) need(names.insert(s.name).second && !s.name.empty(), "scenario names must be unique and non-empty");
+  }
+};
+
+namespace detail {
+using json = nlohmann::json;
+
+inline void reject_unknown(const json& j, const std::set<std::string>& known, const std::string& where) {
+  if (!j.is_object()) throw std::invalid_argument("spt config: '" + where + "' must be an object");
+  for (auto it = j.begin(); it != j.end(); ++it)
+    if (!known.count(it.key())) throw std::invalid_argument("spt config: unknown key '" + where + "." + it.key() + "'");
+}
+
+template <typename T>
+void get(const json& j, const char* key, T& value) {
+  if (j.contains(key)) value = j.at(key).get<T>();
+}
+
+inline void get_placement(const json& j, const char* key, Placement& p) {
+  if (!j.contains(key)) return;
+  const json& e = j.at(key);
+  reject_unknown(e, {"position", "yaw_deg"}, std::string("contacts.") + key);
+  if (e.contains("position")) {
+    const auto v = e.at("position").get<std::vector<double>>();
+    if (v.size() != 3) throw std::invalid_argument(std::string("spt config: contacts.") + key + ".position needs 3 numbers");
+    p.position = Eigen::Vector3d(v[0], v[1], v[2]);
+  }
+  get(e, "yaw_deg", p.yaw_deg);
+}
+
+inline json placement_json(const Placement& p) { return {{"position", {p.position.x(), p.position.y(), p.position.z()}}, {"yaw_deg", p.yaw_deg}}; }
+}  // namespace detail
+
+/// \brief Reads a configuration; keys that are absent keep the paper's defaults.
+inline Config config_from_json(const nlohmann::json& j) {
+  using detail::get;
+  Config c;
+  detail::reject_unknown(j, {"subject", "contacts", "friction", "alpha", "beta", "cost", "spline", "duration", "guess", "boundary", "solver", "scenarios", "comment"}, "");
+  if (j.contains("subject")) {
+    const auto& s = j["subject"];
+    detail::reject_unknown(s, {"mass", "height", "sex", "lock_head"}, "subject");
+    get(s, "mass", c.mass), get(s, "height", c.height), get(s, "sex", c.sex), get(s, "lock_head", c.lock_head);
+  }
+  if (j.contains("contacts")) {
+    const auto& s = j["contacts"];
+    detail::reject_unknown(s, {"right_foot", "left_foot", "right_hand", "left_hand", "initial_back", "final_back", "seat_depth", "back_shift_guess"}, "contacts");
+    get(s, "seat_depth", c.seat_depth), get(s, "back_shift_guess", c.back_shift_guess);
+    detail::get_placement(s, "right_foot", c.right_foot), detail::get_placement(s, "left_foot", c.left_foot);
+    detail::get_placement(s, "right_hand", c.right_hand), detail::get_placement(s, "left_hand", c.left_hand);
+    detail::get_placement(s, "initial_back", c.initial_back), detail::get_placement(s, "final_back", c.final_back);
+  }
+  if (j.contains("friction")) {
+    const auto& s = j["friction"];
+    detail::reject_unknown(s, {"feet", "hands", "unilateral_epsilon"}, "friction");
+    get(s, "feet", c.mu_feet), get(s, "hands", c.mu_hands), get(s, "unilateral_epsilon", c.unilateral_epsilon);
+  }
+  if (j.contains("alpha")) {
+    const auto& s = j["alpha"];
+    detail::reject_unknown(s, {"feet", "hands"}, "alpha");
+    get(s, "feet", c.alpha_feet), get(s, "hands", c.alpha_hands);
+  }
+  if (j.contains("beta")) {
+    const auto& s = j["beta"];
+    detail::reject_unknown(s, {"optimize", "min", "max", "initial"}, "beta");
+    get(s, "optimize", c.optimize_beta), get(s, "min", c.beta_min), get(s, "max", c.beta_max), get(s, "initial", c.beta_initial);
+  }
+  if (j.contains("cost")) {
+    const auto& s = j["cost"];
+    detail::reject_unknown(s, {"a", "b", "c"}, "cost");
+    get(s, "a", c.a), get(s, "b", c.b), get(s, "c", c.c);
+  }
+  if (j.contains("spline")) {
+    const auto& s = j["spline"];
+    detail::reject_unknown(s, {"degree", "control_points", "nodes_per_span"}, "spline");
+    get(s, "degree", c.degree), get(s, "control_points", c.control_points), get(s, "nodes_per_span", c.nodes_per_span);
+  }
+  if (j.contains("duration")) {
+    const auto& s = j["duration"];
+    detail::reject_unknown(s, {"min", "max", "initial"}, "duration");
+    get(s, "min", c.duration_min), get(s, "max", c.duration_max), get(s, "initial", c.duration_initial);
+  }
+  if (j.contains("guess")) {
+    const auto& s = j["guess"];
+    detail::reject_unknown(s, {"lift_height"}, "guess");
+    get(s, "lift_height", c.lift_height);
+  }
+  if (j.contains("boundary")) {
+    const auto& s = j["boundary"];
+    detail::reject_unknown(s, {"rest_acceleration"}, "boundary");
+    get(s, "rest_acceleration", c.rest_acceleration);
+  }
+  if (j.contains("solver")) {
+    const auto& s = j["solver"];
+    detail::reject_unknown(s, {"max_iterations", "tolerance", "acceptable_tolerance", "acceptable_violation", "threads", "warm_start", "torque_limit_margin"}, "solver");
+    get(s, "torque_limit_margin", c.torque_limit_margin);
+    get(s, "max_iterations", c.max_iterations), get(s, "tolerance", c.tolerance), get(s, "acceptable_tolerance", c.acceptable_tolerance);
+    get(s, "acceptable_violation", c.acceptable_violation), get(s, "threads", c.threads), get(s, "warm_start", c.warm_start);
+  }
+  if (j.contains("scenarios")) {
+    c.scenarios.clear();
+    for (const auto& e : j.at("scenarios")) {
+      detail::reject_unknown(e, {"name", "knee_torque"}, "scenarios[]");
+      Scenario s;
+      s.name = e.at("name").get<std::string>();
+      if (e.contains("knee_torque") && !e.at("knee_torque").is_null()) s.knee_torque = e.at("knee_torque").get<double>();
+      c.scenarios.push_back(s);
+    }
+  }
+  c.validate();
+  return c;
+}
+
+inline Config load_config(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("spt config: cannot open '" + path + "'");
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::invalid_argument("spt config: '" + path + "' is not valid JSON: " + e.what());
+  }
+  try {
+    return config_from_json(j);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument("spt config: '" + path + "': " + e.what());
+  }
+}
+
+/// \brief The configuration as JSON (written next to the results, so every run records its settings).
+inline nlohmann::json config_to_json(const Config& c) {
+  using detail::placement_json;
+  nlohmann::json sc = nlohmann::json::array();
+  for (const auto& s : c.scenarios) sc.push_back({{"name", s.name}, {"knee_torque", s.knee_torque ? nlohmann::json(*s.knee_torque) : nlohmann::json(nullptr)}});
+  return {{"subject", {{"mass", c.mass}, {"height", c.height}, {"sex", c.sex}, {"lock_head", c.lock_head}}},
+          {"contacts",
+           {{"right_foot", placement_json(c.right_foot)},
+            {"left_foot", placement_json(c.left_foot)},
+            {"right_hand", placement_json(c.right_hand)},
+            {"left_hand", placement_json(c.left_hand)},
+            {"initial_back", placement_json(c.initial_back)},
+            {"final_back", placement_json(c.final_back)},
+            {"seat_depth", c.seat_depth},
+            {"back_shift_guess", c.back_shift_guess}}},
+          {"friction", {{"feet", c.mu_feet}, {"hands", c.mu_hands}, {"unilateral_epsilon", c.unilateral_epsilon}}},
+          {"alpha", {{"feet", c.alpha_feet}, {"hands", c.alpha_hands}}},
+          {"beta", {{"optimize", c.optimize_beta}, {"min", c.beta_min}, {"max", c.beta_max}, {"initial", c.beta_initial}}},
+          {"cost", {{"a", c.a}, {"b", c.b}, {"c", c.c}}},
+          {"spline", {{"degree", c.degree}, {"control_points", c.control_points}, {"nodes_per_span", c.nodes_per_span}}},
+          {"duration", {{"min", c.duration_min}, {"max", c.duration_max}, {"initial", c.duration_initial}}},
+          {"guess", {{"lift_height", c.lift_height}}},
+          {"boundary", {{"rest_acceleration", c.rest_acceleration}}},
+          {"solver",
+           {{"max_iterations", c.max_iterations},
+            {"tolerance", c.tolerance},
+            {"acceptable_tolerance", c.acceptable_tolerance},
+            {"acceptable_violation", c.acceptable_violation},
+            {"threads", c.threads},
+            {"warm_start", c.warm_start},
+            {"torque_limit_margin", c.torque_limit_margin}}},
+          {"scenarios", sc}};
+}
+
+}  // namespace spt

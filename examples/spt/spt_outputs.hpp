@@ -1,0 +1,224 @@
+#pragma once
+// Results of SPT scenarios: the per-scenario trajectory CSV, solution JSON (warm starts, re-evaluation)
+// and summary JSON, and the study summary (JSON and CSV). Every file is written atomically.
+#include <iomanip>
+#include <sstream>
+
+#include <mcmotion/io/atomic_file.hpp>
+#include <mcmotion/nlp/report.hpp>
+
+#include "spt_problem.hpp"
+
+namespace spt {
+
+struct ScenarioResult {
+  std::string name;
+  std::optional<double> knee_torque;
+  std::string status = "not run";  ///< "converged", "acceptable", or the reason it did not
+  bool success = false;
+  int iterations = 0;
+  double solve_time = 0.0, duration = 0.0, cost = 0.0;
+  Eigen::Vector3d cost_terms = Eigen::Vector3d::Zero();
+  double max_violation = 0.0;          ///< worst constraint violation on the fine grid
+  std::string worst_constraint;        ///< where it is
+  double placement_violation = 0.0, friction_violation = 0.0;  ///< fine grid, m and body-weight units
+  double knee_torque_error = 0.0;      ///< N·m, largest |Γ_knee − prescribed| on the fine grid (Sc2–Sc7)
+  double peak_leading = 0.0, peak_trailing = 0.0;  ///< N, resultant hand forces (left leads, right trails)
+  double body_weight = 0.0;            ///< N
+  double back_shift = 0.0;             ///< m (see solve_end_postures)
+  std::string warm_start_from;         ///< scenario whose solution started this one, if any
+  Eigen::VectorXd beta;
+  std::string report;                  ///< the fine-grid constraint report
+};
+
+inline nlohmann::json optional_json(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+
+inline nlohmann::json result_json(const ScenarioResult& r) {
+  return {{"name", r.name},
+          {"knee_torque", optional_json(r.knee_torque)},
+          {"status", r.status},
+          {"success", r.success},
+          {"iterations", r.iterations},
+          {"solve_time", r.solve_time},
+          {"duration", r.duration},
+          {"cost", r.cost},
+          {"cost_torque", r.cost_terms[0]},
+          {"cost_jerk", r.cost_terms[1]},
+          {"cost_duration", r.cost_terms[2]},
+          {"max_violation", r.max_violation},
+          {"worst_constraint", r.worst_constraint},
+          {"placement_violation", r.placement_violation},
+          {"friction_violation", r.friction_violation},
+          {"knee_torque_error", r.knee_torque_error},
+          {"peak_force_leading_hand", r.peak_leading},
+          {"peak_force_trailing_hand", r.peak_trailing},
+          {"peak_force_leading_hand_percent_bw", r.body_weight > 0 ? 100.0 * r.peak_leading / r.body_weight : 0.0},
+          {"peak_force_trailing_hand_percent_bw", r.body_weight > 0 ? 100.0 * r.peak_trailing / r.body_weight : 0.0},
+          {"body_weight", r.body_weight},
+          {"back_shift", r.back_shift},
+          {"warm_start_from", r.warm_start_from},
+          {"beta", std::vector<double>(r.beta.data(), r.beta.data() + r.beta.size())}};
+}
+
+/// Fine-grid quantities of a solution: peak hand forces, knee torque error, placement and friction
+/// violations (the report is the library's check_constraints).
+inline void measure_solution(ScenarioProblem& sp, const Scenario& sc, const Eigen::VectorXd& x, ScenarioResult& r) {
+  mcmotion::nlp::MotionProblem& p = *sp.problem;
+  const mcmotion::nlp::ConstraintReport rep = mcmotion::nlp::check_constraints(p, x);
+  r.max_violation = rep.max_violation;
+  r.worst_constraint = rep.worst_term;
+  r.report = rep.summary();
+  for (const auto& e : rep.worst) {
+    if (e.term == "contact_placement") r.placement_violation = std::max(r.placement_violation, e.violation);
+    if (e.term == "friction") r.friction_violation = std::max(r.friction_violation, e.violation);
+  }
+  const auto& fd = p.distribution();
+  const int lh = fd.contact_first_point(3), rh = fd.contact_first_point(2);
+  const int lk = sp.human.model.idx_v("l_knee"), rk = sp.human.model.idx_v("r_knee");
+  const int n = 10 * p.n_samples();
+  for (int i = 0; i <= n; ++i) {
+    const auto v = p.evaluate_at(x, double(i) / n);
+    if (!v.ok) continue;
+    r.peak_leading = std::max(r.peak_leading, v.world_forces[lh].norm());
+    r.peak_trailing = std::max(r.peak_trailing, v.world_forces[rh].norm());
+    if (sc.knee_torque)
+      r.knee_torque_error = std::max({r.knee_torque_error, std::abs(v.tau[lk] + *sc.knee_torque), std::abs(v.tau[rk] + *sc.knee_torque)});
+  }
+  r.duration = p.duration(x);
+  r.beta = p.beta(x);
+  r.body_weight = sp.human.model.total_mass() * sp.human.model.gravity().linear.norm();
+}
+
+/// Trajectory table on `n` + 1 evenly spaced times: time, % of T_f, q, q̇, q̈, every joint torque, every
+/// point force in world and in contact frame (F = environment on the body), and each contact's resultant.
+inline std::string trajectory_csv(const ScenarioProblem& sp, const Eigen::VectorXd& x, int n = 200) {
+  const mcmotion::nlp::MotionProblem& p = *sp.problem;
+  const mcmotion::Model& m = sp.human.model;
+  const auto& fd = p.distribution();
+  std::ostringstream os;
+  os << std::setprecision(10) << "time,percent";
+  for (const char* pre : {"q_", "v_", "a_", "tau_"})
+    for (int k = 0; k < m.nv(); ++k) os << ',' << pre << m.coordinate_name(k);
+  auto point_name = [&](int i) {
+    const int c = fd.point_contact(i);
+    return fd.contacts()[c].name + "_p" + std::to_string(i - fd.contact_first_point(c));
+  };
+  for (int i = 0; i < fd.n_points(); ++i)
+    for (const char* f : {"_world_x", "_world_y", "_world_z", "_local_x", "_local_y", "_local_z"}) os << ",F_" << point_name(i) << f;
+  for (int c = 0; c < fd.n_contacts(); ++c) os << ",F_" << fd.contacts()[c].name << "_resultant";
+  os << ",ok\n";
+  const double T = p.duration(x);
+  for (int i = 0; i <= n; ++i) {
+    const double s = double(i) / n;
+    const auto v = p.evaluate_at(x, s);
+    os << s * T << ',' << 100.0 * s;
+    for (const auto* vec : {&v.q, &v.v, &v.a, &v.tau})
+      for (int k = 0; k < m.nv(); ++k) os << ',' << (vec->size() ? (*vec)[k] : NAN);
+    for (int j = 0; j < fd.n_points(); ++j) {
+      for (int a = 0; a < 3; ++a) os << ',' << (v.ok ? v.world_forces[j][a] : NAN);
+      for (int a = 0; a < 3; ++a) os << ',' << (v.ok ? v.forces[j][a] : NAN);
+    }
+    for (int c = 0; c < fd.n_contacts(); ++c) {
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      for (int j = 0; j < fd.n_points(); ++j)
+        if (v.ok && fd.point_contact(j) == c) sum += v.world_forces[j];
+      os << ',' << (v.ok ? sum.norm() : NAN);
+    }
+    os << ',' << (v.ok ? 1 : 0) << '\n';
+  }
+  return os.str();
+}
+
+/// World positions of body landmarks (joint centres, palms, soles, head top, back frame) on `n` + 1
+/// times, for animations: columns time, percent, then <landmark>_x/_y/_z.
+inline std::string skeleton_csv(const ScenarioProblem& sp, const Eigen::VectorXd& x, int n = 60) {
+  using namespace mcmotion;
+  const Model& m = sp.human.model;
+  std::vector<std::string> frames = {"seat", "head_top"};
+  for (const char* side : {"l_", "r_"})
+    for (const char* f : {"shoulder_center", "elbow_center", "wrist_center", "palm", "hip_center", "knee_center", "ankle_center",
+                          "sole_heel_lateral", "sole_heel_medial", "sole_toe_medial", "sole_toe_lateral"})
+      frames.push_back(std::string(side) + f);
+  std::ostringstream os;
+  os << std::setprecision(6) << "time,percent,pelvis_x,pelvis_y,pelvis_z,torso_x,torso_y,torso_z";
+  for (const auto& f : frames) os << ',' << f << "_x," << f << "_y," << f << "_z";
+  os << '\n';
+  const SplineTrajectory tr = sp.problem->trajectory(x);
+  Eigen::MatrixXd out(m.nv(), 1);
+  Data d(m);
+  const int torso = m.body_id("torso");
+  for (int i = 0; i <= n; ++i) {
+    const double s = double(i) / n;
+    tr.evaluate_normalized(s, 0, out);
+    forward_kinematics(m, d, Eigen::VectorXd(out.col(0)));
+    update_frame_placements(m, d);
+    os << s * tr.duration() << ',' << 100 * s;
+    for (int b : {1, torso})
+      for (int a = 0; a < 3; ++a) os << ',' << d.oMi[b].translation[a];
+    for (const auto& f : frames)
+      for (int a = 0; a < 3; ++a) os << ',' << d.oMf[m.frame_id(f)].translation[a];
+    os << '\n';
+  }
+  return os.str();
+}
+
+/// The solution: X, its control points (coordinate x control point), β, T_f, knots and names.
+inline nlohmann::json solution_json(const ScenarioProblem& sp, const Eigen::VectorXd& x) {
+  const mcmotion::nlp::MotionProblem& p = *sp.problem;
+  const Eigen::MatrixXd P = p.control_points(x);
+  nlohmann::json cp = nlohmann::json::object();
+  for (int k = 0; k < P.rows(); ++k) {
+    std::vector<double> row(P.cols());
+    for (int i = 0; i < P.cols(); ++i) row[i] = P(k, i);
+    cp[sp.human.model.coordinate_name(k)] = row;
+  }
+  const auto& kv = p.knots().knots();
+  const Eigen::VectorXd beta = p.beta(x);
+  nlohmann::json contacts = nlohmann::json::array();
+  for (const auto& c : p.distribution().contacts()) contacts.push_back(c.name);
+  return {{"x", std::vector<double>(x.data(), x.data() + x.size())},
+          {"duration", p.duration(x)},
+          {"beta", std::vector<double>(beta.data(), beta.data() + beta.size())},
+          {"contacts", contacts},
+          {"degree", p.knots().degree()},
+          {"knots", std::vector<double>(kv.data(), kv.data() + kv.size())},
+          {"control_points", cp}};
+}
+
+/// X from a solution file written by solution_json, checked against the problem's size.
+inline Eigen::VectorXd read_solution(const std::string& path, const mcmotion::nlp::MotionProblem& p) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("cannot open solution '" + path + "'");
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::invalid_argument("solution '" + path + "' is not valid JSON: " + e.what());
+  }
+  if (!j.contains("x")) throw std::invalid_argument("solution '" + path + "' has no \"x\"");
+  const auto v = j.at("x").get<std::vector<double>>();
+  if (static_cast<int>(v.size()) != p.n_variables())
+    throw std::invalid_argument("solution '" + path + "' has " + std::to_string(v.size()) + " variables, the problem " +
+                                std::to_string(p.n_variables()) + " (different spline or model settings)");
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), v.size());
+}
+
+inline std::string study_csv(const std::vector<ScenarioResult>& results) {
+  std::ostringstream os;
+  os << std::setprecision(8)
+     << "name,knee_torque,duration,peak_force_leading_hand,peak_force_trailing_hand,peak_force_leading_hand_percent_bw,"
+        "peak_force_trailing_hand_percent_bw,cost,cost_torque,cost_jerk,cost_duration,status,max_violation,placement_violation,"
+        "friction_violation,knee_torque_error,iterations,solve_time\n";
+  for (const auto& r : results) {
+    os << r.name << ',' << (r.knee_torque ? std::to_string(*r.knee_torque) : "") << ',' << r.duration << ',' << r.peak_leading << ','
+       << r.peak_trailing << ',' << (r.body_weight > 0 ? 100 * r.peak_leading / r.body_weight : 0) << ','
+       << (r.body_weight > 0 ? 100 * r.peak_trailing / r.body_weight : 0) << ',' << r.cost << ',' << r.cost_terms[0] << ','
+       << r.cost_terms[1] << ',' << r.cost_terms[2] << ",\"" << r.status << "\"," << r.max_violation << ',' << r.placement_violation
+       << ',' << r.friction_violation << ',' << r.knee_torque_error << ',' << r.iterations << ',' << r.solve_time << '\n';
+  }
+  return os.str();
+}
+
+inline void write_json(const std::string& path, const nlohmann::json& j) { mcmotion::io::write_file_atomically(path, j.dump(2) + "\n"); }
+
+}  // namespace spt

@@ -1,0 +1,179 @@
+#pragma once
+// Running the SPT study: one scenario (build, start point, Ipopt, fine-grid check, outputs) and the whole
+// list (end postures once, warm starts from the nearest solved knee torque, study summary). A scenario
+// that fails is reported in its result and the study goes on.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <mcmotion/nlp/ipopt_solver.hpp>
+
+#include "spt_outputs.hpp"
+
+namespace spt {
+
+struct RunOptions {
+  std::string output = "results";
+  std::string initial;       ///< start every scenario from this solution file
+  int progress_every = 25;   ///< Ipopt iterations between progress lines
+  bool quiet = false;
+};
+
+inline double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// Solves one scenario; every failure ends up in the result (status), never as an exception.
+inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const RunOptions& opt, const EndPostures* ends,
+                                 std::map<std::string, Eigen::VectorXd>& solved, const std::vector<Scenario>& all) {
+  const std::string& folder = opt.output;
+  ScenarioResult r;
+  r.name = sc.name;
+  r.knee_torque = sc.knee_torque;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    auto sp = build_scenario(cfg, sc, ends);
+    r.back_shift = sp->ends.back_shift;
+    mcmotion::nlp::MotionProblem& p = *sp->problem;
+    // Start: a given solution file, else the solved scenario with the nearest knee torque (warm start), else the guess.
+    Eigen::VectorXd x0;
+    if (!opt.initial.empty()) {
+      x0 = read_solution(opt.initial, p);
+      r.warm_start_from = opt.initial;
+    } else if (cfg.warm_start) {
+      double best = 1e300;
+      for (const auto& other : all) {
+        auto it = solved.find(other.name);
+        if (it == solved.end() || it->second.size() != p.n_variables()) continue;
+        const double d = (sc.knee_torque && other.knee_torque) ? std::abs(*sc.knee_torque - *other.knee_torque)
+                                                               : (!sc.knee_torque && !other.knee_torque ? 0.0 : 1e6);
+        if (d < best) best = d, x0 = it->second, r.warm_start_from = other.name;
+      }
+    }
+    if (x0.size() == 0) x0 = initial_guess(*sp, cfg);
+    mcmotion::nlp::SolverOptions so;
+    so.max_iterations = cfg.max_iterations;
+    so.tolerance = cfg.tolerance;
+    so.acceptable_tolerance = cfg.acceptable_tolerance;
+    so.string_options["mu_strategy"] = "adaptive";
+    const std::string tag = sc.name;
+    so.callback = [&](const mcmotion::nlp::IterationInfo& it) {
+      if (!opt.quiet && it.iteration % opt.progress_every == 0)
+        std::printf("  %s  iter %5d  cost %11.4f  infeasibility %9.2e  dual %9.2e  %7.1f s\n", tag.c_str(), it.iteration, it.cost,
+                    it.infeasibility, it.dual_infeasibility, it.seconds);
+      std::fflush(stdout);
+      return true;
+    };
+    // Accepted: Ipopt converged (or stopped at its acceptable level) and the fine grid confirms it.
+    auto attempt = [&](const Eigen::VectorXd& start, ScenarioResult& out) {
+      mcmotion::nlp::SolveResult res = mcmotion::nlp::solve(p, start, so);
+      out.iterations += res.iterations;
+      out.cost = res.cost;
+      out.cost_terms = res.cost_terms;
+      measure_solution(*sp, sc, res.x, out);
+      out.success = res.success && out.max_violation <= cfg.acceptable_violation;
+      return res;
+    };
+    mcmotion::nlp::SolveResult sr = attempt(x0, r);
+    if (!r.success && !r.warm_start_from.empty() && opt.initial.empty()) {
+      // The warm start did not help: start again from the initial guess and keep the better outcome.
+      if (!opt.quiet) std::printf("  %s: %s from %s; again from the initial guess\n", tag.c_str(), sr.status.c_str(), r.warm_start_from.c_str());
+      ScenarioResult again = r;
+      again.warm_start_from.clear();
+      again.placement_violation = again.friction_violation = again.knee_torque_error = again.peak_leading = again.peak_trailing = 0.0;
+      mcmotion::nlp::SolveResult sr2 = attempt(initial_guess(*sp, cfg), again);
+      if (again.success || (!sr.success && sr2.success) || (sr.success == sr2.success && again.max_violation < r.max_violation)) {
+        r = again;
+        sr = sr2;
+      } else {
+        r.iterations = again.iterations;
+      }
+    }
+    r.status = r.success ? sr.status
+                         : sr.status + (sr.success ? " but" : ";") + " fine-grid violation " + std::to_string(r.max_violation) + " (" +
+                               r.worst_constraint + ")";
+    const std::string base = folder + "/" + sc.name;
+    mcmotion::io::write_file_atomically(base + "_trajectory.csv", trajectory_csv(*sp, sr.x));
+    mcmotion::io::write_file_atomically(base + "_skeleton.csv", skeleton_csv(*sp, sr.x));
+    write_json(base + "_solution.json", solution_json(*sp, sr.x));
+    r.solve_time = seconds_since(t0);
+    nlohmann::json summary = result_json(r);
+    summary["constraint_report"] = r.report;
+    write_json(base + "_summary.json", summary);
+    if (r.success) solved[sc.name] = sr.x;  // only accepted solutions seed the neighbours
+  } catch (const std::exception& e) {
+    r.status = std::string("error: ") + e.what();
+    r.success = false;
+    r.solve_time = seconds_since(t0);
+  }
+  return r;
+}
+
+inline void print_table(const std::vector<ScenarioResult>& rs) {
+  std::printf("\n%-5s %8s %7s %21s %21s %9s %9s %9s %11s %6s %7s  %s\n", "scen", "knee Nm", "T_f s", "leading hand N (%BW)",
+              "trailing hand N (%BW)", "c_torque", "c_jerk", "c_time", "max viol", "iter", "time s", "status");
+  for (const auto& r : rs) {
+    const double bw = r.body_weight > 0 ? r.body_weight : 1.0;
+    char knee[16];
+    if (r.knee_torque) std::snprintf(knee, sizeof knee, "%.1f", *r.knee_torque);
+    else std::snprintf(knee, sizeof knee, "healthy");
+    std::printf("%-5s %8s %7.3f %12.1f (%5.1f%%) %12.1f (%5.1f%%) %9.3f %9.3f %9.3f %11.2e %6d %7.1f  %s\n", r.name.c_str(), knee, r.duration,
+                r.peak_leading, 100 * r.peak_leading / bw, r.peak_trailing, 100 * r.peak_trailing / bw, r.cost_terms[0], r.cost_terms[1],
+                r.cost_terms[2], r.max_violation, r.iterations, r.solve_time, r.status.c_str());
+  }
+}
+
+
+/// Runs `scenarios` (in order) and writes the study summary; returns the results.
+inline std::vector<ScenarioResult> run_study(const Config& cfg, const std::vector<Scenario>& scenarios, const RunOptions& opt) {
+  std::filesystem::create_directories(opt.output);
+  write_json(opt.output + "/config_used.json", config_to_json(cfg));
+  const auto t0 = std::chrono::steady_clock::now();
+  // The end postures of the initial guess do not depend on the scenario: solved once.
+  std::optional<EndPostures> ends;
+  std::string ends_error;
+  try {
+    const auto human = build_human(cfg);
+    ends = solve_end_postures(human, build_contacts(human, cfg), cfg);
+    if (!opt.quiet) std::printf("initial guess: back %.3f m behind the configured seat points\n", ends->back_shift);
+  } catch (const std::exception& e) {
+    ends_error = e.what();
+  }
+  // Solve order, a continuation: the healthy case first (from the initial guess), then the passive-knee
+  // cases by decreasing knee torque, each warm-started from its solved neighbour (a healthy subject's
+  // knees extend at roughly 40-50 N.m here, so the strongest FES case is the nearest). Reported in the
+  // configured order.
+  std::vector<Scenario> order = scenarios;
+  if (cfg.warm_start)
+    std::stable_sort(order.begin(), order.end(), [](const Scenario& a, const Scenario& b) {
+      if (!a.knee_torque || !b.knee_torque) return !a.knee_torque && b.knee_torque;
+      return *a.knee_torque > *b.knee_torque;
+    });
+  std::map<std::string, ScenarioResult> by_name;
+  std::map<std::string, Eigen::VectorXd> solved;
+  for (const auto& sc : order) {
+    if (!opt.quiet) {
+      if (sc.knee_torque) std::printf("%s (knees passive at %g N.m)\n", sc.name.c_str(), *sc.knee_torque);
+      else std::printf("%s (healthy)\n", sc.name.c_str());
+      std::fflush(stdout);
+    }
+    ScenarioResult r;
+    if (!ends) {
+      r.name = sc.name, r.knee_torque = sc.knee_torque, r.status = "error: " + ends_error;
+    } else {
+      r = run_scenario(cfg, sc, opt, &*ends, solved, scenarios);
+    }
+    if (!opt.quiet)
+      std::printf("  -> %s, %d iterations, %.1f s, peak hand forces %.1f / %.1f N\n", r.status.c_str(), r.iterations, r.solve_time,
+                  r.peak_leading, r.peak_trailing);
+    by_name[sc.name] = r;
+  }
+  std::vector<ScenarioResult> results;
+  for (const auto& sc : scenarios) results.push_back(by_name[sc.name]);
+  nlohmann::json study = {{"scenarios", nlohmann::json::array()}, {"total_time", seconds_since(t0)}, {"config", config_to_json(cfg)}};
+  for (const auto& r : results) study["scenarios"].push_back(result_json(r));
+  write_json(opt.output + "/study_summary.json", study);
+  mcmotion::io::write_file_atomically(opt.output + "/study_summary.csv", study_csv(results));
+  return results;
+}
+
+}  // namespace spt

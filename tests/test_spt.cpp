@@ -1,0 +1,70 @@
+// The SPT study end to end on a short scenario list: the healthy case, then knees passive at 50 and
+// 40 N.m (warm-started in that order, as the study does). Checks convergence, the fine-grid constraint
+// check, the prescribed knee torques and the direction of the trend (more FES torque, less hand force);
+// and the configuration's bad-input paths.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "spt_study.hpp"
+
+namespace {
+
+spt::Config ci_config() {
+  spt::Config c;
+  c.threads = 2;
+  c.scenarios = {{"Sc1", std::nullopt}, {"Sc6", 40.0}, {"Sc7", 50.0}};
+  return c;
+}
+
+TEST(SptStudy, ThreeScenariosConvergeAndFesReducesHandForces) {
+  const spt::Config c = ci_config();
+  spt::RunOptions run;
+  run.output = (std::filesystem::temp_directory_path() / "mcmotion_test_spt").string();
+  run.quiet = true;
+  std::filesystem::remove_all(run.output);
+  const auto results = spt::run_study(c, c.scenarios, run);
+  ASSERT_EQ(results.size(), 3u);
+  for (const auto& r : results) {
+    SCOPED_TRACE(r.name + ": " + r.status + "\n" + r.report);
+    EXPECT_TRUE(r.success);
+    EXPECT_LE(r.max_violation, c.acceptable_violation);
+    EXPECT_GT(r.duration, c.duration_min);
+    EXPECT_GT(r.peak_leading, 0.1 * r.body_weight);
+    if (r.knee_torque) {
+      EXPECT_LT(r.knee_torque_error, 1e-6);  // eq. 7 holds exactly, between samples too
+    }
+  }
+  // Sc7 (50 N.m) needs less from the arms than Sc6 (40 N.m).
+  EXPECT_LT(results[2].peak_leading, results[1].peak_leading);
+  EXPECT_LT(results[2].peak_trailing, results[1].peak_trailing);
+  for (const char* f : {"study_summary.json", "study_summary.csv", "Sc1_trajectory.csv", "Sc7_solution.json", "Sc7_summary.json", "Sc7_skeleton.csv"})
+    EXPECT_TRUE(std::filesystem::exists(run.output + "/" + f)) << f;
+  // A solution file restarts its scenario.
+  auto sp = spt::build_scenario(c, c.scenarios[2]);
+  const Eigen::VectorXd x = spt::read_solution(run.output + "/Sc7_solution.json", *sp->problem);
+  EXPECT_NEAR(sp->problem->duration(x), results[2].duration, 1e-12);
+}
+
+TEST(SptConfig, RejectsBadInput) {
+  using nlohmann::json;
+  EXPECT_THROW(spt::config_from_json(json::parse(R"({"subjct": {}})")), std::invalid_argument);               // typo
+  EXPECT_THROW(spt::config_from_json(json::parse(R"({"subject": {"mass": -3}})")), std::invalid_argument);   // range
+  EXPECT_THROW(spt::config_from_json(json::parse(R"({"contacts": {"left_hand": {"position": [1, 2]}}})")), std::invalid_argument);
+  EXPECT_THROW(spt::config_from_json(json::parse(R"({"scenarios": [{"name": "A"}, {"name": "A"}]})")), std::invalid_argument);
+  EXPECT_THROW(spt::load_config("/nonexistent/spt.json"), std::invalid_argument);
+  const spt::Config c = spt::config_from_json(json::parse(R"({"subject": {"mass": 80}, "scenarios": [{"name": "X", "knee_torque": 25}]})"));
+  EXPECT_EQ(c.mass, 80.0);
+  ASSERT_EQ(c.scenarios.size(), 1u);
+  EXPECT_EQ(*c.scenarios[0].knee_torque, 25.0);
+  // The written configuration reads back to the same values.
+  const spt::Config d = spt::config_from_json(spt::config_to_json(c));
+  EXPECT_EQ(spt::config_to_json(d), spt::config_to_json(c));
+}
+
+TEST(SptConfig, PaperFileMatchesTheDefaults) {
+  const spt::Config file = spt::load_config(MCMOTION_SPT_DIR "/spt_paper.json");
+  EXPECT_EQ(spt::config_to_json(file), spt::config_to_json(spt::Config{}));
+}
+
+}  // namespace
