@@ -208,3 +208,20 @@ TEST(ForceDistribution, BadInputIsReported) {
   EXPECT_TRUE(out1.forces[0].allFinite());
   EXPECT_GT(out1.omega_condition, 1e12);
 }
+
+TEST(Friction, SmoothConeIsTheSecondOrderConeShiftedByDelta) {
+  const double mu = 0.8, delta = 1e-3;
+  for (const Eigen::Vector3d F : {Eigen::Vector3d(3, 4, 10), Eigen::Vector3d(6, 8, 10), Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(1, 0, -1)}) {
+    const double exact = mu * F.z() - F.head<2>().norm();
+    const double smooth = friction_cone_smooth<double>(F, mu, delta);
+    EXPECT_LE(smooth, exact);              // conservative
+    EXPECT_NEAR(smooth, exact, delta + 1e-15);
+    if (std::abs(exact) > delta) EXPECT_EQ(smooth > 0, friction_cone<double>(F, mu) > 0 && F.z() > 0);
+  }
+  // Its gradient stays of order one at a vanishing force (the quadratic form's vanishes).
+  using J = ceres::Jet<double, 3>;
+  const Vector3Tpl<J> F(J(1e-9, 0), J(0.0, 1), J(1e-9, 2));
+  const J c = friction_cone_smooth<J>(F, J(mu), J(delta));
+  EXPECT_NEAR(c.v[2], mu, 1e-12);
+  EXPECT_LT(friction_cone<J>(F, J(mu)).v.norm(), 1e-8);
+}

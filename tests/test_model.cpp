@@ -85,3 +85,30 @@ TEST(Model, LockedJointsGiveTheReducedDynamics) {
   EXPECT_THROW(lock_joints(full, {"no_such_joint"}, q_ref), std::invalid_argument);
   EXPECT_THROW(lock_joints(full, head, Eigen::VectorXd::Zero(3)), std::invalid_argument);
 }
+
+TEST(Model, PositionLimitsCanBeReplacedPerCoordinate) {
+  const Model m = human::build_model(human::Subject{}).model;
+  const int k = m.idx_v("l_ankle_dorsiflexion");
+  const Model n = m.with_position_limits("l_ankle_dorsiflexion", -0.5, 0.6);
+  EXPECT_EQ(n.lower_position_limit()[k], -0.5);
+  EXPECT_EQ(n.upper_position_limit()[k], 0.6);
+  Eigen::VectorXd dl = n.lower_position_limit() - m.lower_position_limit(), du = n.upper_position_limit() - m.upper_position_limit();
+  dl[k] = du[k] = 0.0;
+  EXPECT_EQ(dl.cwiseAbs().maxCoeff(), 0.0);  // nothing else changes
+  EXPECT_EQ(du.cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(m.with_position_limits("l_knee", 0.0, 2.0).upper_position_limit()[m.idx_v("l_knee")], 2.0);  // 1-dof joint by name
+  EXPECT_THROW(m.with_position_limits("l_knee", 1.0, 0.0), std::invalid_argument);      // lower > upper
+  EXPECT_THROW(m.with_position_limits("l_shoulder", 0.0, 1.0), std::invalid_argument);  // 3 coordinates: name one
+  EXPECT_THROW(m.with_position_limits("tail", 0.0, 1.0), std::invalid_argument);
+}
+
+TEST(AtomicFile, WritesWholeFilesAndReportsFailures) {
+  const std::string path = testing::TempDir() + "mcmotion_atomic.txt";
+  io::write_file_atomically(path, "first\n");
+  io::write_file_atomically(path, "second\n");
+  std::ifstream in(path);
+  std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(s, "second\n");
+  EXPECT_FALSE(std::ifstream(path + ".tmp").good());  // no temporary left behind
+  EXPECT_THROW(io::write_file_atomically("/nonexistent_dir/x.txt", "x"), std::runtime_error);
+}

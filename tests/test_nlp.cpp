@@ -205,3 +205,27 @@ TEST(MotionProblem, BadProblemsAreRejected) {
   tiny.degree = 3;  // start ties p0..p2, end ties p1..p3: one group, two positions
   EXPECT_THROW(nlp::MotionProblem(m, {tip}, {"joint2"}, Eigen::VectorXd::Zero(1), tiny, bc), std::invalid_argument);
 }
+
+TEST(ConstraintTerms, BoundsMarginsAndFineGridChecks) {
+  const Model m = planar::model();
+  nlp::FramePlacementConstraint tip(m, "tip_start", "tip", SE3::Identity(), OrientationMatch::None, nlp::FramePlacementConstraint::When::Start);
+  Eigen::VectorXd lo, hi;
+  tip.bounds(lo, hi);
+  EXPECT_EQ(lo.size(), 3);
+  EXPECT_EQ(hi.cwiseAbs().maxCoeff(), 0.0);  // equalities by default
+  tip.set_bounds(Eigen::Vector3d(-0.3, 0, 0), Eigen::Vector3d::Zero());
+  tip.bounds(lo, hi);
+  EXPECT_EQ(lo[0], -0.3);
+  EXPECT_EQ(tip.row_label(0), "x");
+  EXPECT_THROW(tip.set_bounds(Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()), std::invalid_argument);
+  EXPECT_THROW(tip.set_bounds(Eigen::Vector3d::Ones(), Eigen::Vector3d::Zero()), std::invalid_argument);
+
+  nlp::TorqueLimitConstraint tl(m, {0, 2}, 0.1);
+  tl.bounds(lo, hi);
+  EXPECT_NEAR(hi[0], 0.9 * m.effort_limit()[0], 1e-12);  // optimized with the margin
+  tl.check_bounds(lo, hi);
+  EXPECT_EQ(hi[1], m.effort_limit()[2]);                  // reported against the true limit
+  EXPECT_THROW(nlp::TorqueLimitConstraint(m, {0}, 1.0), std::invalid_argument);
+  EXPECT_FALSE(tl.check_everywhere());
+  EXPECT_TRUE(nlp::ContactPlacementConstraint({}).check_everywhere());
+}

@@ -13,6 +13,8 @@ namespace {
 spt::Config ci_config() {
   spt::Config c;
   c.threads = 2;
+  c.nodes_per_span = 3;  // coarser than the study's 5 (CI time)
+  c.torque_limit_margin = 0.1;
   c.scenarios = {{"Sc1", std::nullopt}, {"Sc6", 40.0}, {"Sc7", 50.0}};
   return c;
 }
