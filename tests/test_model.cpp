@@ -92,10 +92,11 @@ TEST(Model, PositionLimitsCanBeReplacedPerCoordinate) {
   const Model n = m.with_position_limits("l_ankle_dorsiflexion", -0.5, 0.6);
   EXPECT_EQ(n.lower_position_limit()[k], -0.5);
   EXPECT_EQ(n.upper_position_limit()[k], 0.6);
-  Eigen::VectorXd dl = n.lower_position_limit() - m.lower_position_limit(), du = n.upper_position_limit() - m.upper_position_limit();
-  dl[k] = du[k] = 0.0;
-  EXPECT_EQ(dl.cwiseAbs().maxCoeff(), 0.0);  // nothing else changes
-  EXPECT_EQ(du.cwiseAbs().maxCoeff(), 0.0);
+  for (int j = 0; j < m.nv(); ++j) {  // nothing else changes (the floating base's limits are infinite)
+    if (j == k) continue;
+    EXPECT_EQ(n.lower_position_limit()[j], m.lower_position_limit()[j]) << j;
+    EXPECT_EQ(n.upper_position_limit()[j], m.upper_position_limit()[j]) << j;
+  }
   EXPECT_EQ(m.with_position_limits("l_knee", 0.0, 2.0).upper_position_limit()[m.idx_v("l_knee")], 2.0);  // 1-dof joint by name
   EXPECT_THROW(m.with_position_limits("l_knee", 1.0, 0.0), std::invalid_argument);      // lower > upper
   EXPECT_THROW(m.with_position_limits("l_shoulder", 0.0, 1.0), std::invalid_argument);  // 3 coordinates: name one

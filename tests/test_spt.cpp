@@ -1,4 +1,4 @@
-// The SPT study end to end on a short scenario list: the healthy case, then knees passive at 50 and
+// The SPT study end to end (the study's settings) on a short scenario list: the healthy case, then knees passive at 50 and
 // 40 N.m (warm-started in that order, as the study does). Checks convergence, the fine-grid constraint
 // check, the prescribed knee torques and the direction of the trend (more FES torque, less hand force);
 // and the configuration's bad-input paths.
@@ -13,8 +13,6 @@ namespace {
 spt::Config ci_config() {
   spt::Config c;
   c.threads = 2;
-  c.nodes_per_span = 3;  // coarser than the study's 5 (CI time)
-  c.torque_limit_margin = 0.1;
   c.scenarios = {{"Sc1", std::nullopt}, {"Sc6", 40.0}, {"Sc7", 50.0}};
   return c;
 }

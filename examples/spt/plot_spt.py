@@ -76,18 +76,20 @@ def fig4(results, scenarios):
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), sharey=True)
     for ax, key, title in ((axes[0], "peak_force_leading_hand", "(a) leading (left) hand"),
                            (axes[1], "peak_force_trailing_hand", "(b) trailing (right) hand")):
-        vals = [s[key] if s.get("success") else 0.0 for s in scenarios]
+        vals = [s[key] for s in scenarios]
         colors = ["0.3" if s["knee_torque"] is None else "tab:blue" for s in scenarios]
         bars = ax.bar(names, vals, color=colors)
         for b, s in zip(bars, scenarios):
-            ax.text(b.get_x() + b.get_width() / 2, b.get_height(), "%.0f" % s[key] if s.get("success") else "failed",
+            if not s.get("success"):  # not accepted: drawn hollow, value marked with *
+                b.set_facecolor("none"), b.set_edgecolor("tab:red"), b.set_hatch("//")
+            ax.text(b.get_x() + b.get_width() / 2, b.get_height(), "%.0f%s" % (s[key], "" if s.get("success") else "*"),
                     ha="center", va="bottom", fontsize=8)
         ax.set_title(title)
         ax.set_xticks(range(len(names)))
-        ax.set_xticklabels([label(s).replace(" ", "\n", 1).replace(" (", "\n(") for s in scenarios], fontsize=8)
+        ax.set_xticklabels([label(s).replace(" (not accepted)", "").replace(" ", "\n", 1) for s in scenarios], fontsize=8)
         ax.grid(axis="y", alpha=0.3)
     axes[0].set_ylabel("peak resultant hand force (N)")
-    fig.suptitle("Maximal forces under the hands (cf. paper Fig. 4)")
+    fig.suptitle("Maximal forces under the hands (cf. paper Fig. 4); * hatched: not accepted (see study_summary)")
     fig.tight_layout()
     save_atomically(fig, os.path.join(results, "fig4_peak_hand_forces.png"), dpi=120)
     plt.close(fig)

@@ -49,11 +49,11 @@ struct Config {
   double unilateral_epsilon = 1.0;  ///< N, smallest normal force of a point
   /// the samples keep joint torques within (1 − margin) of their limits, so that they stay within the
   /// limits between the samples (checked on the fine grid)
-  double torque_limit_margin = 0.05;
+  double torque_limit_margin = 0.1;
   // Cost (eq. 14)
   double a = 1e-2, b = 1e-5, c = 4.0;
   // Trajectory and samples
-  int degree = 5, control_points = 11, nodes_per_span = 5;
+  int degree = 5, control_points = 11, nodes_per_span = 3;
   double duration_min = 0.3, duration_max = 6.0, duration_initial = 1.5;
   double lift_height = 0.05;
   bool rest_acceleration = false;  ///< also q̈ = 0 at both ends (static seat-off and seat-on)  ///< m, rise of the back frame at mid-motion in the initial guess
