@@ -44,6 +44,10 @@ TEST(SptStudy, ThreeScenariosConvergeAndFesReducesHandForces) {
   auto sp = spt::build_scenario(c, c.scenarios[2]);
   const Eigen::VectorXd x = spt::read_solution(run.output + "/Sc7_solution.json", *sp->problem);
   EXPECT_NEAR(sp->problem->duration(x), results[2].duration, 1e-12);
+  // ... and a malformed one is rejected with the reason.
+  mcmotion::io::write_file_atomically(run.output + "/bad.json", R"({"x": ["a"]})");
+  EXPECT_THROW(spt::read_solution(run.output + "/bad.json", *sp->problem), std::invalid_argument);
+  EXPECT_THROW(spt::read_solution(run.output + "/Sc7_summary.json", *sp->problem), std::invalid_argument);  // no "x"
 }
 
 TEST(SptConfig, RejectsBadInput) {

@@ -201,15 +201,21 @@ inline Config config_from_json(const nlohmann::json& j) {
   return c;
 }
 
-inline Config load_config(const std::string& path) {
+/// \brief Parses a JSON file; `what` names it in the errors ("spt config", "solution").
+inline nlohmann::json read_json_file(const std::string& path, const std::string& what) {
   std::ifstream in(path);
-  if (!in) throw std::invalid_argument("spt config: cannot open '" + path + "'");
-  nlohmann::json j;
+  if (!in) throw std::invalid_argument(what + ": cannot open '" + path + "'");
   try {
+    nlohmann::json j;
     in >> j;
+    return j;
   } catch (const nlohmann::json::parse_error& e) {
-    throw std::invalid_argument("spt config: '" + path + "' is not valid JSON: " + e.what());
+    throw std::invalid_argument(what + ": '" + path + "' is not valid JSON: " + e.what());
   }
+}
+
+inline Config load_config(const std::string& path) {
+  const nlohmann::json j = read_json_file(path, "spt config");
   try {
     return config_from_json(j);
   } catch (const nlohmann::json::exception& e) {

@@ -187,16 +187,15 @@ inline nlohmann::json solution_json(const ScenarioProblem& sp, const Eigen::Vect
 
 /// X from a solution file written by solution_json, checked against the problem's size.
 inline Eigen::VectorXd read_solution(const std::string& path, const mcmotion::nlp::MotionProblem& p) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("cannot open solution '" + path + "'");
-  nlohmann::json j;
+  const nlohmann::json j = read_json_file(path, "solution");
+  if (!j.is_object() || !j.contains("x") || !j.at("x").is_array())
+    throw std::invalid_argument("solution '" + path + "' has no array \"x\"");
+  std::vector<double> v;
   try {
-    in >> j;
-  } catch (const nlohmann::json::parse_error& e) {
-    throw std::invalid_argument("solution '" + path + "' is not valid JSON: " + e.what());
+    v = j.at("x").get<std::vector<double>>();
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument("solution '" + path + "': \"x\" must hold numbers (" + e.what() + ")");
   }
-  if (!j.contains("x")) throw std::invalid_argument("solution '" + path + "' has no \"x\"");
-  const auto v = j.at("x").get<std::vector<double>>();
   if (static_cast<int>(v.size()) != p.n_variables())
     throw std::invalid_argument("solution '" + path + "' has " + std::to_string(v.size()) + " variables, the problem " +
                                 std::to_string(p.n_variables()) + " (different spline or model settings)");

@@ -54,7 +54,6 @@ inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const 
     so.max_iterations = cfg.max_iterations;
     so.tolerance = cfg.tolerance;
     so.acceptable_tolerance = cfg.acceptable_tolerance;
-    so.string_options["mu_strategy"] = "adaptive";
     const std::string tag = sc.name;
     so.callback = [&](const mcmotion::nlp::IterationInfo& it) {
       if (!opt.quiet && it.iteration % opt.progress_every == 0)
