@@ -8,7 +8,7 @@
 
 #include "../examples/planar_transfer.hpp"
 #include "../examples/seated_humanoid.hpp"
-#include "test_utils.hpp"
+#include "nlp_checks.hpp"
 
 using namespace mcmotion;
 
@@ -33,47 +33,6 @@ nlp::MotionProblem humanoid_problem(int threads, Eigen::VectorXd& x0) {
   return p;
 }
 
-Eigen::MatrixXd dense_jacobian(nlp::MotionProblem& p, const Eigen::VectorXd& x) {
-  std::vector<int> r, c;
-  p.jacobian_structure(r, c);
-  Eigen::VectorXd v;
-  p.constraint_jacobian(x, v);
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(p.n_constraints(), p.n_variables());
-  for (std::size_t e = 0; e < r.size(); ++e) J(r[e], c[e]) += v[e];
-  return J;
-}
-
-void check_derivatives(nlp::MotionProblem& p, const Eigen::VectorXd& x, double tol) {
-  const Eigen::MatrixXd J = dense_jacobian(p, x);
-  Eigen::VectorXd grad;
-  p.cost_gradient(x, grad);
-  std::vector<int> r, c;
-  p.jacobian_structure(r, c);
-  Eigen::MatrixXi structure = Eigen::MatrixXi::Zero(p.n_constraints(), p.n_variables());
-  for (std::size_t e = 0; e < r.size(); ++e) structure(r[e], c[e]) = 1;
-  double worst_j = 0, worst_g = 0, outside = 0, scale_j = 1, scale_g = 1;
-  for (int k = 0; k < p.n_variables(); ++k) {
-    const double h = 1e-6 * std::max(1.0, std::abs(x[k]));
-    Eigen::VectorXd xp = x, xm = x, gp, gm;
-    xp[k] += h;
-    xm[k] -= h;
-    p.constraints(xp, gp);
-    const double fp = p.cost(xp);
-    p.constraints(xm, gm);
-    const double fm = p.cost(xm);
-    const Eigen::VectorXd col = (gp - gm) / (2 * h);
-    for (int i = 0; i < col.size(); ++i) {
-      if (!structure(i, k)) outside = std::max(outside, std::abs(col[i]));
-      worst_j = std::max(worst_j, std::abs(col[i] - J(i, k)));
-      scale_j = std::max(scale_j, std::abs(col[i]));
-    }
-    worst_g = std::max(worst_g, std::abs((fp - fm) / (2 * h) - grad[k]));
-    scale_g = std::max(scale_g, std::abs(grad[k]));
-  }
-  EXPECT_LT(worst_j, tol * scale_j) << "Jacobian";
-  EXPECT_LT(worst_g, tol * scale_g) << "gradient";
-  EXPECT_LT(outside, 1e-6) << "a finite-difference nonzero lies outside the sparsity structure";
-}
 }  // namespace
 
 TEST(MotionProblem, DerivativesMatchFiniteDifferencesOnThePlanarExample) {
@@ -81,7 +40,7 @@ TEST(MotionProblem, DerivativesMatchFiniteDifferencesOnThePlanarExample) {
   nlp::MotionProblem p = planar::problem(2.0, small_settings(), &qa, &qb);
   Eigen::VectorXd x = planar::initial_guess(p, qa, qb);
   x.head(x.size() - 1) += 0.05 * Eigen::VectorXd::Random(x.size() - 1);
-  check_derivatives(p, x, 1e-6);
+  test::check_derivatives(p, x, 1e-6);
 }
 
 TEST(MotionProblem, UserIntegrandTermsEnterCostAndGradient) {
@@ -95,7 +54,7 @@ TEST(MotionProblem, UserIntegrandTermsEnterCostAndGradient) {
   EXPECT_NEAR(after - before, p.integrand_values()[1], 1e-12 * std::abs(after));
   EXPECT_GT(p.integrand_values()[1], 0.0);
   x.head(x.size() - 1) += 0.05 * Eigen::VectorXd::Random(x.size() - 1);
-  check_derivatives(p, x, 1e-6);
+  test::check_derivatives(p, x, 1e-6);
   EXPECT_THROW(nlp::ContactForceSquaredIntegrand(p.distribution(), {"no_such_contact"}, 1.0), std::invalid_argument);
 }
 
@@ -106,7 +65,7 @@ TEST(MotionProblem, DerivativesMatchFiniteDifferencesOnTheHumanoidWithFourContac
   p.add_constraint(std::make_shared<nlp::FramePlacementConstraint>(p.model(), "seat_start", "seat", SE3::Identity(), OrientationMatch::Yaw,
                                                                    nlp::FramePlacementConstraint::When::Start));
   EXPECT_EQ(p.distribution().n_rows(), 8);
-  check_derivatives(p, x, 2e-6);
+  test::check_derivatives(p, x, 2e-6);
 }
 
 TEST(MotionProblem, OneAndTwoThreadsGiveBitIdenticalResults) {

@@ -42,6 +42,8 @@ struct SolveResult {
   double cost = 0.0;
   Eigen::Vector3d cost_terms = Eigen::Vector3d::Zero();
   double max_violation = 0.0;  ///< at the returned X on the optimization samples
+  double max_truncation = 0.0; ///< interval mode: largest truncation of the interval rows at X (solve_refined)
+  int refinements = 0;         ///< interval mode: re-solves after splitting pieces (solve_refined)
   Eigen::VectorXd x;
   Eigen::VectorXd z_lower, z_upper, lambda;  ///< multipliers (bounds, constraints), for warm starts
 };
@@ -225,6 +227,35 @@ inline SolveResult solve(MotionProblem& problem, const Eigen::VectorXd& x0, cons
     r.status += std::string(" (final point not evaluable: ") + e.what() + ")";
     r.success = false;
   }
+  return r;
+}
+
+/// \brief Interval mode with a truncation guarantee (issue 8): solves, then halves the pieces whose Taylor
+/// truncation exceeds `tolerance` and re-solves from the last solution, until no piece is split or
+/// `max_refinements` re-solves have run. The result carries the final truncation; a grid-only problem is
+/// solved once.
+inline SolveResult solve_refined(MotionProblem& problem, const Eigen::VectorXd& x0, const SolverOptions& options, double tolerance,
+                                 int max_refinements = 3, const SolveResult* warm = nullptr) {
+  SolveResult r = solve(problem, x0, options, warm);
+  if (!problem.has_interval_terms()) return r;
+  for (;;) {
+    const bool more = r.refinements < max_refinements && problem.refine_intervals(r.x, tolerance) > 0;
+    if (!more) break;
+    const int rounds = r.refinements + 1;
+    const double seconds = r.seconds;
+    const int iterations = r.iterations;
+    // The rows changed, so there are no multipliers to warm-start with; a small initial barrier keeps
+    // Ipopt near the previous optimum (with the default mu_init = 0.1 it can wander to another one).
+    SolverOptions again = options;
+    again.numeric_options.emplace("mu_init", 1e-5);
+    again.numeric_options.emplace("bound_push", 1e-8);
+    again.numeric_options.emplace("bound_frac", 1e-8);
+    r = solve(problem, r.x, again);
+    r.refinements = rounds;
+    r.seconds += seconds;
+    r.iterations += iterations;
+  }
+  for (const auto& t : problem.interval_truncation(r.x)) r.max_truncation = std::max(r.max_truncation, t.error);
   return r;
 }
 

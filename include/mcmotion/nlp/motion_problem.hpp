@@ -15,6 +15,13 @@
 ///   ∂y/∂p_{j,i} = ∂y/∂q_j b_i + ∂y/∂q̇_j b_i'/T + ∂y/∂q̈_j b_i''/T²,  ∂y/∂T = −(∂y/∂q̇ · q̇ + 2 ∂y/∂q̈ · q̈)/T.
 /// The Jacobian structure follows from the B-spline supports. Samples are evaluated in parallel with one
 /// workspace per thread; each sample writes its own block, so results do not depend on the thread count.
+///
+/// Whole-interval mode (issue 8, interval_pieces.hpp): a term in Evaluation::Interval has no grid rows;
+/// instead, on every piece of every knot span, the pipeline runs on TaylorJet scalars and the term's rows
+/// are the Bernstein coefficients of its Taylor polynomial (kIntervalOrder + 1 per row), each within the
+/// row's bounds, which bounds the polynomial over the whole piece. Seeds go straight to the control points,
+/// β and T. interval_truncation() measures how far the polynomial is from the pipeline on the piece;
+/// refine_intervals() halves the pieces where that is too large.
 
 #include <chrono>
 #include <map>
@@ -22,6 +29,7 @@
 #include <thread>
 
 #include "mcmotion/math/gauss_legendre.hpp"
+#include "mcmotion/nlp/interval_pieces.hpp"
 #include "mcmotion/nlp/terms.hpp"
 #include "mcmotion/trajectory/trajectory.hpp"
 
@@ -43,12 +51,16 @@ struct MotionProblemSettings {
   int threads = 1;
   bool placement_every_node = false;  ///< contact placement at every Gauss node (else the middle one of each span)
   bool placement_at_ends = false;     ///< also at s = 0 and s = 1 (leave off when the end postures are fixed)
+  Evaluation evaluation = Evaluation::Grid;   ///< how the built-in friction and torque-limit terms are imposed
+  int interval_pieces = 1;                    ///< pieces per knot span in interval mode
+  double interval_equality_tolerance = 1e-3;  ///< |residual| bound of an equality row in interval mode
 };
 
 class MotionProblem {
  public:
   using VectorX = Eigen::VectorXd;
   using VectorJ = Eigen::Matrix<Jet, Eigen::Dynamic, 1>;
+  using VectorT = Eigen::Matrix<TaylorJet, Eigen::Dynamic, 1>;
 
   /// \param constant_torque coordinates held at `targets` by the force distribution (eq. 7)
   /// \param boundary per-coordinate end conditions (fixed / tied control points); empty for none
@@ -59,11 +71,15 @@ class MotionProblem {
         knots_(KnotVector::clamped_uniform(settings.degree, settings.n_ctrl)),
         param_(model.nv(), knots_, boundary),
         fd_(model, contacts_, constant_),
-        fd_j_(model_j_, cast_contacts(contacts_), constant_) {
+        fd_j_(model_j_, cast_contacts<Jet>(contacts_), constant_),
+        model_t_(model.cast<TaylorJet>()),
+        fd_t_(model_t_, cast_contacts<TaylorJet>(contacts_), constant_) {
     if (targets_.size() != fd_.n_constant_torque())
       throw std::invalid_argument("motion problem: " + std::to_string(targets_.size()) + " target torques for " +
                                   std::to_string(fd_.n_constant_torque()) + " constant-torque joints");
     if (settings.threads < 1) throw std::invalid_argument("motion problem: threads must be >= 1");
+    if (settings.interval_pieces < 1) throw std::invalid_argument("motion problem: interval_pieces must be >= 1");
+    if (!(settings.interval_equality_tolerance >= 0.0)) throw std::invalid_argument("motion problem: interval_equality_tolerance must be >= 0");
     if (!(settings.duration_min > 0.0) || settings.duration_max < settings.duration_min)
       throw std::invalid_argument("motion problem: bad duration bounds");
     gram_ = derivative_gram_matrix(knots_, 3);
@@ -76,6 +92,8 @@ class MotionProblem {
     }
     samples_.push_back({1.0, 0.0, -1, {}});
     for (auto& smp : samples_) basis_derivatives(knots_, smp.s, 2, smp.basis);
+    pieces_ = split_spans(knots_, settings.interval_pieces, kIntervalOrder);
+    bernstein_ = taylor_to_bernstein_matrix(kIntervalOrder);
     n_ctrl_vars_ = param_.n_free();
     n_beta_ = settings.optimize_beta ? fd_.n_contacts() : 0;
     n_vars_ = n_ctrl_vars_ + n_beta_ + 1;
@@ -91,8 +109,10 @@ class MotionProblem {
     add_constraint(std::make_shared<ContactPlacementConstraint>(contacts_, settings.placement_every_node, settings.placement_at_ends));
     const double weight = scalar_value(model.total_mass()) * model.gravity().linear.norm();
     add_constraint(std::make_shared<FrictionConstraint>(fd_, settings.unilateral_epsilon,
-                                                        settings.friction_scale > 0.0 ? settings.friction_scale : std::max(weight, 1e-12)));
-    if (!actuated.empty()) add_constraint(std::make_shared<TorqueLimitConstraint>(model, actuated, settings.torque_limit_margin));
+                                                        settings.friction_scale > 0.0 ? settings.friction_scale : std::max(weight, 1e-12)),
+                   settings.evaluation);
+    if (!actuated.empty())
+      add_constraint(std::make_shared<TorqueLimitConstraint>(model, actuated, settings.torque_limit_margin), settings.evaluation);
     if (settings.velocity_limits) {
       vel_ = velocity_bounds(knots_, model.velocity_limit());
     }
@@ -107,11 +127,23 @@ class MotionProblem {
   /// \brief Weighted integral of each integrand at the last evaluated X (same order as integrands()).
   const VectorX& integrand_values() const { return integrand_values_; }
 
-  /// \brief Adds a sample constraint term (call before solving).
-  void add_constraint(std::shared_ptr<ConstraintTerm> term) {
+  /// \brief Adds a constraint term (call before solving), imposed at the samples or over the pieces.
+  void add_constraint(std::shared_ptr<ConstraintTerm> term, Evaluation evaluation = Evaluation::Grid) {
     terms_.push_back(std::move(term));
+    modes_.push_back(evaluation);
     layout_valid_ = false;
   }
+  /// \brief Switches every term called `name` to grid or interval evaluation. Throws if there is none.
+  void set_evaluation(const std::string& name, Evaluation evaluation) {
+    bool found = false;
+    for (std::size_t t = 0; t < terms_.size(); ++t)
+      if (terms_[t]->name() == name) modes_[t] = evaluation, found = true;
+    if (!found) throw std::invalid_argument("motion problem: no constraint term called '" + name + "'");
+    layout_valid_ = false;
+  }
+  Evaluation evaluation(int term) const { return modes_[term]; }
+  bool has_interval_terms() const { return std::find(modes_.begin(), modes_.end(), Evaluation::Interval) != modes_.end(); }
+  const std::vector<IntervalPiece>& pieces() const { return pieces_; }
 
   const Model& model() const { return model_; }
   const KnotVector& knots() const { return knots_; }
@@ -208,9 +240,10 @@ class MotionProblem {
     using std::runtime_error::runtime_error;
   };
 
-  /// \brief Row description for reports: term, sample index, normalized time, row label.
+  /// \brief Row description for reports: term, sample index (-1 on a piece), term row; on a piece, the
+  /// piece index and the Bernstein coefficient.
   struct RowInfo {
-    int term, sample, row;
+    int term, sample, row, piece = -1, coefficient = -1;
   };
   const std::vector<RowInfo>& row_info() {
     build_layout();
@@ -249,7 +282,7 @@ class MotionProblem {
     const SampleInfo si{s, -1, s == 0.0, s == 1.0, 0, 1};
     for (const auto& t : terms_) {
       VectorX val;
-      if (t->active(si) || t->check_everywhere()) {
+      if (t->active(si) || t->check_everywhere() || modes_[&t - terms_.data()] == Evaluation::Interval) {
         val.resize(t->dim());
         t->calc(view, val);
       }
@@ -258,12 +291,84 @@ class MotionProblem {
     return pv;
   }
 
+  /// \brief How far an interval row's Taylor polynomial is from the pipeline on its piece (the truncation
+  /// of the series at kIntervalOrder): the largest |polynomial − double pipeline| over the interval rows at
+  /// `points` evenly spread times of the piece, in the rows' units; +inf where Ω fails.
+  struct PieceTruncation {
+    int piece;
+    double s0, s1, error;
+    std::string where;  ///< term and row of the largest error
+  };
+  std::vector<PieceTruncation> interval_truncation(const VectorX& x, int points = 9) {
+    build_layout();
+    std::vector<PieceTruncation> out;
+    if (interval_terms_.empty()) return out;
+    if (points < 2) throw std::invalid_argument("interval_truncation: need at least 2 points per piece");
+    Workspace ws(*this);
+    const Eigen::MatrixXd P = control_points(x);
+    const VectorX bt = beta(x);
+    for (int p = 0; p < static_cast<int>(pieces_.size()); ++p) {
+      PieceTruncation tr{p, pieces_[p].s0, pieces_[p].s1, 0.0, ""};
+      if (!piece_rows(p, P, duration(x), bt, 0, false, ws)) {
+        tr.error = std::numeric_limits<double>::infinity();
+        tr.where = ws.fdd_t.message;
+        out.push_back(tr);
+        continue;
+      }
+      for (int k = 0; k < points; ++k) {
+        const double tau = -1.0 + 2.0 * k / (points - 1);
+        const PointValues pv = evaluate_at(x, pieces_[p].at(tau));
+        int r = 0;
+        for (int t : interval_terms_) {
+          for (int i = 0; i < terms_[t]->dim(); ++i, ++r) {
+            double poly = 0.0;
+            for (int m = kIntervalOrder; m >= 0; --m) poly = poly * tau + ws.yt[r].c[m].a;
+            const double e = pv.ok ? std::abs(poly - pv.terms[t][i]) : std::numeric_limits<double>::infinity();
+            if (e > tr.error || !(e == e)) {
+              tr.error = e;
+              tr.where = terms_[t]->name() + " " + terms_[t]->row_label(i);
+            }
+          }
+        }
+      }
+      out.push_back(tr);
+    }
+    return out;
+  }
+
+  /// \brief Halves every piece whose truncation exceeds `tolerance` (up to `max_per_span` pieces per knot
+  /// span); returns how many were split. The constraint layout changes: re-solve from x afterwards.
+  int refine_intervals(const VectorX& x, double tolerance, int max_per_span = 16) {
+    const auto tr = interval_truncation(x);
+    std::map<int, int> per_span;
+    for (const auto& pc : pieces_) ++per_span[pc.span];
+    std::vector<IntervalPiece> refined;
+    int split = 0;
+    for (std::size_t p = 0; p < pieces_.size(); ++p) {
+      const IntervalPiece& pc = pieces_[p];
+      if (p < tr.size() && !(tr[p].error <= tolerance) && per_span[pc.span] < max_per_span) {
+        refined.push_back(make_piece(knots_, pc.span, pc.s0, pc.center(), kIntervalOrder));
+        refined.push_back(make_piece(knots_, pc.span, pc.center(), pc.s1, kIntervalOrder));
+        ++per_span[pc.span];
+        ++split;
+      } else {
+        refined.push_back(pc);
+      }
+    }
+    if (split) {
+      pieces_ = std::move(refined);
+      layout_valid_ = false;
+    }
+    return split;
+  }
+
  private:
   struct Sample {
     double s, w;
     int node;
     BasisValues<double> basis;
   };
+  bool grid_active(int term, int k) const { return modes_[term] == Evaluation::Grid && terms_[term]->active(info(k)); }
   SampleInfo info(int k) const {
     return SampleInfo{samples_[k].s, k, k == 0, k + 1 == n_samples(), samples_[k].node, settings_.nodes_per_span};
   }
@@ -277,13 +382,16 @@ class MotionProblem {
     VectorJ qj, vj, aj, betaj, targets_j, yj;
     VectorX y;
     Eigen::MatrixXd dy;  ///< rows x (3 nv + n_contacts)
+    DataTpl<TaylorJet> data_t;
+    ForceDistributionDataTpl<TaylorJet> fdd_t;
+    VectorT qt0, vt0, at0, qt, vt, at, betat, targets_t, yt;
     Workspace(const MotionProblem& p)
-        : data(p.model_), fdd(p.fd_), data_j(p.model_j_), fdd_j(p.fd_j_) {}
+        : data(p.model_), fdd(p.fd_), data_j(p.model_j_), fdd_j(p.fd_j_), data_t(p.model_t_), fdd_t(p.fd_t_) {}
   };
-
-  static std::vector<ContactTpl<Jet>> cast_contacts(const std::vector<Contact>& c) {
-    std::vector<ContactTpl<Jet>> r;
-    for (const auto& k : c) r.push_back(k.cast<Jet>());
+  template <typename S>
+  static std::vector<ContactTpl<S>> cast_contacts(const std::vector<Contact>& c) {
+    std::vector<ContactTpl<S>> r;
+    for (const auto& k : c) r.push_back(k.template cast<S>());
     return r;
   }
 
@@ -298,7 +406,7 @@ class MotionProblem {
     for (std::size_t k = 0; k < samples_.size(); ++k) {
       sample_row0_[k] = static_cast<int>(lo.size());
       for (std::size_t t = 0; t < terms_.size(); ++t) {
-        if (!terms_[t]->active(info(static_cast<int>(k)))) continue;
+        if (!grid_active(static_cast<int>(t), static_cast<int>(k))) continue;
         VectorX l, h;
         terms_[t]->bounds(l, h);
         for (int r = 0; r < terms_[t]->dim(); ++r) {
@@ -308,6 +416,36 @@ class MotionProblem {
         }
       }
       sample_rows_[k] = static_cast<int>(lo.size()) - sample_row0_[k];
+    }
+    // Piece rows: every interval term's rows, each as its kIntervalOrder + 1 Bernstein coefficients.
+    interval_terms_.clear();
+    for (std::size_t t = 0; t < terms_.size(); ++t) {
+      if (modes_[t] != Evaluation::Interval) continue;
+      bool everywhere = true;  // active at every interior sample, or meant to hold everywhere
+      for (int k = 1; k + 1 < n_samples(); ++k) everywhere = everywhere && terms_[t]->active(info(k));
+      everywhere = everywhere || terms_[t]->check_everywhere();
+      if (!everywhere)
+        throw std::invalid_argument("motion problem: term '" + terms_[t]->name() +
+                                    "' is imposed at some samples only (e.g. an end posture); it has no interval evaluation");
+      interval_terms_.push_back(static_cast<int>(t));
+    }
+    piece_rows_ = 0;
+    for (int t : interval_terms_) piece_rows_ += terms_[t]->dim();
+    piece_row0_.assign(pieces_.size(), 0);
+    for (std::size_t p = 0; p < (interval_terms_.empty() ? 0 : pieces_.size()); ++p) {
+      piece_row0_[p] = static_cast<int>(lo.size());
+      for (int t : interval_terms_) {
+        VectorX l, h;
+        terms_[t]->bounds(l, h);
+        for (int r = 0; r < terms_[t]->dim(); ++r) {
+          const double widen = l[r] == h[r] ? settings_.interval_equality_tolerance : 0.0;
+          for (int i = 0; i <= kIntervalOrder; ++i) {
+            lo.push_back(l[r] - widen);
+            hi.push_back(h[r] + widen);
+            row_info_.push_back({t, -1, r, static_cast<int>(p), i});
+          }
+        }
+      }
     }
     n_sample_rows_ = static_cast<int>(lo.size());
     // Linear velocity rows: A [p; T] <= 0 with p = fixed + free.
@@ -339,6 +477,39 @@ class MotionProblem {
       for (int r = 0; r < sample_rows_[k]; ++r)
         for (int v : vars) {
           jac_rows_.push_back(sample_row0_[k] + r);
+          jac_cols_.push_back(v);
+        }
+    }
+    // Piece blocks: the local variables of their knot span (any sample of the span has the same ones).
+    piece_vars_.assign(pieces_.size(), {});
+    piece_seeds_.assign(pieces_.size(), {});
+    piece_nnz0_.assign(pieces_.size(), 0);
+    for (std::size_t p = 0; p < (interval_terms_.empty() ? 0 : pieces_.size()); ++p) {
+      const int first = pieces_[p].first;
+      std::vector<int> vars;
+      for (int j = 0; j < nv; ++j)
+        for (int i = 0; i <= knots_.degree(); ++i)
+          if (param_.variable(j, first + i) >= 0) vars.push_back(param_.variable(j, first + i));
+      for (int c = 0; c < n_beta_; ++c) vars.push_back(n_ctrl_vars_ + c);
+      vars.push_back(duration_index());
+      std::sort(vars.begin(), vars.end());
+      vars.erase(std::unique(vars.begin(), vars.end()), vars.end());
+      // What each local variable moves: control points (coordinate j, local index i), a β, or T.
+      std::vector<PieceSeed> seeds(vars.size());
+      auto col_of = [&](int v) { return static_cast<int>(std::lower_bound(vars.begin(), vars.end(), v) - vars.begin()); };
+      for (int j = 0; j < nv; ++j)
+        for (int i = 0; i <= knots_.degree(); ++i) {
+          const int v = param_.variable(j, first + i);
+          if (v >= 0) seeds[col_of(v)].points.push_back({j, i});
+        }
+      for (int c = 0; c < n_beta_; ++c) seeds[col_of(n_ctrl_vars_ + c)].beta = c;
+      seeds[col_of(duration_index())].duration = true;
+      piece_vars_[p] = vars;
+      piece_seeds_[p] = seeds;
+      piece_nnz0_[p] = static_cast<int>(jac_rows_.size());
+      for (int r = 0; r < piece_rows_ * (kIntervalOrder + 1); ++r)
+        for (int v : vars) {
+          jac_rows_.push_back(piece_row0_[p] + r);
           jac_cols_.push_back(v);
         }
     }
@@ -384,14 +555,18 @@ class MotionProblem {
     const Eigen::MatrixXd P = control_points(x);
     const double T = duration(x);
     const VectorX bt = beta(x);
-    const int ns = n_samples(), nthreads = std::min(settings_.threads, ns);
+    const int ns = n_samples(), np = interval_terms_.empty() ? 0 : static_cast<int>(pieces_.size());
+    const int nthreads = std::min(settings_.threads, ns + np);
     while (static_cast<int>(workspaces_.size()) < nthreads) workspaces_.push_back(std::make_unique<Workspace>(*this));
     std::vector<VectorX> sample_cost(ns);
     std::vector<VectorX> sample_cost_grad(ns);
     std::vector<std::string> errors(nthreads);
     auto work = [&](int tid) {
       try {
-        for (int k = tid; k < ns; k += nthreads) evaluate_sample(k, P, T, bt, derivatives, *workspaces_[tid], sample_cost[k], sample_cost_grad[k]);
+        for (int k = tid; k < ns + np; k += nthreads) {
+          if (k < ns) evaluate_sample(k, P, T, bt, derivatives, *workspaces_[tid], sample_cost[k], sample_cost_grad[k]);
+          else evaluate_piece(k - ns, P, T, bt, derivatives, *workspaces_[tid]);
+        }
       } catch (const std::exception& e) {
         errors[tid] = e.what();
       }
@@ -465,7 +640,7 @@ class MotionProblem {
       const SampleView<double> view{model_, ws.data, fd_, ws.fdd, ws.q, ws.v, ws.a, smp.s, k, is_first, is_last};
       int r = sample_row0_[k];
       for (const auto& t : terms_) {
-        if (!t->active(info(k))) continue;
+        if (!grid_active(static_cast<int>(&t - terms_.data()), k)) continue;
         t->calc(view, g_.segment(r, t->dim()));
         r += t->dim();
       }
@@ -504,7 +679,7 @@ class MotionProblem {
       const SampleView<Jet> view{model_j_, ws.data_j, fd_j_, ws.fdd_j, ws.qj, ws.vj, ws.aj, smp.s, k, is_first, is_last};
       int r = 0;
       for (const auto& t : terms_) {
-        if (!t->active(info(k))) continue;
+        if (!grid_active(static_cast<int>(&t - terms_.data()), k)) continue;
         t->calc(view, ws.yj.segment(r, t->dim()));
         r += t->dim();
       }
@@ -534,6 +709,82 @@ class MotionProblem {
     cost_grad[col_of(duration_index())] += smp.w * L;
   }
 
+  /// What a local variable of a piece moves: control points (coordinate, index in the span's window), a β, T.
+  struct PieceSeed {
+    std::vector<std::pair<int, int>> points;
+    int beta = -1;
+    bool duration = false;
+  };
+
+  /// Taylor series of the interval terms' rows on piece p (values; with `seeds`, the derivative parts along
+  /// the local variables [z0, z0 + kJetWidth) of the piece). Returns false with the reason if Ω fails.
+  bool piece_rows(int p, const Eigen::MatrixXd& P, double T, const VectorX& bt, int z0, bool seeds, Workspace& ws) const {
+    const IntervalPiece& pc = pieces_[p];
+    if (z0 == 0) piece_series(pc, P, T, ws.qt0, ws.vt0, ws.at0);
+    ws.qt = ws.qt0;
+    ws.vt = ws.vt0;
+    ws.at = ws.at0;
+    ws.betat = bt.cast<TaylorJet>();
+    ws.targets_t = targets_.cast<TaylorJet>();
+    if (seeds) {
+      const auto& sd = piece_seeds_[p];
+      for (int d = 0; d < kJetWidth && z0 + d < static_cast<int>(sd.size()); ++d) {
+        const PieceSeed& e = sd[z0 + d];
+        for (const auto& [j, i] : e.points)
+          for (int m = 0; m <= kIntervalOrder; ++m) {
+            ws.qt[j].c[m].v[d] += pc.G[0](m, i);
+            ws.vt[j].c[m].v[d] += pc.G[1](m, i) / T;
+            ws.at[j].c[m].v[d] += pc.G[2](m, i) / (T * T);
+          }
+        if (e.beta >= 0) ws.betat[e.beta].c[0].v[d] = 1.0;
+        if (e.duration)
+          for (int j = 0; j < model_.nv(); ++j)
+            for (int m = 0; m <= kIntervalOrder; ++m) {
+              ws.vt[j].c[m].v[d] = -ws.vt0[j].c[m].a / T;
+              ws.at[j].c[m].v[d] = -2.0 * ws.at0[j].c[m].a / T;
+            }
+      }
+    }
+    if (!fd_t_.compute(model_t_, ws.data_t, ws.qt, ws.vt, ws.at, ws.betat, ws.targets_t, ws.fdd_t)) return false;
+    const SampleView<TaylorJet> view{model_t_, ws.data_t, fd_t_, ws.fdd_t, ws.qt, ws.vt, ws.at, pc.center(), -1, false, false};
+    ws.yt.resize(piece_rows_);
+    int r = 0;
+    for (int t : interval_terms_) {
+      terms_[t]->calc(view, ws.yt.segment(r, terms_[t]->dim()));
+      r += terms_[t]->dim();
+    }
+    return true;
+  }
+
+  /// Bernstein coefficients of every interval row of piece p into g (and the Jacobian block).
+  void evaluate_piece(int p, const Eigen::MatrixXd& P, double T, const VectorX& bt, bool derivatives, Workspace& ws) {
+    constexpr int N1 = kIntervalOrder + 1;
+    const int nloc = static_cast<int>(piece_vars_[p].size());
+    for (int z0 = 0; z0 < (derivatives ? nloc : 1); z0 += kJetWidth) {
+      if (!piece_rows(p, P, T, bt, z0, derivatives, ws))
+        throw EvaluationError("piece " + std::to_string(p) + " (s in [" + std::to_string(pieces_[p].s0) + ", " +
+                              std::to_string(pieces_[p].s1) + "]): " + ws.fdd_t.message);
+      for (int r = 0; r < piece_rows_; ++r) {
+        const TaylorJet& y = ws.yt[r];
+        for (int i = 0; i < N1; ++i) {
+          const int row = r * N1 + i;
+          if (z0 == 0) {
+            double val = 0.0;
+            for (int m = 0; m < N1; ++m) val += bernstein_(i, m) * y.c[m].a;
+            g_[piece_row0_[p] + row] = val;
+          }
+          if (!derivatives) continue;
+          const int e0 = piece_nnz0_[p] + row * nloc;
+          for (int d = 0; d < kJetWidth && z0 + d < nloc; ++d) {
+            double dv = 0.0;
+            for (int m = 0; m < N1; ++m) dv += bernstein_(i, m) * y.c[m].v[d];
+            jac_values_[e0 + z0 + d] = dv;
+          }
+        }
+      }
+    }
+  }
+
   Model model_;
   ModelTpl<Jet> model_j_;
   std::vector<Contact> contacts_;
@@ -544,6 +795,15 @@ class MotionProblem {
   ControlPointParameterization param_;
   ForceDistribution fd_;
   ForceDistributionTpl<Jet> fd_j_;
+  ModelTpl<TaylorJet> model_t_;
+  ForceDistributionTpl<TaylorJet> fd_t_;
+  std::vector<Evaluation> modes_;
+  std::vector<IntervalPiece> pieces_;
+  Eigen::MatrixXd bernstein_;
+  std::vector<int> interval_terms_, piece_row0_, piece_nnz0_;
+  int piece_rows_ = 0;  ///< interval rows per piece before the Bernstein expansion
+  std::vector<std::vector<int>> piece_vars_;
+  std::vector<std::vector<PieceSeed>> piece_seeds_;
   Eigen::MatrixXd gram_;
   std::vector<Sample> samples_;
   std::vector<std::shared_ptr<ConstraintTerm>> terms_;

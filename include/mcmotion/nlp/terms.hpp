@@ -11,6 +11,7 @@
 #include "mcmotion/contact/force_distribution.hpp"
 #include "mcmotion/contact/friction.hpp"
 #include "mcmotion/math/jet.hpp"
+#include "mcmotion/math/taylor.hpp"
 
 namespace mcmotion {
 namespace nlp {
@@ -18,6 +19,28 @@ namespace nlp {
 /// Jet width of the derivative passes (widths other than 4, 8, 16 compile badly with GCC 12).
 constexpr int kJetWidth = 8;
 using Jet = ceres::Jet<double, kJetWidth>;
+/// Truncation order of the whole-interval evaluation (one above the default spline degree 5, so q itself is
+/// exact on a piece) and its scalar: Taylor coefficients carrying Jet derivatives.
+constexpr int kIntervalOrder = 6;
+using TaylorJet = Taylor<Jet, kIntervalOrder>;
+
+/// How a constraint term is imposed: at the time samples (Grid) or over every piece of the motion through
+/// the Bernstein coefficients of its Taylor polynomial (Interval, issue 8).
+enum class Evaluation { Grid, Interval };
+
+/// The contacts of a term for each scalar it is evaluated with.
+struct ContactCopies {
+  Contact d;
+  ContactTpl<Jet> j;
+  ContactTpl<TaylorJet> t;
+  explicit ContactCopies(const Contact& c) : d(c), j(c.cast<Jet>()), t(c.cast<TaylorJet>()) {}
+  template <typename S>
+  const ContactTpl<S>& get() const {
+    if constexpr (std::is_same<S, double>::value) return d;
+    else if constexpr (std::is_same<S, Jet>::value) return j;
+    else return t;
+  }
+};
 
 /// \brief Everything known at one sample, for any scalar.
 template <typename Scalar>
@@ -63,6 +86,8 @@ class ConstraintTerm {
   virtual std::string row_label(int row) const { return std::to_string(row); }
   virtual void calc(const SampleView<double>& view, Eigen::Ref<Eigen::VectorXd> out) const = 0;
   virtual void calc(const SampleView<Jet>& view, Eigen::Ref<Eigen::Matrix<Jet, Eigen::Dynamic, 1>> out) const = 0;
+  /// On a piece: `view` holds Taylor polynomials in τ (view.s is the piece centre).
+  virtual void calc(const SampleView<TaylorJet>& view, Eigen::Ref<Eigen::Matrix<TaylorJet, Eigen::Dynamic, 1>> out) const = 0;
 };
 
 /// \brief Implements both calc overloads from `template <typename S> void compute(view, out) const`.
@@ -73,6 +98,9 @@ class ConstraintTermT : public ConstraintTerm {
     static_cast<const Derived*>(this)->compute(view, out);
   }
   void calc(const SampleView<Jet>& view, Eigen::Ref<Eigen::Matrix<Jet, Eigen::Dynamic, 1>> out) const final {
+    static_cast<const Derived*>(this)->compute(view, out);
+  }
+  void calc(const SampleView<TaylorJet>& view, Eigen::Ref<Eigen::Matrix<TaylorJet, Eigen::Dynamic, 1>> out) const final {
     static_cast<const Derived*>(this)->compute(view, out);
   }
 };
@@ -145,9 +173,11 @@ class ContactForceSquaredIntegrand : public IntegrandTermT<ContactForceSquaredIn
 class ContactPlacementConstraint : public ConstraintTermT<ContactPlacementConstraint> {
  public:
   explicit ContactPlacementConstraint(std::vector<Contact> contacts, bool every_node = false, bool at_ends = false)
-      : contacts_(std::move(contacts)), every_node_(every_node), at_ends_(at_ends) {
-    for (const auto& c : contacts_) dim_ += contact_placement_dim(c);
-    for (const auto& c : contacts_) jet_contacts_.push_back(c.cast<Jet>());
+      : every_node_(every_node), at_ends_(at_ends) {
+    for (const auto& c : contacts) {
+      dim_ += contact_placement_dim(c);
+      contacts_.emplace_back(c);
+    }
   }
   std::string name() const override { return "contact_placement"; }
   bool check_everywhere() const override { return true; }
@@ -161,9 +191,9 @@ class ContactPlacementConstraint : public ConstraintTermT<ContactPlacementConstr
     hi.setZero(dim_);
   }
   std::string row_label(int row) const override {
-    for (const auto& c : contacts_) {
-      const int d = contact_placement_dim(c);
-      if (row < d) return c.name + " row " + std::to_string(row);
+    for (const auto& cc : contacts_) {
+      const int d = contact_placement_dim(cc.d);
+      if (row < d) return cc.d.name + " row " + std::to_string(row);
       row -= d;
     }
     return "?";
@@ -171,8 +201,8 @@ class ContactPlacementConstraint : public ConstraintTermT<ContactPlacementConstr
   template <typename S, typename Out>
   void compute(const SampleView<S>& v, Out& out) const {
     int r = 0;
-    for (std::size_t k = 0; k < contacts_.size(); ++k) {
-      const auto& c = contacts_of<S>()[k];
+    for (const auto& cc : contacts_) {
+      const auto& c = cc.get<S>();
       const int d = contact_placement_dim(c);
       contact_placement_residual(v.model, v.data, c, out.segment(r, d));
       r += d;
@@ -180,13 +210,7 @@ class ContactPlacementConstraint : public ConstraintTermT<ContactPlacementConstr
   }
 
  private:
-  template <typename S>
-  const std::vector<ContactTpl<S>>& contacts_of() const {
-    if constexpr (std::is_same<S, double>::value) return contacts_;
-    else return jet_contacts_;
-  }
-  std::vector<Contact> contacts_;
-  std::vector<ContactTpl<Jet>> jet_contacts_;
+  std::vector<ContactCopies> contacts_;
   bool every_node_, at_ends_;
   int dim_ = 0;
 };
@@ -273,12 +297,9 @@ class FramePlacementConstraint : public ConstraintTermT<FramePlacementConstraint
   enum class When { Start, End, Always };
   FramePlacementConstraint(const Model& model, const std::string& name, const std::string& frame, const SE3& target,
                            OrientationMatch orientation, When when)
-      : name_(name), when_(when) {
-    contact_ = make_contact(model, name, frame, {ContactPoint{}}, target, orientation);
-    jet_contact_ = contact_.cast<Jet>();
-  }
+      : name_(name), when_(when), contact_(make_contact(model, name, frame, {ContactPoint{}}, target, orientation)) {}
   std::string name() const override { return name_; }
-  int dim() const override { return contact_placement_dim(contact_); }
+  int dim() const override { return contact_placement_dim(contact_.d); }
   /// \brief Replaces the equalities by lower <= residual <= upper (e.g. a frame anywhere along a seat):
   /// rows as contact_placement_residual (masked world position rows, then orientation rows).
   void set_bounds(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
@@ -295,7 +316,7 @@ class FramePlacementConstraint : public ConstraintTermT<FramePlacementConstraint
     const char* pos[] = {"x", "y", "z"};
     int k = 0;
     for (int a = 0; a < 3; ++a)
-      if (contact_.position_mask[a] && k++ == row) return pos[a];
+      if (contact_.d.position_mask[a] && k++ == row) return pos[a];
     return "orientation " + std::to_string(row - k);
   }
   bool active(const SampleInfo& i) const override {
@@ -303,16 +324,14 @@ class FramePlacementConstraint : public ConstraintTermT<FramePlacementConstraint
   }
   template <typename S, typename Out>
   void compute(const SampleView<S>& v, Out& out) const {
-    if constexpr (std::is_same<S, double>::value) contact_placement_residual(v.model, v.data, contact_, out);
-    else contact_placement_residual(v.model, v.data, jet_contact_, out);
+    contact_placement_residual(v.model, v.data, contact_.get<S>(), out);
   }
 
  private:
   std::string name_;
   When when_;
   Eigen::VectorXd lo_, hi_;
-  Contact contact_;
-  ContactTpl<Jet> jet_contact_;
+  ContactCopies contact_;
 };
 
 /// \brief Box bounds on the centre of mass (world) at every sample (use ±inf for free axes).

@@ -1,0 +1,181 @@
+// Constraints over whole pieces of the motion (issue 8): exact derivatives of the Bernstein rows, a
+// solution that holds between the samples where the grid solution does not, truncation and refinement.
+#include <mcmotion/nlp/ipopt_solver.hpp>
+#include <mcmotion/nlp/report.hpp>
+
+#include "../examples/planar_transfer.hpp"
+#include "../examples/seated_humanoid.hpp"
+#include "nlp_checks.hpp"
+
+using namespace mcmotion;
+
+namespace {
+nlp::MotionProblemSettings planar_settings(nlp::Evaluation e, int pieces = 1) {
+  nlp::MotionProblemSettings s;
+  s.degree = 5;
+  s.n_ctrl = 9;
+  s.evaluation = e;
+  s.interval_pieces = pieces;
+  return s;
+}
+
+// Worst violation of every inequality term against its optimization bounds, on 100 points per knot span.
+struct DenseCheck {
+  double worst = 0.0;
+  std::string where;
+};
+DenseCheck dense_check(const nlp::MotionProblem& p, const Eigen::VectorXd& x) {
+  DenseCheck out;
+  const int n = 100 * static_cast<int>(p.knots().spans().size());
+  for (int k = 0; k <= n; ++k) {
+    const double s = double(k) / n;
+    const auto pv = p.evaluate_at(x, s);
+    EXPECT_TRUE(pv.ok) << pv.message;
+    for (std::size_t t = 0; t < p.terms().size(); ++t) {
+      if (p.terms()[t]->name() == "contact_placement" || pv.terms[t].size() == 0) continue;
+      Eigen::VectorXd lo, hi;
+      p.terms()[t]->bounds(lo, hi);
+      for (int r = 0; r < lo.size(); ++r) {
+        const double v = std::max(lo[r] - pv.terms[t][r], pv.terms[t][r] - hi[r]);
+        if (v > out.worst) out = {v, p.terms()[t]->name() + " " + p.terms()[t]->row_label(r) + " at s = " + std::to_string(s)};
+      }
+    }
+  }
+  return out;
+}
+
+// The planar example with its joint torques limited to 70 % of the grid optimum's peak (so the limit is
+// active and binds between the samples).
+double torque_peak(const nlp::MotionProblem& p, const Eigen::VectorXd& x) {
+  double peak = 0.0;
+  for (int k = 0; k <= 400; ++k) {
+    const auto pv = p.evaluate_at(x, k / 400.0);
+    peak = std::max({peak, std::abs(pv.tau[0]), std::abs(pv.tau[2])});
+  }
+  return peak;
+}
+}  // namespace
+
+TEST(IntervalMode, LayoutHasOneBernsteinRowPerCoefficient) {
+  Eigen::Vector3d qa, qb;
+  nlp::MotionProblem grid = planar::problem(2.0, planar_settings(nlp::Evaluation::Grid), &qa, &qb);
+  nlp::MotionProblem iv = planar::problem(2.0, planar_settings(nlp::Evaluation::Interval, 2), &qa, &qb);
+  // Friction (2 rows) and torque limits (2 actuated joints) leave the grid: 4 rows per sample, and come
+  // back as 4 x (order + 1) rows on each of 2 x 4 pieces.
+  EXPECT_EQ(grid.n_constraints() - iv.n_constraints(), 4 * grid.n_samples() - 4 * (nlp::kIntervalOrder + 1) * 8);
+  EXPECT_EQ(iv.pieces().size(), 8u);
+  EXPECT_TRUE(iv.has_interval_terms());
+  EXPECT_THROW(iv.set_evaluation("no_such_term", nlp::Evaluation::Interval), std::invalid_argument);
+  // A term imposed at the ends only has no interval evaluation.
+  iv.add_constraint(std::make_shared<nlp::FramePlacementConstraint>(iv.model(), "tip_start", "tip", SE3::Identity(),
+                                                                    OrientationMatch::None, nlp::FramePlacementConstraint::When::Start),
+                    nlp::Evaluation::Interval);
+  EXPECT_THROW(iv.n_constraints(), std::invalid_argument);
+}
+
+TEST(IntervalMode, DerivativesMatchFiniteDifferencesOnThePlanarExample) {
+  Eigen::Vector3d qa, qb;
+  for (int pieces : {1, 2}) {
+    nlp::MotionProblem p = planar::problem(2.0, planar_settings(nlp::Evaluation::Interval, pieces), &qa, &qb);
+    p.set_evaluation("contact_placement", nlp::Evaluation::Interval);
+    Eigen::VectorXd x = planar::initial_guess(p, qa, qb);
+    x.head(x.size() - 1) += 0.05 * Eigen::VectorXd::Random(x.size() - 1);
+    test::check_derivatives(p, x, 1e-6);
+  }
+}
+
+TEST(IntervalMode, DerivativesMatchFiniteDifferencesOnTheHumanoidWithFourContacts) {
+  static const human::HumanModel h = seated::model();
+  nlp::MotionProblemSettings s;
+  s.degree = 5;
+  s.n_ctrl = 6;
+  s.nodes_per_span = 2;
+  s.evaluation = nlp::Evaluation::Interval;
+  nlp::MotionProblem p = seated::problem(h, s);
+  const Eigen::VectorXd x = seated::perturbed_sitting(h, p);
+  test::check_derivatives(p, x, 2e-6);
+}
+
+TEST(IntervalMode, OneAndTwoThreadsGiveBitIdenticalResults) {
+  Eigen::Vector3d qa, qb;
+  auto s = planar_settings(nlp::Evaluation::Interval, 2);
+  nlp::MotionProblem p1 = planar::problem(2.0, s, &qa, &qb);
+  s.threads = 2;
+  nlp::MotionProblem p2 = planar::problem(2.0, s, &qa, &qb);
+  const Eigen::VectorXd x = planar::initial_guess(p1, qa, qb);
+  Eigen::VectorXd g1, g2, j1, j2;
+  p1.constraints(x, g1);
+  p2.constraints(x, g2);
+  p1.constraint_jacobian(x, j1);
+  p2.constraint_jacobian(x, j2);
+  EXPECT_TRUE(g1 == g2);
+  EXPECT_TRUE(j1 == j2);
+}
+
+// With an active torque limit, the grid solution exceeds it between samples; the interval solution holds
+// it everywhere (dense check: 100 points per span) within the solver tolerance plus the truncation.
+TEST(IntervalMode, SolutionHoldsBetweenSamplesWhereTheGridSolutionDoesNot) {
+  Eigen::Vector3d qa, qb;
+  nlp::MotionProblem free_problem = planar::problem(2.0, planar_settings(nlp::Evaluation::Grid), &qa, &qb);
+  const nlp::SolveResult free_solution = nlp::solve(free_problem, planar::initial_guess(free_problem, qa, qb));
+  ASSERT_TRUE(free_solution.success) << free_solution.status;
+  const double peak = torque_peak(free_problem, free_solution.x);
+  const double margin = 1.0 - 0.7 * peak / free_problem.model().effort_limit()[0];
+
+  auto limited = [&](nlp::Evaluation e) {
+    auto s = planar_settings(e);
+    s.torque_limit_margin = margin;
+    return planar::problem(2.0, s, &qa, &qb);
+  };
+  nlp::MotionProblem grid = limited(nlp::Evaluation::Grid);
+  const nlp::SolveResult gs = nlp::solve(grid, free_solution.x);
+  ASSERT_TRUE(gs.success) << gs.status;
+  const DenseCheck gd = dense_check(grid, gs.x);
+
+  nlp::MotionProblem iv = limited(nlp::Evaluation::Interval);
+  const nlp::SolveResult is = nlp::solve_refined(iv, free_solution.x, {}, 1e-5);
+  ASSERT_TRUE(is.success) << is.status;
+  const DenseCheck id = dense_check(iv, is.x);
+  const double truncation = is.max_truncation;
+  std::printf("torque limit %.3f N m: grid worst %.3e (%s); interval worst %.3e (%s), truncation %.3e, %zu pieces after %d "
+              "refinements; cost grid %.6f interval %.6f\n",
+              0.7 * peak, gd.worst, gd.where.c_str(), id.worst, id.where.c_str(), truncation, iv.pieces().size(), is.refinements, gs.cost,
+              is.cost);
+  EXPECT_GT(gd.worst, 1e-4) << "the grid solution should exceed the active limit between samples";
+  EXPECT_LE(id.worst, 1e-6 + truncation) << id.where;
+  EXPECT_LE(truncation, 1e-5);
+  EXPECT_GE(is.cost, gs.cost - 1e-6);  // the interval constraints are tighter (by the hull gap)
+  EXPECT_LT(is.cost, 1.01 * gs.cost);
+}
+
+// Refinement halves the pieces whose truncation is above the tolerance, and only those.
+TEST(IntervalMode, RefinementSplitsPiecesAboveTheTolerance) {
+  Eigen::Vector3d qa, qb;
+  nlp::MotionProblem p = planar::problem(2.0, planar_settings(nlp::Evaluation::Interval), &qa, &qb);
+  const Eigen::VectorXd x = planar::initial_guess(p, qa, qb);
+  auto tr = p.interval_truncation(x);
+  ASSERT_EQ(tr.size(), p.pieces().size());
+  std::vector<double> err;
+  for (const auto& t : tr) err.push_back(t.error);
+  const double tol = *std::max_element(err.begin(), err.end()) * 0.5;
+  const int above = static_cast<int>(std::count_if(err.begin(), err.end(), [&](double e) { return e > tol; }));
+  const int rows = p.n_constraints();
+  EXPECT_EQ(p.refine_intervals(x, tol), above);
+  EXPECT_EQ(static_cast<int>(p.pieces().size()), static_cast<int>(err.size()) + above);
+  EXPECT_GT(p.n_constraints(), rows);
+  // Halving a piece divides its truncation by about 2^(order+1) once the series converges (here > 30x);
+  // the pieces below the tolerance are kept as they were.
+  const auto after = p.interval_truncation(x);
+  std::size_t k = 0;
+  for (double e : err) {
+    if (e > tol) {
+      EXPECT_LT(std::max(after[k].error, after[k + 1].error), e / 30.0) << "piece " << k;
+      k += 2;
+    } else {
+      EXPECT_EQ(after[k].error, e);
+      k += 1;
+    }
+  }
+  EXPECT_EQ(k, after.size());
+  EXPECT_EQ(p.refine_intervals(x, 1e300), 0);
+}
