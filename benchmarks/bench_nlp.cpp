@@ -1,6 +1,8 @@
 // One full evaluation of the SPT-sized motion problem (35 dof, 4 contacts / 10 point forces, N_e = 2,
 // degree 5, 10 control points, 3 Gauss nodes per span: 17 samples): values only (f, g) and with
-// derivatives (∇f, sparse Jacobian), beside one double RNEA of the same model in the same run.
+// derivatives (∇f, sparse Jacobian), beside one double RNEA of the same model in the same run; and the
+// same with the friction and torque-limit terms over whole knot spans (interval mode, issue 8: 5 pieces
+// replace the 15 interior samples of those terms).
 #include <benchmark/benchmark.h>
 
 #include "../examples/seated_humanoid.hpp"
@@ -12,13 +14,14 @@ struct Fixture {
   human::HumanModel h = seated::model();
   nlp::MotionProblem p;
   Eigen::VectorXd x0, x1;
-  explicit Fixture(int threads) : p(seated::problem(h, settings(threads))) {
+  explicit Fixture(int threads, nlp::Evaluation e = nlp::Evaluation::Grid) : p(seated::problem(h, settings(threads, e))) {
     x0 = seated::perturbed_sitting(h, p);
     x1 = x0;
     x1[0] += 1e-9;  // alternate two points so that the evaluation cache never hits
   }
-  static nlp::MotionProblemSettings settings(int threads) {
+  static nlp::MotionProblemSettings settings(int threads, nlp::Evaluation e) {
     nlp::MotionProblemSettings s;
+    s.evaluation = e;
     s.degree = 5;
     s.n_ctrl = 10;
     s.nodes_per_span = 3;
@@ -46,7 +49,7 @@ void BM_EvaluateValues(benchmark::State& st) {
   st.counters["samples"] = f.p.n_samples();
 }
 void BM_EvaluateWithDerivatives(benchmark::State& st) {
-  Fixture f(static_cast<int>(st.range(0)));
+  Fixture f(static_cast<int>(st.range(0)), st.range(1) ? nlp::Evaluation::Interval : nlp::Evaluation::Grid);
   Eigen::VectorXd grad, jac;
   bool flip = false;
   for (auto _ : st) {
@@ -56,9 +59,10 @@ void BM_EvaluateWithDerivatives(benchmark::State& st) {
     benchmark::DoNotOptimize(jac.data());
   }
   st.counters["nnz"] = f.p.jacobian_nnz();
+  st.counters["pieces"] = f.p.has_interval_terms() ? static_cast<double>(f.p.pieces().size()) : 0.0;
 }
 }  // namespace
 
 BENCHMARK(BM_RneaBaseline);
 BENCHMARK(BM_EvaluateValues)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_EvaluateWithDerivatives)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EvaluateWithDerivatives)->Args({1, 0})->Args({2, 0})->Args({1, 1})->Unit(benchmark::kMillisecond);

@@ -11,6 +11,8 @@ int main(int argc, char** argv) {
     std::vector<std::string> only;
     std::optional<double> knee_torque, mass, height;
     std::optional<int> threads, control_points, max_iterations;
+    std::optional<std::string> evaluation;
+    std::optional<double> torque_margin;
     bool no_warm_start = false;
   } opt;
   spt::RunOptions run;
@@ -24,6 +26,8 @@ int main(int argc, char** argv) {
   app.add_option("-j,--threads", opt.threads, "override: evaluation threads");
   app.add_option("--control-points", opt.control_points, "override: control points per coordinate");
   app.add_option("--max-iterations", opt.max_iterations, "override: Ipopt iteration limit");
+  app.add_option("--evaluation", opt.evaluation, "override: constraints between samples, \"grid\" or \"interval\" (issue 8)");
+  app.add_option("--torque-margin", opt.torque_margin, "override: torque-limit margin at the samples (fraction)");
   app.add_option("--initial", run.initial, "start from this solution file (a *_solution.json of the same settings)");
   app.add_option("--progress-every", run.progress_every, "print a progress line every N Ipopt iterations")->capture_default_str();
   app.add_flag("--no-warm-start", opt.no_warm_start, "start every scenario from the initial guess");
@@ -41,6 +45,8 @@ int main(int argc, char** argv) {
     if (opt.control_points) cfg.control_points = *opt.control_points;
     if (opt.max_iterations) cfg.max_iterations = *opt.max_iterations;
     if (opt.no_warm_start) cfg.warm_start = false;
+    if (opt.evaluation) cfg.evaluation = *opt.evaluation;
+    if (opt.torque_margin) cfg.torque_limit_margin = *opt.torque_margin;
     if (opt.knee_torque)
       for (auto& s : cfg.scenarios)
         if (s.knee_torque) s.knee_torque = *opt.knee_torque;

@@ -64,7 +64,13 @@ struct Config {
   /// contact placement, body-weight units of the friction rows, N·m of torque limits) for a scenario to be accepted
   double acceptable_violation = 0.02;
   int threads = 2;
-  bool warm_start = true;  ///< start a scenario from the solution of the neighbouring knee torque
+  bool warm_start = true;
+  // Constraints between the samples (issue 8): "grid" or "interval" evaluation of the listed terms.
+  std::string evaluation = "grid";
+  std::vector<std::string> interval_terms = {"torque_limit"};
+  int interval_pieces = 1;                ///< pieces per knot span to start from
+  double truncation_tolerance = 1e-2;     ///< in the rows' units (N·m for torques); pieces above are halved
+  int max_refinements = 2;  ///< start a scenario from the solution of the neighbouring knee torque
   std::vector<Scenario> scenarios = {{"Sc1", std::nullopt}, {"Sc2", 0.0},  {"Sc3", 10.0}, {"Sc4", 20.0},
                                      {"Sc5", 30.0},         {"Sc6", 40.0}, {"Sc7", 50.0}};
 
@@ -87,6 +93,9 @@ struct Config {
     need(threads >= 1, "threads must be >= 1");
     need(torque_limit_margin >= 0 && torque_limit_margin < 1, "solver.torque_limit_margin must be in [0, 1)");
     need(max_iterations >= 1, "max_iterations must be >= 1");
+    need(evaluation == "grid" || evaluation == "interval", "constraints.evaluation must be \"grid\" or \"interval\"");
+    need(interval_pieces >= 1 && interval_pieces <= 16, "constraints.interval_pieces must be in 1..16");
+    need(truncation_tolerance > 0 && max_refinements >= 0, "constraints: truncation_tolerance > 0 and max_refinements >= 0");
     need(!scenarios.empty(), "no scenario");
     std::set<std::string> names;
     for (const auto& s : scenarios) need(names.insert(s.name).second && !s.name.empty(), "scenario names must be unique and non-empty");
@@ -126,7 +135,7 @@ inline json placement_json(const Placement& p) { return {{"position", {p.positio
 inline Config config_from_json(const nlohmann::json& j) {
   using detail::get;
   Config c;
-  detail::reject_unknown(j, {"subject", "contacts", "friction", "alpha", "beta", "cost", "spline", "duration", "guess", "boundary", "solver", "scenarios", "comment"}, "");
+  detail::reject_unknown(j, {"subject", "contacts", "friction", "alpha", "beta", "cost", "spline", "duration", "guess", "boundary", "solver", "constraints", "scenarios", "comment"}, "");
   if (j.contains("subject")) {
     const auto& s = j["subject"];
     detail::reject_unknown(s, {"mass", "height", "sex", "lock_head"}, "subject");
@@ -186,6 +195,12 @@ inline Config config_from_json(const nlohmann::json& j) {
     get(s, "torque_limit_margin", c.torque_limit_margin);
     get(s, "max_iterations", c.max_iterations), get(s, "tolerance", c.tolerance), get(s, "acceptable_tolerance", c.acceptable_tolerance);
     get(s, "acceptable_violation", c.acceptable_violation), get(s, "threads", c.threads), get(s, "warm_start", c.warm_start);
+  }
+  if (j.contains("constraints")) {
+    const auto& s = j["constraints"];
+    detail::reject_unknown(s, {"evaluation", "interval_terms", "interval_pieces", "truncation_tolerance", "max_refinements"}, "constraints");
+    get(s, "evaluation", c.evaluation), get(s, "interval_terms", c.interval_terms), get(s, "interval_pieces", c.interval_pieces);
+    get(s, "truncation_tolerance", c.truncation_tolerance), get(s, "max_refinements", c.max_refinements);
   }
   if (j.contains("scenarios")) {
     c.scenarios.clear();
@@ -254,6 +269,12 @@ inline nlohmann::json config_to_json(const Config& c) {
             {"threads", c.threads},
             {"warm_start", c.warm_start},
             {"torque_limit_margin", c.torque_limit_margin}}},
+          {"constraints",
+           {{"evaluation", c.evaluation},
+            {"interval_terms", c.interval_terms},
+            {"interval_pieces", c.interval_pieces},
+            {"truncation_tolerance", c.truncation_tolerance},
+            {"max_refinements", c.max_refinements}}},
           {"scenarios", sc}};
 }
 

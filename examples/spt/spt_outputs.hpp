@@ -29,6 +29,8 @@ struct ScenarioResult {
   std::string warm_start_from;         ///< scenario whose solution started this one, if any
   Eigen::VectorXd beta;
   std::string report;                  ///< the fine-grid constraint report
+  double max_truncation = 0.0;         ///< interval mode: largest Taylor truncation of the interval rows
+  int interval_pieces = 0;             ///< interval mode: pieces after refinement (0 in grid mode)
 };
 
 inline nlohmann::json optional_json(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
@@ -57,6 +59,8 @@ inline nlohmann::json result_json(const ScenarioResult& r) {
           {"body_weight", r.body_weight},
           {"back_shift", r.back_shift},
           {"warm_start_from", r.warm_start_from},
+          {"interval_pieces", r.interval_pieces},
+          {"max_truncation", r.max_truncation},
           {"beta", std::vector<double>(r.beta.data(), r.beta.data() + r.beta.size())}};
 }
 

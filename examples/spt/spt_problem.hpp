@@ -144,6 +144,7 @@ inline mcmotion::nlp::MotionProblemSettings problem_settings(const Config& c) {
   s.unilateral_epsilon = c.unilateral_epsilon;
   s.torque_limit_margin = c.torque_limit_margin;
   s.threads = c.threads;
+  s.interval_pieces = c.interval_pieces;
   return s;
 }
 
@@ -193,6 +194,8 @@ inline std::unique_ptr<ScenarioProblem> build_scenario(const Config& c, const Sc
     term->set_bounds(lo, hi);
     out->problem->add_constraint(term);
   }
+  if (c.evaluation == "interval")
+    for (const auto& name : c.interval_terms) out->problem->set_evaluation(name, mcmotion::nlp::Evaluation::Interval);
   return out;
 }
 

@@ -64,7 +64,9 @@ inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const 
     };
     // Accepted: Ipopt converged (or stopped at its acceptable level) and the fine grid confirms it.
     auto attempt = [&](const Eigen::VectorXd& start, ScenarioResult& out) {
-      mcmotion::nlp::SolveResult res = mcmotion::nlp::solve(p, start, so);
+      mcmotion::nlp::SolveResult res = mcmotion::nlp::solve_refined(p, start, so, cfg.truncation_tolerance, cfg.max_refinements);
+      out.max_truncation = res.max_truncation;
+      out.interval_pieces = p.has_interval_terms() ? static_cast<int>(p.pieces().size()) : 0;
       out.iterations += res.iterations;
       out.cost = res.cost;
       out.cost_terms = res.cost_terms;
