@@ -15,11 +15,7 @@ inline std::vector<mcmotion::Contact> contacts(const mcmotion::human::HumanModel
   std::vector<Contact> c;
   for (const char* side : {"l_", "r_"}) {
     const std::string s(side);
-    const SE3& sole = d.oMf[h.model.frame_id(s + "sole")];
-    std::vector<ContactPoint> corners;
-    for (const char* k : {"heel_lateral", "heel_medial", "toe_lateral", "toe_medial"})
-      corners.push_back(ContactPoint{sole.actInv(d.oMf[h.model.frame_id(s + "sole_" + k)].translation), 0.8, 1.0});
-    c.push_back(make_contact(h.model, s + "foot", s + "sole", corners, sole));
+    c.push_back(make_contact(h.model, s + "foot", s + "sole", human::sole_corners(h, s, 0.8, 1.0), d.oMf[h.model.frame_id(s + "sole")]));
     c.push_back(make_contact(h.model, s + "hand", s + "palm", {ContactPoint{Eigen::Vector3d::Zero(), 0.7, 1.0}}, d.oMf[h.model.frame_id(s + "palm")]));
   }
   return c;

@@ -168,3 +168,20 @@ TEST(HumanModel, BadInputIsRejected) {
   w.mass_override["head"] = 6.0;
   EXPECT_NEAR(build_model(w).model.total_mass(), 75.0 - 0.0694 * 75.0 + 6.0, 1e-9);
 }
+
+TEST(HumanModel, SoleCornersLieOnTheSoleMirroredLeftRight) {
+  const HumanModel h = build_model(Subject{});
+  const auto l = sole_corners(h, "l_", 0.8, 1.5), r = sole_corners(h, "r_", 0.8, 1.5);
+  ASSERT_EQ(l.size(), 4u);
+  ASSERT_EQ(r.size(), 4u);
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_NEAR(l[k].offset.z(), 0.0, 1e-12);  // on the sole plane
+    EXPECT_NEAR(l[k].offset.x(), r[k].offset.x(), 1e-12);
+    EXPECT_NEAR(l[k].offset.y(), -r[k].offset.y(), 1e-12);
+    EXPECT_EQ(l[k].mu, 0.8);
+    EXPECT_EQ(l[k].alpha, 1.5);
+  }
+  EXPECT_LT(l[0].offset.x(), l[2].offset.x());  // heel behind toe
+  EXPECT_GT(std::abs(l[0].offset.y() - l[1].offset.y()), 0.03);  // lateral and medial apart
+  EXPECT_THROW(sole_corners(h, "x_", 0.8, 1.0), std::invalid_argument);
+}

@@ -133,7 +133,9 @@ TEST(IntervalMode, SolutionHoldsBetweenSamplesWhereTheGridSolutionDoesNot) {
   const DenseCheck gd = dense_check(grid, gs.x);
 
   nlp::MotionProblem iv = limited(nlp::Evaluation::Interval);
-  const nlp::SolveResult is = nlp::solve_refined(iv, free_solution.x, {}, 1e-5);
+  nlp::RefineOptions ro;
+  ro.truncation_tolerance = 1e-5;
+  const nlp::SolveResult is = nlp::solve_refined(iv, free_solution.x, {}, ro);
   ASSERT_TRUE(is.success) << is.status;
   const DenseCheck id = dense_check(iv, is.x);
   const double truncation = is.max_truncation;
@@ -178,4 +180,43 @@ TEST(IntervalMode, RefinementSplitsPiecesAboveTheTolerance) {
   }
   EXPECT_EQ(k, after.size());
   EXPECT_EQ(p.refine_intervals(x, 1e300), 0);
+}
+
+// Pieces only where the interval rows are nearly active: the other spans keep grid rows, and the solution
+// still holds the limit everywhere.
+TEST(IntervalMode, FocusedPiecesCoverTheNearlyActiveSpans) {
+  Eigen::Vector3d qa, qb;
+  nlp::MotionProblem free_problem = planar::problem(2.0, planar_settings(nlp::Evaluation::Grid), &qa, &qb);
+  const nlp::SolveResult free_solution = nlp::solve(free_problem, planar::initial_guess(free_problem, qa, qb));
+  ASSERT_TRUE(free_solution.success);
+  auto s = planar_settings(nlp::Evaluation::Interval);
+  s.torque_limit_margin = 1.0 - 0.7 * torque_peak(free_problem, free_solution.x) / free_problem.model().effort_limit()[0];
+  auto sg = s;
+  sg.evaluation = nlp::Evaluation::Grid;
+  nlp::MotionProblem grid = planar::problem(2.0, sg, &qa, &qb);
+  const nlp::SolveResult gs = nlp::solve(grid, free_solution.x);
+  ASSERT_TRUE(gs.success);
+  nlp::MotionProblem p = planar::problem(2.0, s, &qa, &qb);
+  const int all_rows = p.n_constraints();
+  const std::set<int> near = p.near_active_spans(gs.x, 0.05);
+  EXPECT_FALSE(near.empty());
+  EXPECT_LT(near.size(), p.knots().spans().size());
+  p.set_interval_spans(near);
+  EXPECT_LT(p.n_constraints(), all_rows);
+  EXPECT_THROW(p.set_interval_spans({0}), std::invalid_argument);  // span 0 is empty (clamped knots)
+  Eigen::VectorXd x = free_solution.x;
+  x.head(x.size() - 1) += 0.02 * Eigen::VectorXd::Random(x.size() - 1);
+  test::check_derivatives(p, x, 1e-6);
+
+  nlp::MotionProblem q = planar::problem(2.0, s, &qa, &qb);
+  nlp::RefineOptions ro;
+  ro.truncation_tolerance = 1e-5;
+  ro.focus_margin = 0.05;
+  const nlp::SolveResult r = nlp::solve_refined(q, gs.x, {}, ro);
+  ASSERT_TRUE(r.success) << r.status;
+  const DenseCheck d = dense_check(q, r.x);
+  std::printf("focused: %zu of %zu spans with pieces, %zu pieces, worst %.3e, truncation %.3e, %d rounds, cost %.6f\n",
+              q.interval_spans().size(), q.knots().spans().size(), q.pieces().size(), d.worst, r.max_truncation, r.refinements, r.cost);
+  EXPECT_LE(d.worst, 1e-6 + r.max_truncation) << d.where;
+  EXPECT_LE(r.max_truncation, 1e-5);
 }

@@ -65,12 +65,21 @@ struct Config {
   double acceptable_violation = 0.02;
   int threads = 2;
   bool warm_start = true;
+  /// when a warm-started scenario fails, solve it again from the initial guess: "always", "never", or
+  /// "unless_infeasible" (a locally infeasible warm start was never rescued by the guess in our runs, and
+  /// the retries cost 380 s of a 668 s study)
+  std::string retry_from_guess = "unless_infeasible";
   // Constraints between the samples (issue 8): "grid" or "interval" evaluation of the listed terms.
   std::string evaluation = "grid";
   std::vector<std::string> interval_terms = {"torque_limit"};
   int interval_pieces = 1;                ///< pieces per knot span to start from
   double truncation_tolerance = 1e-2;     ///< in the rows' units (N·m for torques); pieces above are halved
-  int max_refinements = 2;  ///< start a scenario from the solution of the neighbouring knee torque
+  int max_refinements = 2;
+  /// pieces only on the knot spans where an interval row comes within this of its bounds (rows' units, N·m
+  /// for torques; re-checked after each solve); < 0: on every span
+  double focus_margin = 2.0;
+  /// |residual| bound of an equality term (contact placement: m and rad) in interval mode
+  double equality_tolerance = 0.01;  ///< start a scenario from the solution of the neighbouring knee torque
   std::vector<Scenario> scenarios = {{"Sc1", std::nullopt}, {"Sc2", 0.0},  {"Sc3", 10.0}, {"Sc4", 20.0},
                                      {"Sc5", 30.0},         {"Sc6", 40.0}, {"Sc7", 50.0}};
 
@@ -93,9 +102,12 @@ struct Config {
     need(threads >= 1, "threads must be >= 1");
     need(torque_limit_margin >= 0 && torque_limit_margin < 1, "solver.torque_limit_margin must be in [0, 1)");
     need(max_iterations >= 1, "max_iterations must be >= 1");
+    need(retry_from_guess == "always" || retry_from_guess == "never" || retry_from_guess == "unless_infeasible",
+         "solver.retry_from_guess must be \"always\", \"never\" or \"unless_infeasible\"");
     need(evaluation == "grid" || evaluation == "interval", "constraints.evaluation must be \"grid\" or \"interval\"");
     need(interval_pieces >= 1 && interval_pieces <= 16, "constraints.interval_pieces must be in 1..16");
-    need(truncation_tolerance > 0 && max_refinements >= 0, "constraints: truncation_tolerance > 0 and max_refinements >= 0");
+    need(truncation_tolerance > 0 && max_refinements >= 0 && equality_tolerance >= 0,
+         "constraints: truncation_tolerance > 0, max_refinements >= 0 and equality_tolerance >= 0");
     need(!scenarios.empty(), "no scenario");
     std::set<std::string> names;
     for (const auto& s : scenarios) need(names.insert(s.name).second && !s.name.empty(), "scenario names must be unique and non-empty");
@@ -191,14 +203,16 @@ inline Config config_from_json(const nlohmann::json& j) {
   }
   if (j.contains("solver")) {
     const auto& s = j["solver"];
-    detail::reject_unknown(s, {"max_iterations", "tolerance", "acceptable_tolerance", "acceptable_violation", "threads", "warm_start", "torque_limit_margin"}, "solver");
+    detail::reject_unknown(s, {"max_iterations", "tolerance", "acceptable_tolerance", "acceptable_violation", "threads", "warm_start", "torque_limit_margin", "retry_from_guess"}, "solver");
+    get(s, "retry_from_guess", c.retry_from_guess);
     get(s, "torque_limit_margin", c.torque_limit_margin);
     get(s, "max_iterations", c.max_iterations), get(s, "tolerance", c.tolerance), get(s, "acceptable_tolerance", c.acceptable_tolerance);
     get(s, "acceptable_violation", c.acceptable_violation), get(s, "threads", c.threads), get(s, "warm_start", c.warm_start);
   }
   if (j.contains("constraints")) {
     const auto& s = j["constraints"];
-    detail::reject_unknown(s, {"evaluation", "interval_terms", "interval_pieces", "truncation_tolerance", "max_refinements"}, "constraints");
+    detail::reject_unknown(s, {"evaluation", "interval_terms", "interval_pieces", "truncation_tolerance", "max_refinements", "focus_margin", "equality_tolerance"}, "constraints");
+    get(s, "focus_margin", c.focus_margin), get(s, "equality_tolerance", c.equality_tolerance);
     get(s, "evaluation", c.evaluation), get(s, "interval_terms", c.interval_terms), get(s, "interval_pieces", c.interval_pieces);
     get(s, "truncation_tolerance", c.truncation_tolerance), get(s, "max_refinements", c.max_refinements);
   }
@@ -268,13 +282,16 @@ inline nlohmann::json config_to_json(const Config& c) {
             {"acceptable_violation", c.acceptable_violation},
             {"threads", c.threads},
             {"warm_start", c.warm_start},
+            {"retry_from_guess", c.retry_from_guess},
             {"torque_limit_margin", c.torque_limit_margin}}},
           {"constraints",
            {{"evaluation", c.evaluation},
             {"interval_terms", c.interval_terms},
             {"interval_pieces", c.interval_pieces},
             {"truncation_tolerance", c.truncation_tolerance},
-            {"max_refinements", c.max_refinements}}},
+            {"max_refinements", c.max_refinements},
+            {"focus_margin", c.focus_margin},
+            {"equality_tolerance", c.equality_tolerance}}},
           {"scenarios", sc}};
 }
 

@@ -39,17 +39,10 @@ inline const std::vector<std::string>& contact_names() {
 /// Feet: the four sole corners (offsets read from the model's corner frames); hands: one point at the palm.
 inline std::vector<mcmotion::Contact> build_contacts(const mcmotion::human::HumanModel& h, const Config& c) {
   using namespace mcmotion;
-  Data d(h.model);
-  forward_kinematics(h.model, d, h.sitting);
-  update_frame_placements(h.model, d);
   std::vector<Contact> out;
-  for (const auto& [side, where] : {std::pair<std::string, Placement>{"r_", c.right_foot}, {"l_", c.left_foot}}) {
-    const SE3& sole = d.oMf[h.model.frame_id(side + "sole")];
-    std::vector<ContactPoint> corners;
-    for (const char* k : {"heel_lateral", "heel_medial", "toe_lateral", "toe_medial"})
-      corners.push_back(ContactPoint{sole.actInv(d.oMf[h.model.frame_id(side + "sole_" + std::string(k))].translation), c.mu_feet, c.alpha_feet});
-    out.push_back(make_contact(h.model, side == "r_" ? "right_foot" : "left_foot", side + "sole", corners, placement_se3(where)));
-  }
+  for (const auto& [side, where] : {std::pair<std::string, Placement>{"r_", c.right_foot}, {"l_", c.left_foot}})
+    out.push_back(make_contact(h.model, side == "r_" ? "right_foot" : "left_foot", side + "sole",
+                               human::sole_corners(h, side, c.mu_feet, c.alpha_feet), placement_se3(where)));
   // Palms face down on the handles: the handle pushes up along the palm's z axis.
   out.push_back(make_contact(h.model, "right_hand", "r_palm", {ContactPoint{Eigen::Vector3d::Zero(), c.mu_hands, c.alpha_hands}}, placement_se3(c.right_hand)));
   out.push_back(make_contact(h.model, "left_hand", "l_palm", {ContactPoint{Eigen::Vector3d::Zero(), c.mu_hands, c.alpha_hands}}, placement_se3(c.left_hand)));
@@ -145,6 +138,7 @@ inline mcmotion::nlp::MotionProblemSettings problem_settings(const Config& c) {
   s.torque_limit_margin = c.torque_limit_margin;
   s.threads = c.threads;
   s.interval_pieces = c.interval_pieces;
+  s.interval_equality_tolerance = c.equality_tolerance;
   return s;
 }
 

@@ -64,7 +64,11 @@ inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const 
     };
     // Accepted: Ipopt converged (or stopped at its acceptable level) and the fine grid confirms it.
     auto attempt = [&](const Eigen::VectorXd& start, ScenarioResult& out) {
-      mcmotion::nlp::SolveResult res = mcmotion::nlp::solve_refined(p, start, so, cfg.truncation_tolerance, cfg.max_refinements);
+      mcmotion::nlp::RefineOptions ro;
+      ro.truncation_tolerance = cfg.truncation_tolerance;
+      ro.max_rounds = cfg.max_refinements;
+      ro.focus_margin = cfg.focus_margin;
+      mcmotion::nlp::SolveResult res = mcmotion::nlp::solve_refined(p, start, so, ro);
       out.max_truncation = res.max_truncation;
       out.interval_pieces = p.has_interval_terms() ? static_cast<int>(p.pieces().size()) : 0;
       out.iterations += res.iterations;
@@ -75,7 +79,9 @@ inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const 
       return res;
     };
     mcmotion::nlp::SolveResult sr = attempt(x0, r);
-    if (!r.success && !r.warm_start_from.empty() && opt.initial.empty()) {
+    const bool infeasible = sr.status.find("infeasible") != std::string::npos;
+    const bool retry = cfg.retry_from_guess == "always" || (cfg.retry_from_guess == "unless_infeasible" && !infeasible);
+    if (!r.success && retry && !r.warm_start_from.empty() && opt.initial.empty()) {
       // The warm start did not help: start again from the initial guess and keep the better outcome.
       if (!opt.quiet) std::printf("  %s: %s from %s; again from the initial guess\n", tag.c_str(), sr.status.c_str(), r.warm_start_from.c_str());
       ScenarioResult again = r;

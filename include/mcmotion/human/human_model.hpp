@@ -19,6 +19,8 @@
 #include <string>
 
 #include "mcmotion/algorithm/center_of_mass.hpp"
+#include "mcmotion/algorithm/frames.hpp"
+#include "mcmotion/contact/contact.hpp"
 #include "mcmotion/human/anthropometry.hpp"
 #include "mcmotion/multibody/lock_joints.hpp"
 
@@ -255,6 +257,20 @@ inline Eigen::VectorXd mirror_configuration(const Model& model, const Eigen::Vec
     }
   }
   return r;
+}
+
+/// \brief The four sole corners of a foot (`side` "l_" or "r_": heel lateral, heel medial, toe lateral, toe
+/// medial) as contact points in its sole frame, with friction coefficient `mu` and weight `alpha` (eq. 10).
+inline std::vector<ContactPoint> sole_corners(const HumanModel& h, const std::string& side, double mu, double alpha) {
+  if (side != "l_" && side != "r_") throw std::invalid_argument("sole_corners: side must be \"l_\" or \"r_\", not '" + side + "'");
+  Data d(h.model);
+  forward_kinematics(h.model, d, h.sitting);  // any posture: the corners are fixed on the foot
+  update_frame_placements(h.model, d);
+  const SE3& sole = d.oMf[h.model.frame_id(side + "sole")];
+  std::vector<ContactPoint> corners;
+  for (const char* k : {"heel_lateral", "heel_medial", "toe_lateral", "toe_medial"})
+    corners.push_back(ContactPoint{sole.actInv(d.oMf[h.model.frame_id(side + "sole_" + k)].translation), mu, alpha});
+  return corners;
 }
 
 }  // namespace human

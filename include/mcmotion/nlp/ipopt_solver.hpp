@@ -10,6 +10,8 @@
 #include <chrono>
 #include <functional>
 #include <map>
+#include <set>
+#include <tuple>
 #include <string>
 
 #include "mcmotion/nlp/motion_problem.hpp"
@@ -230,27 +232,67 @@ inline SolveResult solve(MotionProblem& problem, const Eigen::VectorXd& x0, cons
   return r;
 }
 
-/// \brief Interval mode with a truncation guarantee (issue 8): solves, then halves the pieces whose Taylor
-/// truncation exceeds `tolerance` and re-solves from the last solution, until no piece is split or
-/// `max_refinements` re-solves have run. The result carries the final truncation; a grid-only problem is
-/// solved once.
-inline SolveResult solve_refined(MotionProblem& problem, const Eigen::VectorXd& x0, const SolverOptions& options, double tolerance,
-                                 int max_refinements = 3, const SolveResult* warm = nullptr) {
-  SolveResult r = solve(problem, x0, options, warm);
+struct RefineOptions {
+  double truncation_tolerance = 1e-3;  ///< pieces whose truncation is above (in the rows' units) are halved
+  int max_rounds = 3;                  ///< re-solves after halving pieces or adding spans
+  /// >= 0: pieces only on the knot spans where an interval row comes within this distance of its bounds
+  /// (checked at the start and after every solve; the other spans keep grid rows); < 0: every span
+  double focus_margin = -1.0;
+};
+
+/// \brief Interval mode with a truncation check (issue 8): solves; then adds pieces on the spans where the
+/// interval rows became nearly active (with `focus_margin`) and halves the pieces whose Taylor truncation
+/// exceeds the tolerance, and re-solves from the last solution, until nothing changes or `max_rounds`
+/// re-solves have run. Each re-solve is warm-started with the previous multipliers: unchanged rows keep
+/// theirs, the rows of a halved piece start from half of their parent's, new rows from 0 (without them
+/// Ipopt's limited-memory steps wander far from the previous optimum). The result carries the final
+/// truncation; a grid-only problem is solved once.
+inline SolveResult solve_refined(MotionProblem& problem, const Eigen::VectorXd& x0, const SolverOptions& options,
+                                 const RefineOptions& refine = {}, const SolveResult* warm = nullptr) {
+  if (problem.has_interval_terms() && refine.focus_margin >= 0.0) problem.set_interval_spans(problem.near_active_spans(x0, refine.focus_margin));
+  SolveResult r = solve(problem, x0, options, warm && warm->lambda.size() == problem.n_constraints() ? warm : nullptr);
   if (!problem.has_interval_terms()) return r;
-  for (;;) {
-    const bool more = r.refinements < max_refinements && problem.refine_intervals(r.x, tolerance) > 0;
-    if (!more) break;
-    const int rounds = r.refinements + 1;
+  while (r.refinements < refine.max_rounds) {
+    using Key = std::tuple<int, int, int, int, int>;  // term, sample, row, piece, coefficient
+    std::map<Key, double> old;
+    const auto old_rows = problem.row_info();
+    const bool have = r.lambda.size() == problem.n_constraints();
+    for (std::size_t k = 0; have && k < old_rows.size(); ++k) {
+      const auto& ri = old_rows[k];
+      old[Key{ri.term, ri.sample, ri.row, ri.piece, ri.coefficient}] = r.lambda[static_cast<Eigen::Index>(k)];
+    }
+    const Eigen::VectorXd old_linear = have ? Eigen::VectorXd(r.lambda.tail(problem.n_linear_rows())) : Eigen::VectorXd();
+    // New spans first (their pieces start unrefined), then halving by truncation; `parent` composes both.
+    std::vector<int> parent, halving;
+    bool changed = false;
+    if (refine.focus_margin >= 0.0) {
+      std::set<int> spans = problem.interval_spans();
+      for (int sp : problem.near_active_spans(r.x, refine.focus_margin)) spans.insert(sp);
+      if (spans != problem.interval_spans()) {
+        problem.set_interval_spans(spans, &parent);
+        changed = true;
+      }
+    }
+    if (!changed) {
+      changed = problem.refine_intervals(r.x, refine.truncation_tolerance, 16, &halving) > 0;
+      parent = halving;
+    }
+    if (!changed) break;
+    SolveResult start = r;
+    start.lambda.setZero(problem.n_constraints());
+    const auto& rows = problem.row_info();
+    for (std::size_t k = 0; have && k < rows.size(); ++k) {
+      const auto& ri = rows[k];
+      const int from = ri.piece >= 0 ? parent[ri.piece] : -1;
+      if (ri.piece >= 0 && from < 0) continue;  // a new piece
+      const bool halved = ri.piece >= 0 && std::count(parent.begin(), parent.end(), from) == 2;
+      const auto it = old.find(Key{ri.term, ri.sample, ri.row, from, ri.coefficient});
+      if (it != old.end()) start.lambda[static_cast<Eigen::Index>(k)] = halved ? 0.5 * it->second : it->second;
+    }
+    if (have) start.lambda.tail(problem.n_linear_rows()) = old_linear;
+    const int rounds = r.refinements + 1, iterations = r.iterations;
     const double seconds = r.seconds;
-    const int iterations = r.iterations;
-    // The rows changed, so there are no multipliers to warm-start with; a small initial barrier keeps
-    // Ipopt near the previous optimum (with the default mu_init = 0.1 it can wander to another one).
-    SolverOptions again = options;
-    again.numeric_options.emplace("mu_init", 1e-5);
-    again.numeric_options.emplace("bound_push", 1e-8);
-    again.numeric_options.emplace("bound_frac", 1e-8);
-    r = solve(problem, r.x, again);
+    r = solve(problem, r.x, options, have ? &start : nullptr);
     r.refinements = rounds;
     r.seconds += seconds;
     r.iterations += iterations;

@@ -93,6 +93,8 @@ class MotionProblem {
     samples_.push_back({1.0, 0.0, -1, {}});
     for (auto& smp : samples_) basis_derivatives(knots_, smp.s, 2, smp.basis);
     pieces_ = split_spans(knots_, settings.interval_pieces, kIntervalOrder);
+    for (const auto& pc : pieces_) piece_spans_.insert(pc.span);
+    for (const auto& smp : samples_) sample_span_.push_back(knots_.span(smp.s));
     bernstein_ = taylor_to_bernstein_matrix(kIntervalOrder);
     n_ctrl_vars_ = param_.n_free();
     n_beta_ = settings.optimize_beta ? fd_.n_contacts() : 0;
@@ -336,13 +338,75 @@ class MotionProblem {
     return out;
   }
 
+  /// \brief Puts pieces (settings.interval_pieces each, or the refined ones already there) on exactly these
+  /// knot spans; the interval terms are imposed on the grid samples of the other spans. Returns the new
+  /// piece -> old piece map (-1 for new pieces) through `parent`.
+  void set_interval_spans(const std::set<int>& spans, std::vector<int>* parent = nullptr) {
+    const std::vector<int> all = knots_.spans();
+    for (int sp : spans)
+      if (std::find(all.begin(), all.end(), sp) == all.end())
+        throw std::invalid_argument("set_interval_spans: " + std::to_string(sp) + " is not a nonempty knot span");
+    std::vector<IntervalPiece> next;
+    if (parent) parent->clear();
+    for (int sp : all) {
+      if (!spans.count(sp)) continue;
+      if (piece_spans_.count(sp)) {
+        for (std::size_t p = 0; p < pieces_.size(); ++p)
+          if (pieces_[p].span == sp) {
+            next.push_back(pieces_[p]);
+            if (parent) parent->push_back(static_cast<int>(p));
+          }
+      } else {
+        const double lo = knots_[sp], h = knots_[sp + 1] - lo;
+        const int n = settings_.interval_pieces;
+        for (int k = 0; k < n; ++k) {
+          next.push_back(make_piece(knots_, sp, lo + h * k / n, k + 1 == n ? knots_[sp + 1] : lo + h * (k + 1) / n, kIntervalOrder));
+          if (parent) parent->push_back(-1);
+        }
+      }
+    }
+    pieces_ = std::move(next);
+    piece_spans_ = spans;
+    layout_valid_ = false;
+  }
+  const std::set<int>& interval_spans() const { return piece_spans_; }
+
+  /// \brief Knot spans where some interval-mode row comes within `margin` of its bounds (or beyond), on
+  /// `points` times per span: where whole-interval rows matter. Bounds are the optimization bounds.
+  std::set<int> near_active_spans(const VectorX& x, double margin, int points = 20) const {
+    std::set<int> out;
+    for (int sp : knots_.spans()) {
+      for (int k = 0; k <= points && !out.count(sp); ++k) {
+        const double s = knots_[sp] + (knots_[sp + 1] - knots_[sp]) * k / points;
+        const PointValues pv = evaluate_at(x, s);
+        if (!pv.ok) {
+          out.insert(sp);
+          break;
+        }
+        for (std::size_t t = 0; t < terms_.size() && !out.count(sp); ++t) {
+          if (modes_[t] != Evaluation::Interval || pv.terms[t].size() == 0) continue;
+          VectorX lo, hi;
+          terms_[t]->bounds(lo, hi);
+          for (int r = 0; r < lo.size(); ++r)
+            if (pv.terms[t][r] < lo[r] + margin || pv.terms[t][r] > hi[r] - margin) {
+              out.insert(sp);
+              break;
+            }
+        }
+      }
+    }
+    return out;
+  }
+
   /// \brief Halves every piece whose truncation exceeds `tolerance` (up to `max_per_span` pieces per knot
   /// span); returns how many were split. The constraint layout changes: re-solve from x afterwards.
-  int refine_intervals(const VectorX& x, double tolerance, int max_per_span = 16) {
+  /// `parent`, if given, receives the old index of every new piece.
+  int refine_intervals(const VectorX& x, double tolerance, int max_per_span = 16, std::vector<int>* parent = nullptr) {
     const auto tr = interval_truncation(x);
     std::map<int, int> per_span;
     for (const auto& pc : pieces_) ++per_span[pc.span];
     std::vector<IntervalPiece> refined;
+    if (parent) parent->clear();
     int split = 0;
     for (std::size_t p = 0; p < pieces_.size(); ++p) {
       const IntervalPiece& pc = pieces_[p];
@@ -351,8 +415,10 @@ class MotionProblem {
         refined.push_back(make_piece(knots_, pc.span, pc.center(), pc.s1, kIntervalOrder));
         ++per_span[pc.span];
         ++split;
+        if (parent) parent->insert(parent->end(), 2, static_cast<int>(p));
       } else {
         refined.push_back(pc);
+        if (parent) parent->push_back(static_cast<int>(p));
       }
     }
     if (split) {
@@ -368,7 +434,10 @@ class MotionProblem {
     int node;
     BasisValues<double> basis;
   };
-  bool grid_active(int term, int k) const { return modes_[term] == Evaluation::Grid && terms_[term]->active(info(k)); }
+  /// An interval term keeps its grid rows at the samples of the spans that have no pieces.
+  bool grid_active(int term, int k) const {
+    return terms_[term]->active(info(k)) && (modes_[term] == Evaluation::Grid || !piece_spans_.count(sample_span_[k]));
+  }
   SampleInfo info(int k) const {
     return SampleInfo{samples_[k].s, k, k == 0, k + 1 == n_samples(), samples_[k].node, settings_.nodes_per_span};
   }
@@ -799,6 +868,8 @@ class MotionProblem {
   ForceDistributionTpl<TaylorJet> fd_t_;
   std::vector<Evaluation> modes_;
   std::vector<IntervalPiece> pieces_;
+  std::set<int> piece_spans_;     ///< knot spans covered by pieces
+  std::vector<int> sample_span_;  ///< knot span of every sample
   Eigen::MatrixXd bernstein_;
   std::vector<int> interval_terms_, piece_row0_, piece_nnz0_;
   int piece_rows_ = 0;  ///< interval rows per piece before the Bernstein expansion
