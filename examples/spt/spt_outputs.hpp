@@ -68,25 +68,24 @@ inline nlohmann::json result_json(const ScenarioResult& r) {
 /// violations (the report is the library's check_constraints).
 inline void measure_solution(ScenarioProblem& sp, const Scenario& sc, const Eigen::VectorXd& x, ScenarioResult& r) {
   mcmotion::nlp::MotionProblem& p = *sp.problem;
-  const mcmotion::nlp::ConstraintReport rep = mcmotion::nlp::check_constraints(p, x);
+  const auto& fd = p.distribution();
+  const int lh = fd.contact_first_point(3), rh = fd.contact_first_point(2);
+  const int lk = sp.human.model.idx_v("l_knee"), rk = sp.human.model.idx_v("r_knee");
+  // One pass over the fine grid: the report and, at the same points, the peaks and the knee torque error.
+  auto visit = [&](double, const mcmotion::nlp::MotionProblem::PointValues& v) {
+    if (!v.ok) return;
+    r.peak_leading = std::max(r.peak_leading, v.world_forces[lh].norm());
+    r.peak_trailing = std::max(r.peak_trailing, v.world_forces[rh].norm());
+    if (sc.knee_torque)
+      r.knee_torque_error = std::max({r.knee_torque_error, std::abs(v.tau[lk] + *sc.knee_torque), std::abs(v.tau[rk] + *sc.knee_torque)});
+  };
+  const mcmotion::nlp::ConstraintReport rep = mcmotion::nlp::check_constraints(p, x, 10, 1e-6, visit);
   r.max_violation = rep.max_violation;
   r.worst_constraint = rep.worst_term;
   r.report = rep.summary();
   for (const auto& e : rep.worst) {
     if (e.term == "contact_placement") r.placement_violation = std::max(r.placement_violation, e.violation);
     if (e.term == "friction") r.friction_violation = std::max(r.friction_violation, e.violation);
-  }
-  const auto& fd = p.distribution();
-  const int lh = fd.contact_first_point(3), rh = fd.contact_first_point(2);
-  const int lk = sp.human.model.idx_v("l_knee"), rk = sp.human.model.idx_v("r_knee");
-  const int n = 10 * p.n_samples();
-  for (int i = 0; i <= n; ++i) {
-    const auto v = p.evaluate_at(x, double(i) / n);
-    if (!v.ok) continue;
-    r.peak_leading = std::max(r.peak_leading, v.world_forces[lh].norm());
-    r.peak_trailing = std::max(r.peak_trailing, v.world_forces[rh].norm());
-    if (sc.knee_torque)
-      r.knee_torque_error = std::max({r.knee_torque_error, std::abs(v.tau[lk] + *sc.knee_torque), std::abs(v.tau[rk] + *sc.knee_torque)});
   }
   r.duration = p.duration(x);
   r.beta = p.beta(x);

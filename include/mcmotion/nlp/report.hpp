@@ -4,6 +4,7 @@
 /// term's worst row — which term, which time, which contact/joint, by how much — and the rows that are
 /// active (at a bound within `active_tolerance`).
 
+#include <functional>
 #include <sstream>
 
 #include "mcmotion/nlp/motion_problem.hpp"
@@ -38,8 +39,10 @@ struct ConstraintReport {
   }
 };
 
+/// `visit`, if given, sees every fine-grid point's values (e.g. to measure peaks in the same pass).
 inline ConstraintReport check_constraints(const MotionProblem& p, const Eigen::VectorXd& x, int factor = 10,
-                                          double active_tolerance = 1e-6) {
+                                          double active_tolerance = 1e-6,
+                                          const std::function<void(double, const MotionProblem::PointValues&)>& visit = {}) {
   ConstraintReport rep;
   const int n = factor * p.n_samples();
   rep.grid_points = n + 1;
@@ -49,6 +52,7 @@ inline ConstraintReport check_constraints(const MotionProblem& p, const Eigen::V
   for (int i = 0; i <= n; ++i) {
     const double s = double(i) / n;
     const auto pv = p.evaluate_at(x, s);
+    if (visit) visit(s, pv);
     if (!pv.ok) {
       rep.failures.push_back("s = " + std::to_string(s) + ": " + pv.message);
       rep.max_violation = std::numeric_limits<double>::infinity();
