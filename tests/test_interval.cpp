@@ -180,6 +180,7 @@ TEST(IntervalMode, RefinementSplitsPiecesAboveTheTolerance) {
   }
   EXPECT_EQ(k, after.size());
   EXPECT_EQ(p.refine_intervals(x, 1e300), 0);
+  EXPECT_THROW(p.interval_truncation(x, 1), std::invalid_argument);
 }
 
 // Pieces only where the interval rows are nearly active: the other spans keep grid rows, and the solution
