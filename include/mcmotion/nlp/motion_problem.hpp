@@ -464,6 +464,20 @@ class MotionProblem {
     return r;
   }
 
+  /// Sorted variables of X that a sample or piece depends on: the free control points of the K+1 basis
+  /// functions from `first`, β, T.
+  std::vector<int> local_variables(int first) const {
+    std::vector<int> vars;
+    for (int j = 0; j < model_.nv(); ++j)
+      for (int i = 0; i <= knots_.degree(); ++i)
+        if (param_.variable(j, first + i) >= 0) vars.push_back(param_.variable(j, first + i));
+    for (int c = 0; c < n_beta_; ++c) vars.push_back(n_ctrl_vars_ + c);
+    vars.push_back(duration_index());
+    std::sort(vars.begin(), vars.end());
+    vars.erase(std::unique(vars.begin(), vars.end()), vars.end());
+    return vars;
+  }
+
   void build_layout() {
     if (layout_valid_) return;
     const int nv = model_.nv();
@@ -531,16 +545,7 @@ class MotionProblem {
     jac_cols_.clear();
     sample_nnz0_.assign(samples_.size(), 0);
     for (std::size_t k = 0; k < samples_.size(); ++k) {
-      std::vector<int> vars;
-      for (int j = 0; j < nv; ++j)
-        for (int i = 0; i <= knots_.degree(); ++i) {
-          const int v = param_.variable(j, samples_[k].basis.first + i);
-          if (v >= 0) vars.push_back(v);
-        }
-      for (int c = 0; c < n_beta_; ++c) vars.push_back(n_ctrl_vars_ + c);
-      vars.push_back(duration_index());
-      std::sort(vars.begin(), vars.end());
-      vars.erase(std::unique(vars.begin(), vars.end()), vars.end());
+      const std::vector<int> vars = local_variables(samples_[k].basis.first);
       local_vars_[k] = vars;
       sample_nnz0_[k] = static_cast<int>(jac_rows_.size());
       for (int r = 0; r < sample_rows_[k]; ++r)
@@ -555,14 +560,7 @@ class MotionProblem {
     piece_nnz0_.assign(pieces_.size(), 0);
     for (std::size_t p = 0; p < (interval_terms_.empty() ? 0 : pieces_.size()); ++p) {
       const int first = pieces_[p].first;
-      std::vector<int> vars;
-      for (int j = 0; j < nv; ++j)
-        for (int i = 0; i <= knots_.degree(); ++i)
-          if (param_.variable(j, first + i) >= 0) vars.push_back(param_.variable(j, first + i));
-      for (int c = 0; c < n_beta_; ++c) vars.push_back(n_ctrl_vars_ + c);
-      vars.push_back(duration_index());
-      std::sort(vars.begin(), vars.end());
-      vars.erase(std::unique(vars.begin(), vars.end()), vars.end());
+      const std::vector<int> vars = local_variables(first);
       // What each local variable moves: control points (coordinate j, local index i), a β, or T.
       std::vector<PieceSeed> seeds(vars.size());
       auto col_of = [&](int v) { return static_cast<int>(std::lower_bound(vars.begin(), vars.end(), v) - vars.begin()); };
