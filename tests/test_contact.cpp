@@ -147,6 +147,9 @@ TEST(ForceDistribution, StandingSymmetricallyOnTwoFeetCarriesHalfTheWeightEach) 
   }
   EXPECT_NEAR(left, m * 9.81 / 2, 1e-9);
   EXPECT_NEAR(right, m * 9.81 / 2, 1e-9);
+  // Each foot's resultant sums its four points (world axes): half the weight, vertical.
+  for (int c = 0; c < 2; ++c) EXPECT_LT((fd.resultant(out.world_forces, c) - Eigen::Vector3d(0, 0, m * 9.81 / 2)).norm(), 1e-9) << c;
+  EXPECT_THROW(fd.resultant(out.world_forces, 2), std::out_of_range);
   // Friction cone values of a purely normal force.
   EXPECT_NEAR(friction_cone<double>(out.forces[0], 0.7), std::pow(0.7 * m * 9.81 / 8, 2), 1e-6);
   EXPECT_GT(unilaterality<double>(out.forces[0], 1.0), 0.0);

@@ -169,19 +169,47 @@ TEST(HumanModel, BadInputIsRejected) {
   EXPECT_NEAR(build_model(w).model.total_mass(), 75.0 - 0.0694 * 75.0 + 6.0, 1e-9);
 }
 
-TEST(HumanModel, SoleCornersLieOnTheSoleMirroredLeftRight) {
-  const HumanModel h = build_model(Subject{});
-  const auto l = sole_corners(h, "l_", 0.8, 1.5), r = sole_corners(h, "r_", 0.8, 1.5);
+// Four corners on their frame's xy plane, left = right mirrored through the xz plane, with mu and alpha.
+static void expect_mirrored_corners(const std::vector<ContactPoint>& l, const std::vector<ContactPoint>& r, double mu, double alpha) {
   ASSERT_EQ(l.size(), 4u);
   ASSERT_EQ(r.size(), 4u);
   for (int k = 0; k < 4; ++k) {
-    EXPECT_NEAR(l[k].offset.z(), 0.0, 1e-12);  // on the sole plane
+    EXPECT_NEAR(l[k].offset.z(), 0.0, 1e-12);
     EXPECT_NEAR(l[k].offset.x(), r[k].offset.x(), 1e-12);
     EXPECT_NEAR(l[k].offset.y(), -r[k].offset.y(), 1e-12);
-    EXPECT_EQ(l[k].mu, 0.8);
-    EXPECT_EQ(l[k].alpha, 1.5);
+    EXPECT_EQ(l[k].mu, mu);
+    EXPECT_EQ(l[k].alpha, alpha);
   }
+}
+
+TEST(HumanModel, SoleCornersLieOnTheSoleMirroredLeftRight) {
+  const HumanModel h = build_model(Subject{});
+  const auto l = sole_corners(h, "l_", 0.8, 1.5), r = sole_corners(h, "r_", 0.8, 1.5);
+  expect_mirrored_corners(l, r, 0.8, 1.5);
   EXPECT_LT(l[0].offset.x(), l[2].offset.x());  // heel behind toe
   EXPECT_GT(std::abs(l[0].offset.y() - l[1].offset.y()), 0.03);  // lateral and medial apart
   EXPECT_THROW(sole_corners(h, "x_", 0.8, 1.0), std::invalid_argument);
+}
+
+TEST(HumanModel, PalmCornersSpanTheHeelOfTheHandToTheKnucklesMirroredLeftRight) {
+  const HumanModel h = build_model(Subject{});
+  const auto l = palm_corners(h, "l_", 1.0, 2.0), r = palm_corners(h, "r_", 1.0, 2.0);
+  expect_mirrored_corners(l, r, 1.0, 2.0);
+  ASSERT_EQ(l.size(), 4u);
+  // Along the hand (palm frame x, towards the fingers, from the palm centre at half the hand length): from
+  // the heel of the hand (20 %) to the metacarpal heads (95 %); 0.04 H across; thumb points forward (+x
+  // world) in the zero posture (palms facing the thighs).
+  const double L = h.length[kHand];
+  for (int k : {0, 1}) EXPECT_NEAR(0.5 * L + l[k].offset.x(), 0.20 * L, 1e-12);
+  for (int k : {2, 3}) EXPECT_NEAR(0.5 * L + l[k].offset.x(), 0.95 * L, 1e-12);
+  EXPECT_NEAR(std::abs(l[0].offset.y() - l[1].offset.y()), 0.04 * h.subject.height, 1e-12);
+  Data d(h.model);
+  forward_kinematics(h.model, d, h.standing);
+  update_frame_placements(h.model, d);
+  for (const char* s : {"l_", "r_"}) {
+    auto at = [&](const std::string& n) { return d.oMf[h.model.frame_id(std::string(s) + n)].translation; };
+    EXPECT_NEAR(at("palm_heel_thumb").x() - at("palm_heel_little").x(), 0.04 * h.subject.height, 1e-12) << s;
+    EXPECT_LT(at("palm_knuckles_thumb").z(), at("palm_heel_thumb").z()) << s;  // arms hanging: the knuckles are lower
+  }
+  EXPECT_THROW(palm_corners(h, "left", 1.0, 1.0), std::invalid_argument);
 }

@@ -28,6 +28,7 @@ nlp::MotionProblem humanoid_problem(int threads, Eigen::VectorXd& x0) {
   s.n_ctrl = 7;
   s.nodes_per_span = 2;
   s.threads = threads;
+  s.placement_band = 0.01;  // band rows at node 0 of each span, exact rows at node 1
   nlp::MotionProblem p = seated::problem(h, s);
   x0 = seated::perturbed_sitting(h, p);
   return p;
@@ -187,4 +188,23 @@ TEST(ConstraintTerms, BoundsMarginsAndFineGridChecks) {
   EXPECT_THROW(nlp::TorqueLimitConstraint(m, {0}, 1.0), std::invalid_argument);
   EXPECT_FALSE(tl.check_everywhere());
   EXPECT_TRUE(nlp::ContactPlacementConstraint({}).check_everywhere());
+
+  // The placement band: the nodes without the exact rows, never the ends; rows within ±tolerance.
+  const Contact c = make_contact(m, "tip", "tip", {ContactPoint{}});
+  const nlp::ContactPlacementBand band({c}, 0.01);
+  const nlp::ContactPlacementConstraint exact({c});
+  for (int node = 0; node < 3; ++node) {
+    const nlp::SampleInfo info{0.5, 4, false, false, node, 3};
+    EXPECT_NE(band.active(info), exact.active(info)) << node;
+  }
+  EXPECT_FALSE(band.active(nlp::SampleInfo{0.0, 0, true, false, -1, 3}));
+  band.bounds(lo, hi);
+  ASSERT_EQ(lo.size(), band.dim());
+  EXPECT_EQ(hi.maxCoeff(), 0.01);
+  EXPECT_EQ(lo.minCoeff(), -0.01);
+  EXPECT_FALSE(band.check_everywhere());
+  EXPECT_THROW(nlp::ContactPlacementBand({c}, 0.0), std::invalid_argument);
+  nlp::MotionProblemSettings bad = small_settings();
+  bad.placement_band = -1.0;
+  EXPECT_THROW(planar::problem(2.0, bad), std::invalid_argument);
 }

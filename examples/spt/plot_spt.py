@@ -119,31 +119,39 @@ def animate(results, sc, config):
             return [(k["l_shoulder_center_" + a][i] + k["r_shoulder_center_" + a][i]) / 2 for a in "xyz"]
         return [k[name + "_" + a][i] for a in "xyz"]
 
-    fig = plt.figure(figsize=(6, 6))
-    ax = fig.add_subplot(projection="3d")
-    lines = [ax.plot([], [], [], color="tab:blue", lw=2)[0] for _ in segments()]
+    # Two views: from the front-left, where the clinician stands, and from above, where the pivot shows.
+    import math
+    fig = plt.figure(figsize=(10, 5.2))
+    views = [("front-left", 15, 35), ("from above", 89, -90)]
     contacts = config["contacts"]
-    for key in ("initial_back", "final_back"):  # seats: 0.4 m squares behind the back points, rotated by their yaw
-        import math
-        p, yaw = contacts[key]["position"], math.radians(contacts[key]["yaw_deg"])
-        c, s = math.cos(yaw), math.sin(yaw)
-        corners = [(0.1, -0.2), (0.1, 0.2), (-0.35, 0.2), (-0.35, -0.2), (0.1, -0.2)]
-        ax.plot([p[0] + c * u - s * v for u, v in corners], [p[1] + s * u + c * v for u, v in corners], [p[2]] * 5, color="0.5")
-    for key in ("left_hand", "right_hand", "left_foot", "right_foot"):
-        p = contacts[key]["position"]
-        ax.scatter([p[0]], [p[1]], [p[2]], color="tab:red", s=20)
-    title = ax.set_title("")
-    ax.set_xlim(-0.8, 0.4), ax.set_ylim(-0.6, 0.6), ax.set_zlim(0, 1.3)
-    ax.set_xlabel("x (m)"), ax.set_ylabel("y (m)"), ax.set_zlabel("z (m)")
-    ax.view_init(elev=18, azim=-150)
+    all_lines, axes = [], []
+    for v, (name, elev, azim) in enumerate(views):
+        ax = fig.add_subplot(1, 2, v + 1, projection="3d")
+        axes.append(ax)
+        all_lines.append([ax.plot([], [], [], color="tab:blue", lw=2)[0] for _ in segments()])
+        for key in ("initial_back", "final_back"):  # seats: 0.4 m squares behind the back points, rotated by their yaw
+            p, yaw = contacts[key]["position"], math.radians(contacts[key]["yaw_deg"])
+            c, s = math.cos(yaw), math.sin(yaw)
+            corners = [(0.1, -0.2), (0.1, 0.2), (-0.35, 0.2), (-0.35, -0.2), (0.1, -0.2)]
+            ax.plot([p[0] + c * u - s * v for u, v in corners], [p[1] + s * u + c * v for u, v in corners], [p[2]] * 5, color="0.5")
+        for key in ("left_hand", "right_hand", "left_foot", "right_foot"):
+            p = contacts[key]["position"]
+            ax.scatter([p[0]], [p[1]], [p[2]], color="tab:red", s=20)
+        ax.set_xlim(-0.8, 0.4), ax.set_ylim(-0.6, 0.6), ax.set_zlim(0, 1.3)
+        ax.set_box_aspect((1.2, 1.2, 1.3))
+        ax.set_xlabel("x forward (m)"), ax.set_ylabel("y left (m)"), ax.set_zlabel("z (m)")
+        ax.view_init(elev=elev, azim=azim)
+        ax.set_title(name, fontsize=9)
+    title = fig.suptitle("")
 
     def frame(i):
-        for line, (a, b) in zip(lines, segments()):
-            pa, pb = point(a, i), point(b, i)
-            line.set_data([pa[0], pb[0]], [pa[1], pb[1]])
-            line.set_3d_properties([pa[2], pb[2]])
+        for lines in all_lines:
+            for line, (a, b) in zip(lines, segments()):
+                pa, pb = point(a, i), point(b, i)
+                line.set_data([pa[0], pb[0]], [pa[1], pb[1]])
+                line.set_3d_properties([pa[2], pb[2]])
         title.set_text("%s  t = %.2f s (%.0f %% of T_f)" % (label(sc), k["time"][i], k["percent"][i]))
-        return lines
+        return [l for lines in all_lines for l in lines]
 
     anim = animation.FuncAnimation(fig, frame, frames=n, interval=80)
     out = os.path.join(results, sc["name"] + "_animation.gif")

@@ -40,6 +40,10 @@ struct Config {
   double seat_depth = 0.3;
   /// m: where the initial guess puts the back behind those points (a comfortable knee angle for the subject).
   double back_shift_guess = 0.15;
+  /// "corners": each hand on the four corners of its palm patch (carries a couple, as a grip on a handle
+  /// does); "centre": one point at the palm centre (no couple: the whole hand load acts 4.3 cm from the
+  /// wrist centre, so the wrist and forearm torques carry its moment).
+  std::string hand_points = "corners";
   // Contacts: friction coefficients and α (eq. 10 weights) per point.
   double mu_feet = 0.8, mu_hands = 1.0;
   double alpha_feet = 1.0, alpha_hands = 1.0;
@@ -58,7 +62,7 @@ struct Config {
   double lift_height = 0.05;
   bool rest_acceleration = false;  ///< also q̈ = 0 at both ends (static seat-off and seat-on)  ///< m, rise of the back frame at mid-motion in the initial guess
   // Solver
-  int max_iterations = 1500;
+  int max_iterations = 800;
   double tolerance = 1e-6, acceptable_tolerance = 1e-4;
   /// largest violation on the fine grid (10x the samples) of any constraint, in its own unit (m or rad of
   /// contact placement, body-weight units of the friction rows, N·m of torque limits) for a scenario to be accepted
@@ -79,7 +83,10 @@ struct Config {
   /// for torques; re-checked after each solve); < 0: on every span
   double focus_margin = 2.0;
   /// |residual| bound of an equality term (contact placement: m and rad) in interval mode
-  double equality_tolerance = 0.01;  ///< start a scenario from the solution of the neighbouring knee torque
+  double equality_tolerance = 0.01;
+  /// m and rad: at the Gauss nodes without an exact placement row, hands and feet stay within this of their
+  /// placements (0: off; see nlp::ContactPlacementBand)
+  double placement_band = 0.01;
   std::vector<Scenario> scenarios = {{"Sc1", std::nullopt}, {"Sc2", 0.0},  {"Sc3", 10.0}, {"Sc4", 20.0},
                                      {"Sc5", 30.0},         {"Sc6", 40.0}, {"Sc7", 50.0}};
 
@@ -92,6 +99,7 @@ struct Config {
     need(seat_depth >= 0 && back_shift_guess >= 0 && back_shift_guess <= seat_depth, "contacts: need 0 <= back_shift_guess <= seat_depth");
     need(mu_feet > 0 && mu_hands > 0, "friction coefficients must be positive");
     need(alpha_feet > 0 && alpha_hands > 0, "alpha must be positive");
+    need(hand_points == "corners" || hand_points == "centre", "contacts.hand_points must be \"corners\" or \"centre\", not \"" + hand_points + "\"");
     need(beta_min > 0 && beta_max >= beta_min && beta_initial >= beta_min && beta_initial <= beta_max, "beta bounds/initial value");
     need(a >= 0 && b >= 0 && c >= 0, "cost weights must be non-negative");
     need(degree >= 3 && degree <= 7, "spline degree must be in 3..7 (jerk and zero end accelerations)");
@@ -106,6 +114,7 @@ struct Config {
          "solver.retry_from_guess must be \"always\", \"never\" or \"unless_infeasible\"");
     need(evaluation == "grid" || evaluation == "interval", "constraints.evaluation must be \"grid\" or \"interval\"");
     need(interval_pieces >= 1 && interval_pieces <= 16, "constraints.interval_pieces must be in 1..16");
+    need(placement_band >= 0 && std::isfinite(placement_band), "constraints: placement_band must be >= 0");
     need(truncation_tolerance > 0 && max_refinements >= 0 && equality_tolerance >= 0,
          "constraints: truncation_tolerance > 0, max_refinements >= 0 and equality_tolerance >= 0");
     need(!scenarios.empty(), "no scenario");
@@ -155,8 +164,8 @@ inline Config config_from_json(const nlohmann::json& j) {
   }
   if (j.contains("contacts")) {
     const auto& s = j["contacts"];
-    detail::reject_unknown(s, {"right_foot", "left_foot", "right_hand", "left_hand", "initial_back", "final_back", "seat_depth", "back_shift_guess"}, "contacts");
-    get(s, "seat_depth", c.seat_depth), get(s, "back_shift_guess", c.back_shift_guess);
+    detail::reject_unknown(s, {"right_foot", "left_foot", "right_hand", "left_hand", "initial_back", "final_back", "seat_depth", "back_shift_guess", "hand_points"}, "contacts");
+    get(s, "seat_depth", c.seat_depth), get(s, "back_shift_guess", c.back_shift_guess), get(s, "hand_points", c.hand_points);
     detail::get_placement(s, "right_foot", c.right_foot), detail::get_placement(s, "left_foot", c.left_foot);
     detail::get_placement(s, "right_hand", c.right_hand), detail::get_placement(s, "left_hand", c.left_hand);
     detail::get_placement(s, "initial_back", c.initial_back), detail::get_placement(s, "final_back", c.final_back);
@@ -211,8 +220,8 @@ inline Config config_from_json(const nlohmann::json& j) {
   }
   if (j.contains("constraints")) {
     const auto& s = j["constraints"];
-    detail::reject_unknown(s, {"evaluation", "interval_terms", "interval_pieces", "truncation_tolerance", "max_refinements", "focus_margin", "equality_tolerance"}, "constraints");
-    get(s, "focus_margin", c.focus_margin), get(s, "equality_tolerance", c.equality_tolerance);
+    detail::reject_unknown(s, {"evaluation", "interval_terms", "interval_pieces", "truncation_tolerance", "max_refinements", "focus_margin", "equality_tolerance", "placement_band"}, "constraints");
+    get(s, "focus_margin", c.focus_margin), get(s, "equality_tolerance", c.equality_tolerance), get(s, "placement_band", c.placement_band);
     get(s, "evaluation", c.evaluation), get(s, "interval_terms", c.interval_terms), get(s, "interval_pieces", c.interval_pieces);
     get(s, "truncation_tolerance", c.truncation_tolerance), get(s, "max_refinements", c.max_refinements);
   }
@@ -266,7 +275,8 @@ inline nlohmann::json config_to_json(const Config& c) {
             {"initial_back", placement_json(c.initial_back)},
             {"final_back", placement_json(c.final_back)},
             {"seat_depth", c.seat_depth},
-            {"back_shift_guess", c.back_shift_guess}}},
+            {"back_shift_guess", c.back_shift_guess},
+            {"hand_points", c.hand_points}}},
           {"friction", {{"feet", c.mu_feet}, {"hands", c.mu_hands}, {"unilateral_epsilon", c.unilateral_epsilon}}},
           {"alpha", {{"feet", c.alpha_feet}, {"hands", c.alpha_hands}}},
           {"beta", {{"optimize", c.optimize_beta}, {"min", c.beta_min}, {"max", c.beta_max}, {"initial", c.beta_initial}}},
@@ -291,7 +301,8 @@ inline nlohmann::json config_to_json(const Config& c) {
             {"truncation_tolerance", c.truncation_tolerance},
             {"max_refinements", c.max_refinements},
             {"focus_margin", c.focus_margin},
-            {"equality_tolerance", c.equality_tolerance}}},
+            {"equality_tolerance", c.equality_tolerance},
+            {"placement_band", c.placement_band}}},
           {"scenarios", sc}};
 }
 

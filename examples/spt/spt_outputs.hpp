@@ -69,13 +69,13 @@ inline nlohmann::json result_json(const ScenarioResult& r) {
 inline void measure_solution(ScenarioProblem& sp, const Scenario& sc, const Eigen::VectorXd& x, ScenarioResult& r) {
   mcmotion::nlp::MotionProblem& p = *sp.problem;
   const auto& fd = p.distribution();
-  const int lh = fd.contact_first_point(3), rh = fd.contact_first_point(2);
+  const int lh = 3, rh = 2;  // contact_names(): the left hand leads, the right one trails
   const int lk = sp.human.model.idx_v("l_knee"), rk = sp.human.model.idx_v("r_knee");
   // One pass over the fine grid: the report and, at the same points, the peaks and the knee torque error.
   auto visit = [&](double, const mcmotion::nlp::MotionProblem::PointValues& v) {
     if (!v.ok) return;
-    r.peak_leading = std::max(r.peak_leading, v.world_forces[lh].norm());
-    r.peak_trailing = std::max(r.peak_trailing, v.world_forces[rh].norm());
+    r.peak_leading = std::max(r.peak_leading, fd.resultant(v.world_forces, lh).norm());
+    r.peak_trailing = std::max(r.peak_trailing, fd.resultant(v.world_forces, rh).norm());
     if (sc.knee_torque)
       r.knee_torque_error = std::max({r.knee_torque_error, std::abs(v.tau[lk] + *sc.knee_torque), std::abs(v.tau[rk] + *sc.knee_torque)});
   };
@@ -121,12 +121,7 @@ inline std::string trajectory_csv(const ScenarioProblem& sp, const Eigen::Vector
       for (int a = 0; a < 3; ++a) os << ',' << (v.ok ? v.world_forces[j][a] : NAN);
       for (int a = 0; a < 3; ++a) os << ',' << (v.ok ? v.forces[j][a] : NAN);
     }
-    for (int c = 0; c < fd.n_contacts(); ++c) {
-      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-      for (int j = 0; j < fd.n_points(); ++j)
-        if (v.ok && fd.point_contact(j) == c) sum += v.world_forces[j];
-      os << ',' << (v.ok ? sum.norm() : NAN);
-    }
+    for (int c = 0; c < fd.n_contacts(); ++c) os << ',' << (v.ok ? fd.resultant(v.world_forces, c).norm() : NAN);
     os << ',' << (v.ok ? 1 : 0) << '\n';
   }
   return os.str();

@@ -36,16 +36,19 @@ inline const std::vector<std::string>& contact_names() {
   return n;
 }
 
-/// Feet: the four sole corners (offsets read from the model's corner frames); hands: one point at the palm.
+/// Feet: the four sole corners; hands: the four palm-patch corners or one point at the palm centre
+/// (`hand_points`). Palms face down on the handles: the handle pushes up along the palm's z axis.
 inline std::vector<mcmotion::Contact> build_contacts(const mcmotion::human::HumanModel& h, const Config& c) {
   using namespace mcmotion;
   std::vector<Contact> out;
   for (const auto& [side, where] : {std::pair<std::string, Placement>{"r_", c.right_foot}, {"l_", c.left_foot}})
     out.push_back(make_contact(h.model, side == "r_" ? "right_foot" : "left_foot", side + "sole",
                                human::sole_corners(h, side, c.mu_feet, c.alpha_feet), placement_se3(where)));
-  // Palms face down on the handles: the handle pushes up along the palm's z axis.
-  out.push_back(make_contact(h.model, "right_hand", "r_palm", {ContactPoint{Eigen::Vector3d::Zero(), c.mu_hands, c.alpha_hands}}, placement_se3(c.right_hand)));
-  out.push_back(make_contact(h.model, "left_hand", "l_palm", {ContactPoint{Eigen::Vector3d::Zero(), c.mu_hands, c.alpha_hands}}, placement_se3(c.left_hand)));
+  for (const auto& [side, where] : {std::pair<std::string, Placement>{"r_", c.right_hand}, {"l_", c.left_hand}}) {
+    const std::vector<ContactPoint> points = c.hand_points == "corners" ? human::palm_corners(h, side, c.mu_hands, c.alpha_hands)
+                                                                        : std::vector<ContactPoint>{ContactPoint{Eigen::Vector3d::Zero(), c.mu_hands, c.alpha_hands}};
+    out.push_back(make_contact(h.model, side == "r_" ? "right_hand" : "left_hand", side + "palm", points, placement_se3(where)));
+  }
   return out;
 }
 
@@ -139,6 +142,7 @@ inline mcmotion::nlp::MotionProblemSettings problem_settings(const Config& c) {
   s.threads = c.threads;
   s.interval_pieces = c.interval_pieces;
   s.interval_equality_tolerance = c.equality_tolerance;
+  s.placement_band = c.placement_band;
   return s;
 }
 

@@ -135,6 +135,13 @@ class ForceDistributionTpl {
     for (int k = 0; k < c; ++k) i += static_cast<int>(contacts_.at(k).points.size());
     return i;
   }
+  /// World resultant of contact c's point forces (`world_forces` as in Data::world_forces).
+  Vector3Tpl<Scalar> resultant(const std::vector<Vector3Tpl<Scalar>>& world_forces, int c) const {
+    Vector3Tpl<Scalar> sum = Vector3Tpl<Scalar>::Zero();
+    const int i0 = contact_first_point(c), n = static_cast<int>(contacts_.at(c).points.size());
+    for (int i = i0; i < i0 + n; ++i) sum += world_forces.at(i);
+    return sum;
+  }
 
   /// \brief Effects η (the rows of C) and contact geometry, from data.oMi and data.J (after
   /// compute_joint_jacobians for the current q).

@@ -58,10 +58,13 @@ namespace detail {
 /// 0.02 H below the suprasternale; hip joint centres 0.05 H from the midline; the ischial seat point
 /// 0.05 H below and 0.01 H behind the hip joint centres; the heel 20 % of the foot length behind the ankle
 /// and the metatarsal heads at 60 % in front of it; the palm 50 % down the hand, its surface 0.0086 H
-/// (half a hand thickness) medial of the hand axis. The neck closes the stature: vertex at H.
+/// (half a hand thickness) medial of the hand axis; the palm's load-bearing patch from the heel of the
+/// hand (20 % of de Leva's hand length, wrist centre to 3rd metacarpale) to the metacarpal heads (95 %),
+/// 0.04 H wide (a hand breadth is about 0.05 H; the corners sit inside the edge). The neck closes the stature: vertex at H.
 constexpr double kAnkleHeight = 0.039, kFootBreadth = 0.055, kShoulderHalfWidth = 0.5 * 0.259 * 0.8,
                  kShoulderBelowSuprasternale = 0.02, kHipHalfWidth = 0.05, kSeatBelowHip = 0.05, kSeatBehindHip = 0.01,
-                 kHeelBehindAnkle = 0.2, kToeInFrontOfAnkle = 0.6, kPalmSurface = 0.0086;
+                 kHeelBehindAnkle = 0.2, kToeInFrontOfAnkle = 0.6, kPalmSurface = 0.0086, kPalmHeel = 0.20, kPalmKnuckles = 0.95,
+                 kPalmBreadth = 0.04;
 
 inline double deg(double d) { return d * M_PI / 180.0; }
 
@@ -188,6 +191,10 @@ inline HumanModel build_model(const Subject& subject, const BuildOptions& option
     Rpalm.col(2) = sy * ey;
     Rpalm.col(1) = Rpalm.col(2).cross(Rpalm.col(0));
     b.add_frame(p + "palm", hand, SE3(Rpalm, Eigen::Vector3d(0, -sy * kPalmSurface * H, -0.5 * L[kHand])));
+    // Palm patch corners (the thumb is forward, +x, in the zero posture on both sides).
+    for (const auto& [name, f] : {std::pair<const char*, double>{"heel", kPalmHeel}, {"knuckles", kPalmKnuckles}})
+      for (const auto& [edge, x] : {std::pair<const char*, double>{"thumb", 0.5 * kPalmBreadth * H}, {"little", -0.5 * kPalmBreadth * H}})
+        b.add_frame(p + "palm_" + name + "_" + edge, hand, trans(x, -sy * kPalmSurface * H, -f * L[kHand]));
     b.add_frame(p + "shoulder_center", ua, SE3::Identity());
     b.add_frame(p + "elbow_center", fa, SE3::Identity());
     b.add_frame(p + "wrist_center", hand, SE3::Identity());
@@ -259,18 +266,37 @@ inline Eigen::VectorXd mirror_configuration(const Model& model, const Eigen::Vec
   return r;
 }
 
+namespace detail {
+/// Corner frames `prefix + name` as points in the frame `base` (fixed on the same body), with `mu`, `alpha`.
+inline std::vector<ContactPoint> corner_points(const HumanModel& h, const std::string& base, const std::string& prefix,
+                                               const std::vector<const char*>& names, double mu, double alpha) {
+  Data d(h.model);
+  forward_kinematics(h.model, d, h.sitting);  // any posture: the corners are fixed on their body
+  update_frame_placements(h.model, d);
+  const SE3& frame = d.oMf[h.model.frame_id(base)];
+  std::vector<ContactPoint> corners;
+  for (const char* k : names) corners.push_back(ContactPoint{frame.actInv(d.oMf[h.model.frame_id(prefix + k)].translation), mu, alpha});
+  return corners;
+}
+inline void check_side(const char* who, const std::string& side) {
+  if (side != "l_" && side != "r_") throw std::invalid_argument(std::string(who) + ": side must be \"l_\" or \"r_\", not '" + side + "'");
+}
+}  // namespace detail
+
 /// \brief The four sole corners of a foot (`side` "l_" or "r_": heel lateral, heel medial, toe lateral, toe
 /// medial) as contact points in its sole frame, with friction coefficient `mu` and weight `alpha` (eq. 10).
 inline std::vector<ContactPoint> sole_corners(const HumanModel& h, const std::string& side, double mu, double alpha) {
-  if (side != "l_" && side != "r_") throw std::invalid_argument("sole_corners: side must be \"l_\" or \"r_\", not '" + side + "'");
-  Data d(h.model);
-  forward_kinematics(h.model, d, h.sitting);  // any posture: the corners are fixed on the foot
-  update_frame_placements(h.model, d);
-  const SE3& sole = d.oMf[h.model.frame_id(side + "sole")];
-  std::vector<ContactPoint> corners;
-  for (const char* k : {"heel_lateral", "heel_medial", "toe_lateral", "toe_medial"})
-    corners.push_back(ContactPoint{sole.actInv(d.oMf[h.model.frame_id(side + "sole_" + k)].translation), mu, alpha});
-  return corners;
+  detail::check_side("sole_corners", side);
+  return detail::corner_points(h, side + "sole", side + "sole_", {"heel_lateral", "heel_medial", "toe_lateral", "toe_medial"}, mu, alpha);
+}
+
+/// \brief The four corners of a palm's load-bearing patch (heel of the hand to the metacarpal heads; heel
+/// thumb side, heel little-finger side, knuckles thumb side, knuckles little-finger side) as contact points
+/// in the palm frame. A hand pressing or gripping a handle spreads its load over this patch, so the contact
+/// carries a couple as well as a force, as a foot does; one point at the palm centre cannot.
+inline std::vector<ContactPoint> palm_corners(const HumanModel& h, const std::string& side, double mu, double alpha) {
+  detail::check_side("palm_corners", side);
+  return detail::corner_points(h, side + "palm", side + "palm_", {"heel_thumb", "heel_little", "knuckles_thumb", "knuckles_little"}, mu, alpha);
 }
 
 }  // namespace human

@@ -51,6 +51,8 @@ struct MotionProblemSettings {
   int threads = 1;
   bool placement_every_node = false;  ///< contact placement at every Gauss node (else the middle one of each span)
   bool placement_at_ends = false;     ///< also at s = 0 and s = 1 (leave off when the end postures are fixed)
+  /// > 0: at the other Gauss nodes the placement residuals stay within ±this (m, rad): ContactPlacementBand
+  double placement_band = 0.0;
   Evaluation evaluation = Evaluation::Grid;   ///< how the built-in friction and torque-limit terms are imposed
   int interval_pieces = 1;                    ///< pieces per knot span in interval mode
   double interval_equality_tolerance = 1e-3;  ///< |residual| bound of an equality row in interval mode
@@ -80,6 +82,7 @@ class MotionProblem {
     if (settings.threads < 1) throw std::invalid_argument("motion problem: threads must be >= 1");
     if (settings.interval_pieces < 1) throw std::invalid_argument("motion problem: interval_pieces must be >= 1");
     if (!(settings.interval_equality_tolerance >= 0.0)) throw std::invalid_argument("motion problem: interval_equality_tolerance must be >= 0");
+    if (!(settings.placement_band >= 0.0) || !std::isfinite(settings.placement_band)) throw std::invalid_argument("motion problem: placement_band must be >= 0 and finite");
     if (!(settings.duration_min > 0.0) || settings.duration_max < settings.duration_min)
       throw std::invalid_argument("motion problem: bad duration bounds");
     gram_ = derivative_gram_matrix(knots_, 3);
@@ -109,6 +112,8 @@ class MotionProblem {
       if (std::find(rows.begin(), rows.end(), k) == rows.end()) cost_coords.push_back(k);
     add_integrand(std::make_shared<TorqueSquaredIntegrand>(cost_coords, settings.a));
     add_constraint(std::make_shared<ContactPlacementConstraint>(contacts_, settings.placement_every_node, settings.placement_at_ends));
+    if (settings.placement_band > 0.0 && !settings.placement_every_node && settings.nodes_per_span > 1)
+      add_constraint(std::make_shared<ContactPlacementBand>(contacts_, settings.placement_band));
     const double weight = scalar_value(model.total_mass()) * model.gravity().linear.norm();
     add_constraint(std::make_shared<FrictionConstraint>(fd_, settings.unilateral_epsilon,
                                                         settings.friction_scale > 0.0 ? settings.friction_scale : std::max(weight, 1e-12)),

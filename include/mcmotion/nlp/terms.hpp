@@ -215,6 +215,26 @@ class ContactPlacementConstraint : public ConstraintTermT<ContactPlacementConstr
   int dim_ = 0;
 };
 
+/// \brief The same residuals held within ±tolerance (m, rad) at the Gauss nodes where the exact placement
+/// is not imposed (all but the middle one of each span): one exact sample per span leaves the closed
+/// chains free to drift between samples; exact rows at every node over-determine the spline.
+class ContactPlacementBand : public ContactPlacementConstraint {
+ public:
+  ContactPlacementBand(std::vector<Contact> contacts, double tolerance) : ContactPlacementConstraint(std::move(contacts)), tolerance_(tolerance) {
+    if (!(tolerance > 0.0) || !std::isfinite(tolerance)) throw std::invalid_argument("contact placement band: tolerance must be positive");
+  }
+  std::string name() const override { return "contact_placement_band"; }
+  bool check_everywhere() const override { return false; }  // contact_placement reports the residuals everywhere
+  bool active(const SampleInfo& i) const override { return !i.first && !i.last && i.node != i.nodes_per_span / 2; }
+  void bounds(Eigen::VectorXd& lo, Eigen::VectorXd& hi) const override {
+    lo.setConstant(dim(), -tolerance_);
+    hi.setConstant(dim(), tolerance_);
+  }
+
+ private:
+  double tolerance_;
+};
+
 /// \brief Friction cones and unilaterality of every point force (eq. 5), divided by a force scale s (e.g.
 /// the body weight) so that the rows are O(1) for the solver: the cone as (μF_n − sqrt(|F_t|² + δ²))/s ≥ 0
 /// (Smooth, δ = 1e-3 s: its gradient stays finite at small forces) or (μ²F_n² − |F_t|²)/s² ≥ 0
