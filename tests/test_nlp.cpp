@@ -69,6 +69,38 @@ TEST(MotionProblem, DerivativesMatchFiniteDifferencesOnTheHumanoidWithFourContac
   test::check_derivatives(p, x, 2e-6);
 }
 
+TEST(MotionProblem, TimeVaryingBetaValuesAndDerivatives) {
+  static const human::HumanModel h = seated::model();
+  nlp::MotionProblemSettings s;
+  s.degree = 5;
+  s.n_ctrl = 7;
+  s.nodes_per_span = 2;
+  s.beta_control_points = 4;  // cubic β(s) per contact
+  nlp::MotionProblem p = seated::problem(h, s);
+  ASSERT_EQ(p.n_beta_control_points(), 4);
+  Eigen::VectorXd x = seated::perturbed_sitting(h, p);  // packs one β per contact: constant in time
+  const Eigen::VectorXd b0 = p.beta_at(x, 0.3);
+  EXPECT_LT((p.beta_at(x, 0.9) - b0).norm(), 1e-14);
+  // Distinct control values: β(0) and β(1) are the end control points (clamped), β(s) in their hull.
+  for (int c = 0; c < 4; ++c)
+    for (int i = 0; i < 4; ++i) x[p.beta_index(c, i)] = 0.5 + 0.3 * c + 0.4 * i;
+  for (int c = 0; c < 4; ++c) {
+    EXPECT_NEAR(p.beta_at(x, 0.0)[c], 0.5 + 0.3 * c, 1e-14);
+    EXPECT_NEAR(p.beta_at(x, 1.0)[c], 0.5 + 0.3 * c + 1.2, 1e-14);
+    const double mid = p.beta_at(x, 0.5)[c];
+    EXPECT_GT(mid, 0.5 + 0.3 * c);
+    EXPECT_LT(mid, 0.5 + 0.3 * c + 1.2);
+  }
+  test::check_derivatives(p, x, 2e-6);
+  // Interval pieces do not expand a time-varying β yet: a clear error, not wrong derivatives.
+  p.set_evaluation("friction", nlp::Evaluation::Interval);
+  EXPECT_THROW(p.n_constraints(), std::invalid_argument);
+  nlp::MotionProblemSettings bad = s;
+  bad.beta_control_points = 0;
+  EXPECT_THROW(seated::problem(h, bad), std::invalid_argument);
+  EXPECT_THROW(p.pack(p.control_points(x), Eigen::VectorXd::Ones(3), 1.0), std::invalid_argument);
+}
+
 TEST(MotionProblem, OneAndTwoThreadsGiveBitIdenticalResults) {
   Eigen::VectorXd x;
   nlp::MotionProblem p1 = humanoid_problem(1, x);

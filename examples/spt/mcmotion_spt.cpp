@@ -10,7 +10,7 @@ int main(int argc, char** argv) {
     std::string config;
     std::vector<std::string> only;
     std::optional<double> knee_torque, mass, height;
-    std::optional<int> threads, control_points, max_iterations;
+    std::optional<int> threads, control_points, max_iterations, beta_control_points;
     std::optional<std::string> evaluation;
     std::optional<double> torque_margin;
     bool no_warm_start = false;
@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   app.add_option("--height", opt.height, "override: subject height (m)");
   app.add_option("-j,--threads", opt.threads, "override: evaluation threads");
   app.add_option("--control-points", opt.control_points, "override: control points per coordinate");
+  app.add_option("--beta-control-points", opt.beta_control_points, "override: beta control points per contact (1: constant beta)");
   app.add_option("--max-iterations", opt.max_iterations, "override: Ipopt iteration limit");
   app.add_option("--evaluation", opt.evaluation, "override: constraints between samples, \"grid\" or \"interval\" (issue 8)");
   app.add_option("--torque-margin", opt.torque_margin, "override: torque-limit margin at the samples (fraction)");
@@ -43,6 +44,7 @@ int main(int argc, char** argv) {
     if (opt.height) cfg.height = *opt.height;
     if (opt.threads) cfg.threads = *opt.threads;
     if (opt.control_points) cfg.control_points = *opt.control_points;
+    if (opt.beta_control_points) cfg.beta_control_points = *opt.beta_control_points;
     if (opt.max_iterations) cfg.max_iterations = *opt.max_iterations;
     if (opt.no_warm_start) cfg.warm_start = false;
     if (opt.evaluation) cfg.evaluation = *opt.evaluation;

@@ -50,6 +50,7 @@ struct Config {
   // β: one weight per contact, optimized within bounds (paper §III-A).
   bool optimize_beta = true;
   double beta_min = 0.05, beta_max = 20.0, beta_initial = 1.0;
+  int beta_control_points = 1;  ///< 1: constant β per contact; more: β_c(t) a B-spline (MotionProblemSettings)
   double unilateral_epsilon = 1.0;  ///< N, smallest normal force of a point
   /// the samples keep joint torques within (1 − margin) of their limits, so that they stay within the
   /// limits between the samples (checked on the fine grid)
@@ -101,6 +102,7 @@ struct Config {
     need(alpha_feet > 0 && alpha_hands > 0, "alpha must be positive");
     need(hand_points == "corners" || hand_points == "centre", "contacts.hand_points must be \"corners\" or \"centre\", not \"" + hand_points + "\"");
     need(beta_min > 0 && beta_max >= beta_min && beta_initial >= beta_min && beta_initial <= beta_max, "beta bounds/initial value");
+    need(beta_control_points >= 1 && beta_control_points <= 20, "beta.control_points must be in 1..20");
     need(a >= 0 && b >= 0 && c >= 0, "cost weights must be non-negative");
     need(degree >= 3 && degree <= 7, "spline degree must be in 3..7 (jerk and zero end accelerations)");
     need(control_points >= degree + 5, "control_points must be at least degree + 5 (the ends tie 2 or 3 control points each)");
@@ -182,8 +184,9 @@ inline Config config_from_json(const nlohmann::json& j) {
   }
   if (j.contains("beta")) {
     const auto& s = j["beta"];
-    detail::reject_unknown(s, {"optimize", "min", "max", "initial"}, "beta");
+    detail::reject_unknown(s, {"optimize", "min", "max", "initial", "control_points"}, "beta");
     get(s, "optimize", c.optimize_beta), get(s, "min", c.beta_min), get(s, "max", c.beta_max), get(s, "initial", c.beta_initial);
+    get(s, "control_points", c.beta_control_points);
   }
   if (j.contains("cost")) {
     const auto& s = j["cost"];
@@ -279,7 +282,7 @@ inline nlohmann::json config_to_json(const Config& c) {
             {"hand_points", c.hand_points}}},
           {"friction", {{"feet", c.mu_feet}, {"hands", c.mu_hands}, {"unilateral_epsilon", c.unilateral_epsilon}}},
           {"alpha", {{"feet", c.alpha_feet}, {"hands", c.alpha_hands}}},
-          {"beta", {{"optimize", c.optimize_beta}, {"min", c.beta_min}, {"max", c.beta_max}, {"initial", c.beta_initial}}},
+          {"beta", {{"optimize", c.optimize_beta}, {"min", c.beta_min}, {"max", c.beta_max}, {"initial", c.beta_initial}, {"control_points", c.beta_control_points}}},
           {"cost", {{"a", c.a}, {"b", c.b}, {"c", c.c}}},
           {"spline", {{"degree", c.degree}, {"control_points", c.control_points}, {"nodes_per_span", c.nodes_per_span}}},
           {"duration", {{"min", c.duration_min}, {"max", c.duration_max}, {"initial", c.duration_initial}}},

@@ -177,6 +177,7 @@ inline nlohmann::json solution_json(const ScenarioProblem& sp, const Eigen::Vect
   return {{"x", std::vector<double>(x.data(), x.data() + x.size())},
           {"duration", p.duration(x)},
           {"beta", std::vector<double>(beta.data(), beta.data() + beta.size())},
+          {"beta_control_points", p.n_beta_control_points()},
           {"contacts", contacts},
           {"degree", p.knots().degree()},
           {"knots", std::vector<double>(kv.data(), kv.data() + kv.size())},
@@ -193,6 +194,15 @@ inline Eigen::VectorXd read_solution(const std::string& path, const mcmotion::nl
     v = j.at("x").get<std::vector<double>>();
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument("solution '" + path + "': \"x\" must hold numbers (" + e.what() + ")");
+  }
+  // A solution with one β per contact starts a problem whose β varies in time (constant β(t)).
+  const int nc = p.distribution().n_contacts(), n_ctrl = p.beta_index(0), nbc = p.n_beta_control_points();
+  if (nbc > 1 && j.value("beta_control_points", 1) == 1 && static_cast<int>(v.size()) == n_ctrl + nc + 1) {
+    Eigen::VectorXd x(p.n_variables());
+    x.head(n_ctrl) = Eigen::Map<const Eigen::VectorXd>(v.data(), n_ctrl);
+    for (int c = 0; c < nc; ++c) x.segment(p.beta_index(c), nbc).setConstant(v[n_ctrl + c]);
+    x[p.duration_index()] = v.back();
+    return x;
   }
   if (static_cast<int>(v.size()) != p.n_variables())
     throw std::invalid_argument("solution '" + path + "' has " + std::to_string(v.size()) + " variables, the problem " +

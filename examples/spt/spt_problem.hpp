@@ -137,6 +137,7 @@ inline mcmotion::nlp::MotionProblemSettings problem_settings(const Config& c) {
   s.duration_min = c.duration_min, s.duration_max = c.duration_max;
   s.optimize_beta = c.optimize_beta;
   s.beta_min = c.beta_min, s.beta_max = c.beta_max;
+  s.beta_control_points = c.beta_control_points;
   s.unilateral_epsilon = c.unilateral_epsilon;
   s.torque_limit_margin = c.torque_limit_margin;
   s.threads = c.threads;
@@ -227,7 +228,8 @@ inline Eigen::VectorXd initial_guess(const ScenarioProblem& sp, const Config& c)
   }
   Eigen::VectorXd x(p.n_variables());
   x.head(p.parameterization().n_free()) = fit_free_control_points(p.parameterization(), p.knots(), s, Y);
-  for (int k = 0; k < p.distribution().n_contacts() && c.optimize_beta; ++k) x[p.beta_index(k)] = c.beta_initial;
+  for (int k = 0; k < p.distribution().n_contacts() && c.optimize_beta; ++k)
+    for (int i = 0; i < p.n_beta_control_points(); ++i) x[p.beta_index(k, i)] = c.beta_initial;
   x[p.duration_index()] = c.duration_initial;
   return x;
 }

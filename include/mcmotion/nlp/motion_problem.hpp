@@ -44,6 +44,9 @@ struct MotionProblemSettings {
   double duration_min = 0.2, duration_max = 20.0;
   bool optimize_beta = true;
   double beta_min = 0.05, beta_max = 20.0;
+  /// 1: one constant β per contact (the paper); n > 1: β_c(s) a clamped uniform B-spline of degree
+  /// min(3, n − 1) with n control points per contact, each within [beta_min, beta_max] (so β(s) is too)
+  int beta_control_points = 1;
   double unilateral_epsilon = 1.0;  ///< N, minimum normal force
   double friction_scale = 0.0;      ///< N, scale of the friction rows (0: the model's weight)
   double torque_limit_margin = 0.0; ///< samples keep |Γ| ≤ (1 − margin) · limit (between samples: see the report)
@@ -100,7 +103,15 @@ class MotionProblem {
     for (const auto& smp : samples_) sample_span_.push_back(knots_.span(smp.s));
     bernstein_ = taylor_to_bernstein_matrix(kIntervalOrder);
     n_ctrl_vars_ = param_.n_free();
-    n_beta_ = settings.optimize_beta ? fd_.n_contacts() : 0;
+    if (settings.beta_control_points < 1) throw std::invalid_argument("motion problem: beta_control_points must be >= 1");
+    n_bc_ = settings.optimize_beta ? settings.beta_control_points : 1;
+    if (n_bc_ > 1) {
+      beta_knots_ = std::make_shared<KnotVector>(KnotVector::clamped_uniform(std::min(3, n_bc_ - 1), n_bc_));
+      for (auto& smp : samples_) smp.beta_weights = beta_weights(smp.s);
+    } else {
+      for (auto& smp : samples_) smp.beta_weights = VectorX::Ones(1);
+    }
+    n_beta_ = settings.optimize_beta ? fd_.n_contacts() * n_bc_ : 0;
     n_vars_ = n_ctrl_vars_ + n_beta_ + 1;
     // Torque-limited coordinates: every actuated one.
     std::vector<int> actuated;
@@ -161,7 +172,9 @@ class MotionProblem {
   int n_samples() const { return static_cast<int>(samples_.size()); }
   double sample_time(int k) const { return samples_[k].s; }
   int duration_index() const { return n_vars_ - 1; }
-  int beta_index(int contact) const { return n_ctrl_vars_ + contact; }
+  /// Variable of β control point i of a contact (i = 0 when β is constant).
+  int beta_index(int contact, int i = 0) const { return n_ctrl_vars_ + contact * n_bc_ + i; }
+  int n_beta_control_points() const { return n_bc_; }
   const std::vector<std::shared_ptr<ConstraintTerm>>& terms() const { return terms_; }
   int n_constraints() {
     build_layout();
@@ -171,16 +184,23 @@ class MotionProblem {
   /// \brief Control points (n x m) of X.
   Eigen::MatrixXd control_points(const VectorX& x) const { return param_.control_points(x.head(n_ctrl_vars_)); }
   double duration(const VectorX& x) const { return x[duration_index()]; }
+  /// The β variables (contact-major: n_beta_control_points() per contact); ones when β is not optimized.
   VectorX beta(const VectorX& x) const {
     return settings_.optimize_beta ? VectorX(x.segment(n_ctrl_vars_, n_beta_)) : VectorX::Ones(fd_.n_contacts());
   }
+  /// β of each contact at normalized time s.
+  VectorX beta_at(const VectorX& x, double s) const { return beta_of(beta(x), n_bc_ > 1 ? beta_weights(s) : VectorX::Ones(1)); }
   SplineTrajectory trajectory(const VectorX& x) const { return SplineTrajectory(knots_, control_points(x), duration(x)); }
 
   /// \brief X from control points, β and T.
+  /// `beta`: every β variable, or one value per contact (then constant in time).
   VectorX pack(const Eigen::MatrixXd& P, const VectorX& beta, double T) const {
     VectorX x(n_vars_);
     x.head(n_ctrl_vars_) = param_.free_values(P);
-    if (n_beta_) x.segment(n_ctrl_vars_, n_beta_) = beta;
+    if (n_beta_ && beta.size() == n_beta_) x.segment(n_ctrl_vars_, n_beta_) = beta;
+    else if (n_beta_ && beta.size() == fd_.n_contacts())
+      for (int c = 0; c < fd_.n_contacts(); ++c) x.segment(beta_index(c), n_bc_).setConstant(beta[c]);
+    else if (n_beta_) throw std::invalid_argument("motion problem: pack: beta must have one value per contact or per β variable");
     x[duration_index()] = T;
     return x;
   }
@@ -278,7 +298,7 @@ class MotionProblem {
     pv.a = out.col(2) / (T * T);
     Data data(model_);
     ForceDistributionData fdd(fd_);
-    pv.ok = fd_.compute(model_, data, pv.q, pv.v, pv.a, beta(x), targets_, fdd);
+    pv.ok = fd_.compute(model_, data, pv.q, pv.v, pv.a, beta_at(x, s), targets_, fdd);
     pv.message = fdd.message;
     pv.tau = fdd.tau;
     pv.forces = fdd.forces;
@@ -438,7 +458,23 @@ class MotionProblem {
     double s, w;
     int node;
     BasisValues<double> basis;
+    VectorX beta_weights;  ///< weights of a contact's β control points at s (one 1 when β is constant)
   };
+  /// Weights of the β control points at s (dense, n_bc_).
+  VectorX beta_weights(double s) const {
+    BasisValues<double> b;
+    basis_derivatives(*beta_knots_, s, 0, b);
+    VectorX w = VectorX::Zero(n_bc_);
+    for (int i = 0; i <= beta_knots_->degree(); ++i) w[b.first + i] = b.d(0, i);
+    return w;
+  }
+  /// β of each contact from the β variables `vars` and control-point weights `w`.
+  VectorX beta_of(const VectorX& vars, const VectorX& w) const {
+    if (!settings_.optimize_beta) return VectorX::Ones(fd_.n_contacts());
+    VectorX b(fd_.n_contacts());
+    for (int c = 0; c < fd_.n_contacts(); ++c) b[c] = vars.segment(c * n_bc_, n_bc_).dot(w);
+    return b;
+  }
   /// An interval term keeps its grid rows at the samples of the spans that have no pieces.
   bool grid_active(int term, int k) const {
     return terms_[term]->active(info(k)) && (modes_[term] == Evaluation::Grid || !piece_spans_.count(sample_span_[k]));
@@ -517,6 +553,9 @@ class MotionProblem {
                                     "' is imposed at some samples only (e.g. an end posture); it has no interval evaluation");
       interval_terms_.push_back(static_cast<int>(t));
     }
+    if (!interval_terms_.empty() && n_bc_ > 1)
+      throw std::invalid_argument("motion problem: interval mode (term '" + terms_[interval_terms_[0]]->name() +
+                                  "') needs a constant beta (beta_control_points = 1): pieces do not expand a time-varying beta yet");
     piece_rows_ = 0;
     for (int t : interval_terms_) piece_rows_ += terms_[t]->dim();
     piece_row0_.assign(pieces_.size(), 0);
@@ -688,10 +727,11 @@ class MotionProblem {
     cached_ok_ = true;
   }
 
-  void evaluate_sample(int k, const Eigen::MatrixXd& P, double T, const VectorX& bt, bool derivatives, Workspace& ws,
+  void evaluate_sample(int k, const Eigen::MatrixXd& P, double T, const VectorX& beta_vars, bool derivatives, Workspace& ws,
                        VectorX& cost, VectorX& cost_grad) {
     const int nv = model_.nv(), nc = fd_.n_contacts();
     const Sample& smp = samples_[k];
+    const VectorX bt = beta_of(beta_vars, smp.beta_weights);  // β of each contact at this sample
     const int K = knots_.degree(), first = smp.basis.first;
     ws.q.setZero(nv);
     ws.v.setZero(nv);
@@ -772,7 +812,10 @@ class MotionProblem {
         dX.col(col_of(v)) += ws.dy.col(j) * smp.basis.d(0, i) + ws.dy.col(nv + j) * (smp.basis.d(1, i) / T) +
                              ws.dy.col(2 * nv + j) * (smp.basis.d(2, i) / (T * T));
       }
-    for (int c = 0; c < n_beta_; ++c) dX.col(col_of(n_ctrl_vars_ + c)) += ws.dy.col(3 * nv + c);
+    if (n_beta_)
+      for (int c = 0; c < nc; ++c)
+        for (int i = 0; i < n_bc_; ++i)
+          if (smp.beta_weights[i] != 0.0) dX.col(col_of(beta_index(c, i))) += smp.beta_weights[i] * ws.dy.col(3 * nv + c);
     dX.col(col_of(duration_index())) -= (ws.dy.middleCols(nv, nv) * ws.v + 2.0 * ws.dy.middleCols(2 * nv, nv) * ws.a) / T;
     int e = sample_nnz0_[k];
     for (int r = 0; r < rows; ++r)
@@ -885,6 +928,8 @@ class MotionProblem {
   VectorX integrand_values_;
   SplineLinearBounds vel_;
   int n_ctrl_vars_ = 0, n_beta_ = 0, n_vars_ = 0;
+  int n_bc_ = 1;                             ///< β control points per contact
+  std::shared_ptr<const KnotVector> beta_knots_;  ///< when n_bc_ > 1
   // layout
   bool layout_valid_ = false;
   int n_rows_ = 0, n_sample_rows_ = 0, lin_nnz0_ = 0;
