@@ -170,6 +170,25 @@ TEST(HumanModel, BadInputIsRejected) {
 }
 
 // Four corners on their frame's xy plane, left = right mirrored through the xz plane, with mu and alpha.
+TEST(HumanModel, EffortOverridesReplaceTheTableStrength) {
+  Subject s;
+  s.effort_override["lumbar_rotation"] = 120.0;
+  const HumanModel h = build_model(s), ref = build_model(Subject{});
+  const int k = h.model.idx_v("lumbar_rotation");
+  EXPECT_EQ(h.model.effort_limit()[k], 120.0);
+  EXPECT_EQ(ref.model.effort_limit()[k], 80.0);
+  EXPECT_EQ((h.model.effort_limit().array() != ref.model.effort_limit().array()).count(), 1);  // the base's are +inf
+  Subject unknown;
+  unknown.effort_override["lumbar_twist"] = 100.0;
+  EXPECT_THROW(build_model(unknown), std::invalid_argument);
+  Subject negative;
+  negative.effort_override["l_elbow"] = -5.0;
+  EXPECT_THROW(build_model(negative), std::invalid_argument);
+  Subject whole_joint;
+  whole_joint.effort_override["l_shoulder"] = 60.0;  // three coordinates: name one
+  EXPECT_THROW(build_model(whole_joint), std::invalid_argument);
+}
+
 static void expect_mirrored_corners(const std::vector<ContactPoint>& l, const std::vector<ContactPoint>& r, double mu, double alpha) {
   ASSERT_EQ(l.size(), 4u);
   ASSERT_EQ(r.size(), 4u);

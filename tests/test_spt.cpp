@@ -60,6 +60,7 @@ TEST(SptConfig, RejectsBadInput) {
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"solver": {"retry_from_guess": "sometimes"}})")), std::invalid_argument);
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"constraints": {"truncation_tolerance": 0}})")), std::invalid_argument);
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"contacts": {"hand_points": "fingertips"}})")), std::invalid_argument);
+  EXPECT_THROW(spt::config_from_json(json::parse(R"({"subject": {"effort_override": {"lumbar_rotation": -1}}})")), std::invalid_argument);
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"scenarios": [{"name": "A"}, {"name": "A"}]})")), std::invalid_argument);
   EXPECT_THROW(spt::load_config("/nonexistent/spt.json"), std::invalid_argument);
   const spt::Config c = spt::config_from_json(json::parse(R"({"subject": {"mass": 80}, "scenarios": [{"name": "X", "knee_torque": 25}]})"));

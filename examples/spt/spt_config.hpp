@@ -32,6 +32,8 @@ struct Config {
   double mass = 75.0, height = 1.75;
   std::string sex = "male";
   bool lock_head = true;  // the head moves with the torso (its 3 dof only carry their own torques)
+  /// coordinate name -> torque limit (N·m) replacing the model's table strength (human::Subject)
+  std::map<std::string, double> effort_override;
   // Table IV-A
   Placement right_foot{{0.0, -0.05, 0.0}, 0.0}, left_foot{{0.0, 0.05, 0.0}, 0.0};
   Placement right_hand{{-0.05, -0.35, 0.5}, 20.0}, left_hand{{-0.05, 0.35, 0.5}, -20.0};
@@ -96,6 +98,7 @@ struct Config {
       if (!ok) throw std::invalid_argument("spt config: " + what);
     };
     need(mass > 0 && height > 0, "subject mass and height must be positive");
+    for (const auto& [name, limit] : effort_override) need(limit > 0, "subject.effort_override of '" + name + "' must be positive");
     need(sex == "male" || sex == "female", "subject sex must be \"male\" or \"female\"");
     need(seat_depth >= 0 && back_shift_guess >= 0 && back_shift_guess <= seat_depth, "contacts: need 0 <= back_shift_guess <= seat_depth");
     need(mu_feet > 0 && mu_hands > 0, "friction coefficients must be positive");
@@ -161,8 +164,9 @@ inline Config config_from_json(const nlohmann::json& j) {
   detail::reject_unknown(j, {"subject", "contacts", "friction", "alpha", "beta", "cost", "spline", "duration", "guess", "boundary", "solver", "constraints", "scenarios", "comment"}, "");
   if (j.contains("subject")) {
     const auto& s = j["subject"];
-    detail::reject_unknown(s, {"mass", "height", "sex", "lock_head"}, "subject");
+    detail::reject_unknown(s, {"mass", "height", "sex", "lock_head", "effort_override"}, "subject");
     get(s, "mass", c.mass), get(s, "height", c.height), get(s, "sex", c.sex), get(s, "lock_head", c.lock_head);
+    get(s, "effort_override", c.effort_override);
   }
   if (j.contains("contacts")) {
     const auto& s = j["contacts"];
@@ -269,7 +273,7 @@ inline nlohmann::json config_to_json(const Config& c) {
   using detail::placement_json;
   nlohmann::json sc = nlohmann::json::array();
   for (const auto& s : c.scenarios) sc.push_back({{"name", s.name}, {"knee_torque", s.knee_torque ? nlohmann::json(*s.knee_torque) : nlohmann::json(nullptr)}});
-  return {{"subject", {{"mass", c.mass}, {"height", c.height}, {"sex", c.sex}, {"lock_head", c.lock_head}}},
+  return {{"subject", {{"mass", c.mass}, {"height", c.height}, {"sex", c.sex}, {"lock_head", c.lock_head}, {"effort_override", c.effort_override}}},
           {"contacts",
            {{"right_foot", placement_json(c.right_foot)},
             {"left_foot", placement_json(c.left_foot)},

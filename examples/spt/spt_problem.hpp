@@ -25,6 +25,7 @@ inline mcmotion::human::HumanModel build_human(const Config& c) {
   s.mass = c.mass;
   s.height = c.height;
   s.sex = c.sex == "female" ? mcmotion::human::Sex::Female : mcmotion::human::Sex::Male;
+  s.effort_override = c.effort_override;
   mcmotion::human::BuildOptions o;
   o.lock_head = c.lock_head;
   return mcmotion::human::build_model(s, o);

@@ -34,6 +34,8 @@ struct Subject {
   /// Optional per-segment overrides (segment names of de_leva_table: "head", "thigh", ...; bilateral
   /// segments are set on both sides): length in m, mass in kg (the total mass then changes accordingly).
   std::map<std::string, double> length_override, mass_override;
+  /// coordinate name -> torque limit (N·m), replacing the scaled table value (e.g. a measured strength)
+  std::map<std::string, double> effort_override;
 };
 
 struct BuildOptions {
@@ -242,6 +244,13 @@ inline HumanModel build_model(const Subject& subject, const BuildOptions& option
     hm.model = std::move(full);
     hm.standing = standing;
     hm.sitting = sitting;
+  }
+  for (const auto& [name, limit] : subject.effort_override) {
+    try {
+      hm.model = hm.model.with_effort_limit(name, limit);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("human model: effort override: ") + e.what());
+    }
   }
   (void)torso;
   return hm;

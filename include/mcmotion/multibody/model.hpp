@@ -101,6 +101,17 @@ class ModelTpl {
     return m;
   }
 
+  /// \brief A copy with the torque (force) limit of coordinate `n` replaced (> 0; +inf allowed), e.g. a
+  /// subject's measured strength.
+  ModelTpl with_effort_limit(const std::string& n, const Scalar& limit) const {
+    if (!(limit > Scalar(0))) throw std::invalid_argument("model: effort limit of '" + n + "' must be positive");
+    const int k = idx_v(n);
+    if (!coordinate_index_.count(n) && joint_nv(n) != 1) throw std::invalid_argument("model: '" + n + "' has several coordinates; name one");
+    ModelTpl m = *this;
+    m.effort_[k] = limit;
+    return m;
+  }
+
   template <typename NewScalar>
   ModelTpl<NewScalar> cast() const {
     ModelTpl<NewScalar> m;
