@@ -4,12 +4,30 @@
 /// initial and final postures of a motion and for initial guesses. Levenberg–Marquardt on the placement
 /// residuals (contact_placement_residual, the same equations the motion problem imposes) with an optional
 /// pull towards a reference posture; exact Jacobians from chunked Jets; steps projected onto the joint
-/// limits. (Static balance is checked separately with the force distribution: see docs/nlp.md.)
+/// limits. Optionally the posture must also be held at rest (q̇ = q̈ = 0) by the force distribution of
+/// eqs. 8–13: friction cones, unilaterality and torque limits as hinge residuals (zero where they hold).
+
+#include <algorithm>
+#include <memory>
+#include <optional>
 
 #include "mcmotion/nlp/terms.hpp"
 
 namespace mcmotion {
 namespace nlp {
+
+/// \brief Static balance of a posture: at rest, the supports' forces from the force distribution (with
+/// its constant-torque joints) stay in their friction cones with F_n ≥ epsilon, and the actuated joints
+/// within their effort limits.
+struct StaticBalance {
+  std::vector<Contact> contacts;             ///< the supports (their points carry the forces)
+  std::vector<std::string> constant_torque;  ///< constant-torque coordinates (eq. 7)
+  Eigen::VectorXd beta;                      ///< one per contact (empty: all 1)
+  Eigen::VectorXd targets;                   ///< their torques Γ_e (empty: 0)
+  double epsilon = 1.0;                      ///< N, smallest normal force
+  double force_scale = 0.0;                  ///< N, the force rows are divided by it (0: the model's weight)
+  bool torque_limits = true;
+};
 
 struct PostureOptions {
   int max_iterations = 200;
@@ -17,6 +35,7 @@ struct PostureOptions {
   double regularization = 1e-3;    ///< weight of |q - q_reference|^2 (scaled by min(1, |r|^2))
   bool respect_limits = true;
   std::vector<std::string> fixed;  ///< coordinates that must not move
+  std::optional<StaticBalance> balance;  ///< also held at rest by the supports (hinge rows, see StaticBalance)
 };
 
 struct PostureResult {
@@ -43,8 +62,39 @@ inline PostureResult solve_posture(const Model& model, const std::vector<Contact
   Data d(model);
   std::vector<ContactTpl<Jet>> tj;
   for (const auto& t : targets) tj.push_back(t.cast<Jet>());
-  // Stacked placement residuals of every target, for any scalar (one code for values and Jacobians).
-  auto stack = [](const auto& m, auto& data, const auto& q, const auto& tgts, auto& r) {
+  // Static balance: the distribution for both scalars, its hinge rows after the placement rows.
+  std::unique_ptr<ForceDistribution> fd;
+  std::unique_ptr<ForceDistributionTpl<Jet>> fdj;
+  std::unique_ptr<ForceDistributionData> fdd;
+  std::unique_ptr<ForceDistributionDataTpl<Jet>> fddj;
+  std::vector<int> limited;  // actuated coordinates with a finite effort limit
+  Eigen::VectorXd beta, gamma_e;
+  double scale = 1.0;
+  const int n_place = nr;
+  if (opt.balance) {
+    const StaticBalance& b = *opt.balance;
+    fd = std::make_unique<ForceDistribution>(model, b.contacts, b.constant_torque);
+    std::vector<ContactTpl<Jet>> cj;
+    for (const auto& c : b.contacts) cj.push_back(c.cast<Jet>());
+    fdj = std::make_unique<ForceDistributionTpl<Jet>>(mj, cj, b.constant_torque);
+    fdd = std::make_unique<ForceDistributionData>(*fd);
+    fddj = std::make_unique<ForceDistributionDataTpl<Jet>>(*fdj);
+    beta = b.beta.size() ? b.beta : Eigen::VectorXd::Ones(fd->n_contacts());
+    gamma_e = b.targets.size() ? b.targets : Eigen::VectorXd::Zero(fd->n_constant_torque());
+    if (beta.size() != fd->n_contacts() || gamma_e.size() != fd->n_constant_torque())
+      throw std::invalid_argument("solve_posture: balance needs one beta per contact and one target per constant-torque joint");
+    scale = b.force_scale > 0.0 ? b.force_scale : model.total_mass() * model.gravity().linear.norm();
+    if (b.torque_limits) {
+      const auto& rows = fd->row_coordinates();
+      for (int k = 0; k < nv; ++k)
+        if (std::find(rows.begin(), rows.end(), k) == rows.end() && std::isfinite(model.effort_limit()[k])) limited.push_back(k);
+    }
+    nr += 2 * fd->n_points() + static_cast<int>(limited.size());
+  }
+  // Stacked residuals for any scalar (one code for values and Jacobians): placements, then the balance
+  // hinges min(0, cone)/s, min(0, F_n − ε)/s, min(0, limit − |Γ|)/limit.
+  auto stack = [&](const auto& m, auto& data, const auto& q, const auto& tgts, auto* dist, auto* dd, auto& r) {
+    using S = typename std::decay_t<decltype(q)>::Scalar;
     forward_kinematics(m, data, q);
     int k = 0;
     for (const auto& t : tgts) {
@@ -52,14 +102,31 @@ inline PostureResult solve_posture(const Model& model, const std::vector<Contact
       contact_placement_residual(m, data, t, r.segment(k, n));
       k += n;
     }
+    if (!dist) return;
+    auto hinge = [](const S& x) { return x < S(0) ? x : S(0); };
+    const Eigen::Matrix<S, Eigen::Dynamic, 1> zero = Eigen::Matrix<S, Eigen::Dynamic, 1>::Zero(nv);
+    if (!dist->compute(m, data, q, zero, zero, beta.cast<S>(), gamma_e.cast<S>(), *dd)) {
+      r.tail(nr - n_place).setConstant(S(1e3));  // Ω failed: a step there is rejected
+      return;
+    }
+    for (int i = 0; i < dist->n_points(); ++i) {
+      const auto& c = dist->contacts()[dist->point_contact(i)];
+      const S mu = c.points[i - dist->contact_first_point(dist->point_contact(i))].mu;
+      r[k++] = hinge(friction_cone_smooth<S>(dd->forces[i], mu, S(1e-3 * scale))) / scale;
+      r[k++] = hinge(unilaterality<S>(dd->forces[i], S(opt.balance->epsilon))) / scale;
+    }
+    for (int j : limited) {
+      const double lim = model.effort_limit()[j];
+      r[k++] = hinge(S(lim) - (dd->tau[j] < S(0) ? S(-dd->tau[j]) : dd->tau[j])) / lim;
+    }
   };
-  auto residual = [&](const Eigen::VectorXd& q, Eigen::VectorXd& r) { stack(model, d, q, targets, r); };
+  auto residual = [&](const Eigen::VectorXd& q, Eigen::VectorXd& r) { stack(model, d, q, targets, fd.get(), fdd.get(), r); };
   auto jacobian = [&](const Eigen::VectorXd& q, Eigen::MatrixXd& J) {
     Eigen::Matrix<Jet, Eigen::Dynamic, 1> qj(nv), rj(nr);
     for (int c0 = 0; c0 < nv; c0 += kJetWidth) {
       qj = q.cast<Jet>();
       for (int k = 0; k < kJetWidth && c0 + k < nv; ++k) qj[c0 + k].v[k] = 1.0;
-      stack(mj, dj, qj, tj, rj);
+      stack(mj, dj, qj, tj, fdj.get(), fddj.get(), rj);
       for (int k = 0; k < kJetWidth && c0 + k < nv; ++k)
         for (int i = 0; i < nr; ++i) J(i, c0 + k) = movable[c0 + k] ? rj[i].v[k] : 0.0;
     }
@@ -124,8 +191,10 @@ inline PostureResult solve_posture(const Model& model, const std::vector<Contact
   res.max_residual = r.cwiseAbs().maxCoeff();
   res.converged = res.max_residual < std::max(opt.tolerance, 1e-8);
   if (!res.converged)
-    res.message = "targets not reached: largest residual " + std::to_string(res.max_residual) + " after " + std::to_string(res.iterations) +
-                  " iterations (limits or unreachable targets)";
+    res.message = std::string(r.head(n_place).cwiseAbs().maxCoeff() >= std::max(opt.tolerance, 1e-8) ? "targets not reached"
+                                                                                                     : "not statically balanced") +
+                  ": largest residual " + std::to_string(res.max_residual) + " after " + std::to_string(res.iterations) +
+                  " iterations (limits, unreachable targets or no balanced posture nearby)";
   return res;
 }
 
