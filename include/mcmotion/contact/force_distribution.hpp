@@ -17,6 +17,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <set>
 #include <string>
 #include <type_traits>
@@ -134,6 +135,13 @@ class ForceDistributionTpl {
     int i = 0;
     for (int k = 0; k < c; ++k) i += static_cast<int>(contacts_.at(k).points.size());
     return i;
+  }
+  /// Actuated coordinates (neither floating base nor constant torque) with a finite effort limit.
+  std::vector<int> torque_limited_coordinates(const ModelTpl<Scalar>& model) const {
+    std::vector<int> out;
+    for (int k = 0; k < model.nv(); ++k)
+      if (std::find(rows_.begin(), rows_.end(), k) == rows_.end() && std::isfinite(scalar_value(model.effort_limit()[k]))) out.push_back(k);
+    return out;
   }
   /// World resultant of contact c's point forces (`world_forces` as in Data::world_forces).
   Vector3Tpl<Scalar> resultant(const std::vector<Vector3Tpl<Scalar>>& world_forces, int c) const {

@@ -114,10 +114,8 @@ class MotionProblem {
     n_beta_ = settings.optimize_beta ? fd_.n_contacts() * n_bc_ : 0;
     n_vars_ = n_ctrl_vars_ + n_beta_ + 1;
     // Torque-limited coordinates: every actuated one.
-    std::vector<int> actuated;
+    const std::vector<int> actuated = fd_.torque_limited_coordinates(model);
     const auto& rows = fd_.row_coordinates();
-    for (int k = 0; k < model.nv(); ++k)
-      if (std::find(rows.begin(), rows.end(), k) == rows.end() && std::isfinite(model.effort_limit()[k])) actuated.push_back(k);
     std::vector<int> cost_coords;
     for (int k = 0; k < model.nv(); ++k)
       if (std::find(rows.begin(), rows.end(), k) == rows.end()) cost_coords.push_back(k);

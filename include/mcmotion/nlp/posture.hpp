@@ -84,11 +84,7 @@ inline PostureResult solve_posture(const Model& model, const std::vector<Contact
     if (beta.size() != fd->n_contacts() || gamma_e.size() != fd->n_constant_torque())
       throw std::invalid_argument("solve_posture: balance needs one beta per contact and one target per constant-torque joint");
     scale = b.force_scale > 0.0 ? b.force_scale : model.total_mass() * model.gravity().linear.norm();
-    if (b.torque_limits) {
-      const auto& rows = fd->row_coordinates();
-      for (int k = 0; k < nv; ++k)
-        if (std::find(rows.begin(), rows.end(), k) == rows.end() && std::isfinite(model.effort_limit()[k])) limited.push_back(k);
-    }
+    if (b.torque_limits) limited = fd->torque_limited_coordinates(model);
     nr += 2 * fd->n_points() + static_cast<int>(limited.size());
   }
   // Stacked residuals for any scalar (one code for values and Jacobians): placements, then the balance
