@@ -20,16 +20,25 @@ nlp::MotionProblemSettings small_settings() {
   return s;
 }
 
-// The seated humanoid with four contacts (examples/seated_humanoid.hpp), small spline.
-nlp::MotionProblem humanoid_problem(int threads, Eigen::VectorXd& x0) {
+const human::HumanModel& humanoid() {
   static const human::HumanModel h = seated::model();
+  return h;
+}
+
+// The seated humanoid with four contacts (examples/seated_humanoid.hpp), small spline.
+nlp::MotionProblemSettings humanoid_settings(int threads = 1) {
   nlp::MotionProblemSettings s;
   s.degree = 5;
   s.n_ctrl = 7;
   s.nodes_per_span = 2;
   s.threads = threads;
   s.placement_band = 0.01;  // band rows at node 0 of each span, exact rows at node 1
-  nlp::MotionProblem p = seated::problem(h, s);
+  return s;
+}
+
+nlp::MotionProblem humanoid_problem(int threads, Eigen::VectorXd& x0) {
+  const human::HumanModel& h = humanoid();
+  nlp::MotionProblem p = seated::problem(h, humanoid_settings(threads));
   x0 = seated::perturbed_sitting(h, p);
   return p;
 }
@@ -70,11 +79,8 @@ TEST(MotionProblem, DerivativesMatchFiniteDifferencesOnTheHumanoidWithFourContac
 }
 
 TEST(MotionProblem, TimeVaryingBetaValuesAndDerivatives) {
-  static const human::HumanModel h = seated::model();
-  nlp::MotionProblemSettings s;
-  s.degree = 5;
-  s.n_ctrl = 7;
-  s.nodes_per_span = 2;
+  const human::HumanModel& h = humanoid();
+  nlp::MotionProblemSettings s = humanoid_settings();
   s.beta_control_points = 4;  // cubic β(s) per contact
   nlp::MotionProblem p = seated::problem(h, s);
   ASSERT_EQ(p.n_beta_control_points(), 4);

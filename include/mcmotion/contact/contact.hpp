@@ -62,6 +62,14 @@ struct ContactTpl {
 using ContactPoint = ContactPointTpl<double>;
 using Contact = ContactTpl<double>;
 
+/// \brief Every contact cast to another scalar (e.g. for the Jet copy of a force distribution).
+template <typename S>
+std::vector<ContactTpl<S>> cast_contacts(const std::vector<Contact>& contacts) {
+  std::vector<ContactTpl<S>> r;
+  for (const auto& c : contacts) r.push_back(c.template cast<S>());
+  return r;
+}
+
 /// \brief A contact on the model frame `frame_name`; throws if the frame does not exist.
 inline Contact make_contact(const Model& model, const std::string& name, const std::string& frame_name,
                             std::vector<ContactPoint> points, const SE3& world_T_environment = SE3::Identity(),

@@ -496,12 +496,6 @@ class MotionProblem {
     Workspace(const MotionProblem& p)
         : data(p.model_), fdd(p.fd_), data_j(p.model_j_), fdd_j(p.fd_j_), data_t(p.model_t_), fdd_t(p.fd_t_) {}
   };
-  template <typename S>
-  static std::vector<ContactTpl<S>> cast_contacts(const std::vector<Contact>& c) {
-    std::vector<ContactTpl<S>> r;
-    for (const auto& k : c) r.push_back(k.template cast<S>());
-    return r;
-  }
 
   /// Sorted variables of X that a sample or piece depends on: the free control points of the K+1 basis
   /// functions from `first`, β, T.

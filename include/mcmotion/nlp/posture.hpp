@@ -60,8 +60,7 @@ inline PostureResult solve_posture(const Model& model, const std::vector<Contact
   const ModelTpl<Jet> mj = model.cast<Jet>();
   DataTpl<Jet> dj(mj);
   Data d(model);
-  std::vector<ContactTpl<Jet>> tj;
-  for (const auto& t : targets) tj.push_back(t.cast<Jet>());
+  const std::vector<ContactTpl<Jet>> tj = cast_contacts<Jet>(targets);
   // Static balance: the distribution for both scalars, its hinge rows after the placement rows.
   std::unique_ptr<ForceDistribution> fd;
   std::unique_ptr<ForceDistributionTpl<Jet>> fdj;
@@ -74,9 +73,7 @@ inline PostureResult solve_posture(const Model& model, const std::vector<Contact
   if (opt.balance) {
     const StaticBalance& b = *opt.balance;
     fd = std::make_unique<ForceDistribution>(model, b.contacts, b.constant_torque);
-    std::vector<ContactTpl<Jet>> cj;
-    for (const auto& c : b.contacts) cj.push_back(c.cast<Jet>());
-    fdj = std::make_unique<ForceDistributionTpl<Jet>>(mj, cj, b.constant_torque);
+    fdj = std::make_unique<ForceDistributionTpl<Jet>>(mj, cast_contacts<Jet>(b.contacts), b.constant_torque);
     fdd = std::make_unique<ForceDistributionData>(*fd);
     fddj = std::make_unique<ForceDistributionDataTpl<Jet>>(*fdj);
     beta = b.beta.size() ? b.beta : Eigen::VectorXd::Ones(fd->n_contacts());
