@@ -116,3 +116,39 @@ MCMOTION_BENCH_ALL(BM_Crba);
 MCMOTION_BENCH_ALL(BM_FrameJacobian);
 MCMOTION_BENCH_ALL(BM_CenterOfMass);
 MCMOTION_BENCH_ALL(BM_JacobianCenterOfMass);
+
+namespace {
+// ∂τ/∂(q, q̇, q̈): analytic (one world-frame pass plus the O(nv · depth) products) ...
+template <int V>
+void BM_RneaDerivativesAnalytic(benchmark::State& st) {
+  Fixture<double, V> f;
+  RneaDerivatives rd(f.model);
+  for (auto _ : st) {
+    compute_rnea_derivatives(f.model, f.data, f.q, f.v, f.a, rd);
+    benchmark::DoNotOptimize(rd.dtau_dq.data());
+  }
+}
+// ... against the chunked Jet<8> Jacobian of the RNEA (3 nv directions, ceil(3 nv / 8) passes).
+template <int V>
+void BM_RneaDerivativesJet8(benchmark::State& st) {
+  Fixture<double, V> f;
+  const ModelTpl<J8> mj = f.model.template cast<J8>();
+  DataTpl<J8> dj(mj);
+  const int nv = f.model.nv();
+  Eigen::MatrixXd J(nv, 3 * nv);
+  for (auto _ : st) {
+    for (int z0 = 0; z0 < 3 * nv; z0 += 8) {
+      Eigen::Matrix<J8, Eigen::Dynamic, 1> x[3] = {f.q.template cast<J8>(), f.v.template cast<J8>(), f.a.template cast<J8>()};
+      for (int d = 0; d < 8 && z0 + d < 3 * nv; ++d) x[(z0 + d) / nv][(z0 + d) % nv].v[d] = 1.0;
+      const auto& tau = rnea(mj, dj, x[0], x[1], x[2]);
+      for (int d = 0; d < 8 && z0 + d < 3 * nv; ++d)
+        for (int i = 0; i < nv; ++i) J(i, z0 + d) = tau[i].v[d];
+    }
+    benchmark::DoNotOptimize(J.data());
+  }
+}
+}  // namespace
+BENCHMARK_TEMPLATE(BM_RneaDerivativesAnalytic, kChains);
+BENCHMARK_TEMPLATE(BM_RneaDerivativesAnalytic, kNative);
+BENCHMARK_TEMPLATE(BM_RneaDerivativesJet8, kChains);
+BENCHMARK_TEMPLATE(BM_RneaDerivativesJet8, kNative);

@@ -58,3 +58,50 @@ TEST(ForceDistributionJet, DerivativesMatchCentralDifferences) {
   // The constant-torque rows are exact in the derivative parts too: d(Gamma_e) = 0.
   for (int k = 0; k < 8; ++k) EXPECT_NEAR(outj.tau[model.idx_v("l_knee")].v[k], 0.0, 1e-9);
 }
+
+TEST(ForceDistributionJet, SolveAlongDynamicsEqualsTheFullJetSolve) {
+  // Directions that move D only: the affine shortcut (double factorization, N right-hand sides) and the
+  // effects-reusing solve must give the Jet solve's values and derivative parts.
+  const Model model = test::human38();
+  const auto contacts = test::humanoid_contacts(model);
+  const ForceDistribution fd(model, contacts, {"l_knee", "r_knee"});
+  const auto mj = model.cast<Jet8>();
+  const ForceDistributionTpl<Jet8> fdj(mj, cast_contacts<Jet8>(contacts), {"l_knee", "r_knee"});
+  const int nv = model.nv();
+  std::mt19937 rng(2);
+  const Eigen::VectorXd q = test::random_vector(nv, rng), v = test::random_vector(nv, rng), a = test::random_vector(nv, rng);
+  const Eigen::VectorXd beta = (test::random_vector(4, rng).array() + 2.0).matrix();
+  const Eigen::Vector2d targets(15.0, 25.0);
+  Data data(model);
+  ForceDistributionData base(fd);
+  ASSERT_TRUE(fd.compute(model, data, q, v, a, beta, targets, base));
+  Eigen::Matrix<Jet8, Eigen::Dynamic, 1> Dj = data.tau.cast<Jet8>();
+  for (int i = 0; i < nv; ++i)
+    for (int d = 0; d < 8; ++d) Dj[i].v[d] = std::sin(1.0 + i + 3.0 * d);  // arbitrary derivative parts
+  const Eigen::Matrix<Jet8, Eigen::Dynamic, 1> bj = beta.cast<Jet8>(), tj = targets.cast<Jet8>();
+  DataTpl<Jet8> dj(mj);
+  compute_joint_jacobians<Jet8>(mj, dj, q.cast<Jet8>());
+  ForceDistributionDataTpl<Jet8> full(fdj), along(fdj), reuse(fdj);
+  ASSERT_TRUE(fdj.solve(mj, dj, Dj, bj, tj, full));
+  fdj.compute_effects(mj, dj, along);
+  fdj.compute_effects(mj, dj, reuse);
+  ASSERT_TRUE(fdj.solve_along_dynamics(mj, dj, Dj, bj, base, along));
+  ASSERT_TRUE(fdj.solve_from_effects(mj, dj, Dj, bj, tj, reuse, false));
+  double worst = 0.0, scale = 1.0;
+  auto compare = [&](const Jet8& x, const Jet8& y) {
+    worst = std::max({worst, std::abs(x.a - y.a), (x.v - y.v).cwiseAbs().maxCoeff()});
+    scale = std::max(scale, x.v.cwiseAbs().maxCoeff());
+  };
+  for (const auto* out : {&along, &reuse}) {
+    for (int i = 0; i < fd.n_points(); ++i)
+      for (int c = 0; c < 3; ++c) compare(full.forces[i][c], out->forces[i][c]), compare(full.world_forces[i][c], out->world_forces[i][c]);
+    for (int k = 0; k < nv; ++k) compare(full.tau[k], out->tau[k]);
+  }
+  EXPECT_LT(worst, 1e-10 * scale);
+  // A failed base solve is passed on, not hidden.
+  ForceDistributionData failed(fd);
+  failed.ok = false;
+  failed.message = "Omega is singular";
+  EXPECT_FALSE(fdj.solve_along_dynamics(mj, dj, Dj, bj, failed, along));
+  EXPECT_EQ(along.message, "Omega is singular");
+}

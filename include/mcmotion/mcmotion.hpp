@@ -9,6 +9,7 @@
 #include "mcmotion/algorithm/jacobian.hpp"
 #include "mcmotion/algorithm/kinematics.hpp"
 #include "mcmotion/algorithm/rnea.hpp"
+#include "mcmotion/algorithm/rnea_derivatives.hpp"
 #include "mcmotion/contact/contact.hpp"
 #include "mcmotion/contact/force_distribution.hpp"
 #include "mcmotion/contact/friction.hpp"
@@ -26,5 +27,6 @@
 #include "mcmotion/trajectory/trajectory.hpp"
 #include "mcmotion/math/gauss_legendre.hpp"
 #if __has_include(<ceres/jet.h>)
+#include "mcmotion/algorithm/kinematics_derivatives.hpp"
 #include "mcmotion/math/jet.hpp"
 #endif

@@ -179,16 +179,69 @@ class ForceDistributionTpl {
   /// forces are zero and fd.message says why (never NaN).
   bool solve(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data, const VectorX& D, const VectorX& beta,
              const VectorX& targets, Data& fd) const {
-    if (D.size() != model.nv()) throw std::invalid_argument("force distribution: D has the wrong size");
-    if (beta.size() != n_contacts())
-      throw std::invalid_argument("force distribution: " + std::to_string(beta.size()) + " weights beta for " + std::to_string(n_contacts()) + " contacts");
-    if (targets.size() != n_constant_torque())
-      throw std::invalid_argument("force distribution: " + std::to_string(targets.size()) + " target torques for " +
-                                  std::to_string(n_constant_torque()) + " constant-torque joints");
-    for (int c = 0; c < n_contacts(); ++c)
-      if (!(scalar_value(beta[c]) > 0.0) || !is_finite_value(beta[c]))
-        throw std::invalid_argument("force distribution: beta of contact '" + contacts_[c].name + "' must be positive");
+    check_inputs(model, D, beta, targets);
     compute_effects(model, data, fd);
+    return solve_impl(model, data, D, beta, targets, fd, true);
+  }
+
+  /// \brief solve() with the effects (fd.C, fd.rotations, fd.positions) already in `fd`, e.g. cast from a
+  /// double solve at the same q by a derivative pass along directions that do not move q. With
+  /// `check_condition` false the conditioning test (and fd.omega_condition) is skipped: for passes that
+  /// follow a double solve at the same point, which has passed it.
+  bool solve_from_effects(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data, const VectorX& D, const VectorX& beta,
+                          const VectorX& targets, Data& fd, bool check_condition) const {
+    check_inputs(model, D, beta, targets);
+    return solve_impl(model, data, D, beta, targets, fd, check_condition);
+  }
+
+  /// \brief The Jet solve along directions that move D only (q and β fixed), for Scalar = ceres::Jet.
+  /// `base` is the double solve at the same q and β; fd.rotations, fd.positions and `data` hold its
+  /// kinematics as constant Jets. Ω, the effects and the weights do not move, so λ, the forces and Γ are
+  /// affine in D: their derivative parts come from base's factorization (one solve with N right-hand
+  /// sides), with no Jet arithmetic on Ω.
+  template <typename Base>
+  bool solve_along_dynamics(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data, const VectorX& D, const VectorX& beta,
+                            const Base& base, Data& fd) const {
+    constexpr int N = Scalar::DIMENSION;
+    using MatrixXN = Eigen::Matrix<double, Eigen::Dynamic, N>;
+    if (D.size() != model.nv()) throw std::invalid_argument("force distribution: D has the wrong size");
+    if (!base.ok) {
+      fail(fd, base.message);
+      return false;
+    }
+    MatrixXN bd(n_rows(), N);
+    for (int r = 0; r < n_rows(); ++r) bd.row(r) = D[rows_[r]].v.transpose();
+    const MatrixXN ld = base.ldlt_values.solve(bd);
+    for (int r = 0; r < n_rows(); ++r) fd.lambda[r] = Scalar(base.lambda[r], ld.row(r).transpose());
+    for (int i = 0; i < n_points(); ++i) {
+      const double bt = scalar_value(beta[point_contact_[i]]), al = scalar_value(point_alpha_[i]);
+      const Eigen::Vector3d winv(1.0 / (bt * al), 1.0 / (bt * al), 1.0 / bt);
+      const Eigen::Matrix<double, 3, N> Fd = winv.asDiagonal() * (base.C.middleCols(3 * i, 3).transpose() * ld);
+      const Eigen::Matrix<double, 3, N> Wd = base.rotations[i] * Fd;
+      for (int c = 0; c < 3; ++c) {
+        fd.forces[i][c] = Scalar(base.forces[i][c], Fd.row(c).transpose());
+        fd.world_forces[i][c] = Scalar(base.world_forces[i][c], Wd.row(c).transpose());
+      }
+    }
+    joint_torques(model, data, D, fd);
+    fd.residual_base = base.residual_base;
+    fd.residual_constant = base.residual_constant;
+    fd.ok = true;
+    fd.message.clear();
+    return true;
+  }
+
+  /// \brief Convenience: rnea(q, v, a) with the joint Jacobians of q (one pass), then solve.
+  bool compute(const ModelTpl<Scalar>& model, DataTpl<Scalar>& data, const ConstVectorRef<Scalar>& q,
+               const ConstVectorRef<Scalar>& v, const ConstVectorRef<Scalar>& a, const VectorX& beta,
+               const VectorX& targets, Data& fd) const {
+    rnea_and_jacobians(model, data, q, v, a);
+    return solve(model, data, data.tau, beta, targets, fd);
+  }
+
+ private:
+  bool solve_impl(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data, const VectorX& D, const VectorX& beta,
+                  const VectorX& targets, Data& fd, bool check_condition) const {
     fd.Omega.setZero();
     for (int i = 0; i < n_points(); ++i) {
       const Scalar& bt = beta[point_contact_[i]];
@@ -199,23 +252,10 @@ class ForceDistributionTpl {
     for (int r = 0; r < n_rows(); ++r) fd.b[r] = D[rows_[r]] - (r < n_base_ ? Scalar(0) : targets[r - n_base_]);
     // Conditioning, on the plain values: LDLT's 1-norm reciprocal condition estimate (cheap; the exact
     // 2-norm figure is omega_condition_number()).
-    for (int i = 0; i < n_rows(); ++i)
-      for (int j = 0; j < n_rows(); ++j) fd.Omega_values(i, j) = scalar_value(fd.Omega(i, j));
-    fd.ldlt_values.compute(fd.Omega_values);
-    // Zero pivots do not lower LDLT's rcond (its solve skips them), so the pivot ratio is checked as well.
-    double rcond = 0.0;
-    if (fd.Omega_values.allFinite() && fd.ldlt_values.info() == Eigen::Success && fd.ldlt_values.isPositive()) {
-      const Eigen::VectorXd piv = fd.ldlt_values.vectorD().cwiseAbs();
-      rcond = std::min(fd.ldlt_values.rcond(), piv.maxCoeff() > 0.0 ? piv.minCoeff() / piv.maxCoeff() : 0.0);
-    }
-    fd.omega_condition = rcond > 0.0 ? 1.0 / rcond : std::numeric_limits<double>::infinity();
-    if (!(fd.omega_condition <= max_condition_)) {
-      fail(fd, "Omega is singular or badly conditioned (condition estimate " + std::to_string(fd.omega_condition) +
-                   "): the contacts cannot balance the base" + (n_constant_torque() ? " and the constant-torque joints" : std::string()));
-      return false;
-    }
+    if (check_condition && !condition_ok(fd)) return false;
     if constexpr (!std::is_same<Scalar, double>::value) fd.ldlt.compute(fd.Omega);
     if constexpr (std::is_same<Scalar, double>::value) {
+      if (!check_condition) fd.ldlt_values.compute(fd.Omega);
       fd.lambda = fd.ldlt_values.solve(fd.b);
     } else {
       fd.lambda = fd.ldlt.solve(fd.b);
@@ -237,16 +277,36 @@ class ForceDistributionTpl {
     fd.message.clear();
     return true;
   }
-
-  /// \brief Convenience: rnea(q, v, a) with the joint Jacobians of q (one pass), then solve.
-  bool compute(const ModelTpl<Scalar>& model, DataTpl<Scalar>& data, const ConstVectorRef<Scalar>& q,
-               const ConstVectorRef<Scalar>& v, const ConstVectorRef<Scalar>& a, const VectorX& beta,
-               const VectorX& targets, Data& fd) const {
-    rnea_and_jacobians(model, data, q, v, a);
-    return solve(model, data, data.tau, beta, targets, fd);
+  void check_inputs(const ModelTpl<Scalar>& model, const VectorX& D, const VectorX& beta, const VectorX& targets) const {
+    if (D.size() != model.nv()) throw std::invalid_argument("force distribution: D has the wrong size");
+    if (beta.size() != n_contacts())
+      throw std::invalid_argument("force distribution: " + std::to_string(beta.size()) + " weights beta for " + std::to_string(n_contacts()) + " contacts");
+    if (targets.size() != n_constant_torque())
+      throw std::invalid_argument("force distribution: " + std::to_string(targets.size()) + " target torques for " +
+                                  std::to_string(n_constant_torque()) + " constant-torque joints");
+    for (int c = 0; c < n_contacts(); ++c)
+      if (!(scalar_value(beta[c]) > 0.0) || !is_finite_value(beta[c]))
+        throw std::invalid_argument("force distribution: beta of contact '" + contacts_[c].name + "' must be positive");
   }
-
- private:
+  /// Ω's conditioning on its plain values (false, with the reason in fd, if too large).
+  bool condition_ok(Data& fd) const {
+    for (int i = 0; i < n_rows(); ++i)
+      for (int j = 0; j < n_rows(); ++j) fd.Omega_values(i, j) = scalar_value(fd.Omega(i, j));
+    fd.ldlt_values.compute(fd.Omega_values);
+    // Zero pivots do not lower LDLT's rcond (its solve skips them), so the pivot ratio is checked as well.
+    double rcond = 0.0;
+    if (fd.Omega_values.allFinite() && fd.ldlt_values.info() == Eigen::Success && fd.ldlt_values.isPositive()) {
+      const Eigen::VectorXd piv = fd.ldlt_values.vectorD().cwiseAbs();
+      rcond = std::min(fd.ldlt_values.rcond(), piv.maxCoeff() > 0.0 ? piv.minCoeff() / piv.maxCoeff() : 0.0);
+    }
+    fd.omega_condition = rcond > 0.0 ? 1.0 / rcond : std::numeric_limits<double>::infinity();
+    if (!(fd.omega_condition <= max_condition_)) {
+      fail(fd, "Omega is singular or badly conditioned (condition estimate " + std::to_string(fd.omega_condition) +
+                   "): the contacts cannot balance the base" + (n_constant_torque() ? " and the constant-torque joints" : std::string()));
+      return false;
+    }
+    return true;
+  }
   /// Γ = D − Σ_i J_iᵀ f_i via subtree sums of the world wrenches (O(n), no contact Jacobian).
   void joint_torques(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data, const VectorX& D, Data& fd) const {
     for (auto& w : fd.subtree_wrench) w.setZero();

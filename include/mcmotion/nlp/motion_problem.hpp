@@ -11,7 +11,8 @@
 /// bounds of the spline (convex hull, for all t). Joint position limits are bounds on the control points.
 ///
 /// Derivatives: per sample, y(q, q̇, q̈, β) is differentiated with Jets in chunks of kJetWidth directions
-/// over (q, q̇, q̈, β), then chained to X through the (K+1) active basis functions and T:
+/// over (q, q̇, q̈, β) — the dynamics D(q, q̇, q̈) by their analytic derivatives, seeded into the Jet
+/// passes of the kinematics, the force distribution and the terms — then chained to X through the (K+1) active basis functions and T:
 ///   ∂y/∂p_{j,i} = ∂y/∂q_j b_i + ∂y/∂q̇_j b_i'/T + ∂y/∂q̈_j b_i''/T²,  ∂y/∂T = −(∂y/∂q̇ · q̇ + 2 ∂y/∂q̈ · q̈)/T.
 /// The Jacobian structure follows from the B-spline supports. Samples are evaluated in parallel with one
 /// workspace per thread; each sample writes its own block, so results do not depend on the thread count.
@@ -28,6 +29,8 @@
 #include <set>
 #include <thread>
 
+#include "mcmotion/algorithm/kinematics_derivatives.hpp"
+#include "mcmotion/algorithm/rnea_derivatives.hpp"
 #include "mcmotion/math/gauss_legendre.hpp"
 #include "mcmotion/nlp/interval_pieces.hpp"
 #include "mcmotion/nlp/terms.hpp"
@@ -91,12 +94,12 @@ class MotionProblem {
     gram_ = derivative_gram_matrix(knots_, 3);
     // Samples: s = 0, the Gauss–Legendre nodes of every span, s = 1.
     const GaussLegendre gl(settings.nodes_per_span);
-    samples_.push_back({0.0, 0.0, -1, {}});
+    samples_.push_back({0.0, 0.0, -1, {}, {}});
     for (int span : knots_.spans()) {
       const double lo = knots_[span], h = knots_[span + 1] - lo;
-      for (int k = 0; k < gl.nodes.size(); ++k) samples_.push_back({lo + h * gl.nodes[k], h * gl.weights[k], k, {}});
+      for (int k = 0; k < gl.nodes.size(); ++k) samples_.push_back({lo + h * gl.nodes[k], h * gl.weights[k], k, {}, {}});
     }
-    samples_.push_back({1.0, 0.0, -1, {}});
+    samples_.push_back({1.0, 0.0, -1, {}, {}});
     for (auto& smp : samples_) basis_derivatives(knots_, smp.s, 2, smp.basis);
     pieces_ = split_spans(knots_, settings.interval_pieces, kIntervalOrder);
     for (const auto& pc : pieces_) piece_spans_.insert(pc.span);
@@ -487,14 +490,15 @@ class MotionProblem {
     DataTpl<Jet> data_j;
     ForceDistributionDataTpl<Jet> fdd_j;
     VectorX q, v, a;
-    VectorJ qj, vj, aj, betaj, targets_j, yj;
+    VectorJ qj, vj, aj, betaj, targets_j, yj, Dj;
+    RneaDerivatives rd;  ///< analytic ∂D/∂(q, q̇, q̈) of the sample
     VectorX y;
     Eigen::MatrixXd dy;  ///< rows x (3 nv + n_contacts)
     DataTpl<TaylorJet> data_t;
     ForceDistributionDataTpl<TaylorJet> fdd_t;
     VectorT qt0, vt0, at0, qt, vt, at, betat, targets_t, yt;
     Workspace(const MotionProblem& p)
-        : data(p.model_), fdd(p.fd_), data_j(p.model_j_), fdd_j(p.fd_j_), data_t(p.model_t_), fdd_t(p.fd_t_) {}
+        : data(p.model_), fdd(p.fd_), data_j(p.model_j_), fdd_j(p.fd_j_), rd(p.model_), data_t(p.model_t_), fdd_t(p.fd_t_) {}
   };
 
   /// Sorted variables of X that a sample or piece depends on: the free control points of the K+1 basis
@@ -761,7 +765,11 @@ class MotionProblem {
       }
     }
     if (!derivatives) return;
-    // Jacobian of y = [sample rows; Σ Γ²] w.r.t. z = (q, q̇, q̈, β) by chunks of Jet directions.
+    // Jacobian of y = [sample rows; Σ Γ²] w.r.t. z = (q, q̇, q̈, β) by chunks of Jet directions. The
+    // dynamics D = rnea(q, q̇, q̈) enter through their analytic derivatives (rnea_derivatives.hpp): each
+    // direction seeds D with its column of ∂D/∂q, ∂D/∂q̇ or M, so the Jet passes never run the RNEA, and
+    // chunks without q directions take the kinematics from the double pass.
+    compute_rnea_derivatives(model_, ws.data, ws.q, ws.v, ws.a, ws.rd);
     const int nz = 3 * nv + nc;
     ws.dy.resize(rows + 1, nz);
     ws.yj.resize(rows + 1);
@@ -771,15 +779,37 @@ class MotionProblem {
       ws.aj = ws.a.cast<Jet>();
       ws.betaj = bt.cast<Jet>();
       ws.targets_j = targets_.cast<Jet>();
+      ws.Dj = ws.data.tau.cast<Jet>();
       for (int d = 0; d < kJetWidth && z0 + d < nz; ++d) {
         const int z = z0 + d;
         if (z < nv) ws.qj[z].v[d] = 1.0;
         else if (z < 2 * nv) ws.vj[z - nv].v[d] = 1.0;
         else if (z < 3 * nv) ws.aj[z - 2 * nv].v[d] = 1.0;
         else ws.betaj[z - 3 * nv].v[d] = 1.0;
+        if (z >= 3 * nv) continue;
+        const Eigen::MatrixXd& dD = z < nv ? ws.rd.dtau_dq : z < 2 * nv ? ws.rd.dtau_dv : ws.rd.M;
+        for (int i = 0; i < nv; ++i) ws.Dj[i].v[d] = dD(i, z % nv);
       }
-      if (!fd_j_.compute(model_j_, ws.data_j, ws.qj, ws.vj, ws.aj, ws.betaj, ws.targets_j, ws.fdd_j))
-        throw EvaluationError("sample " + std::to_string(k) + ": " + ws.fdd_j.message);
+      // Ω was checked by the double solve at this point; the Jet passes skip the test.
+      if (z0 < nv) {  // placements and Jacobian from the twists (kinematics_derivatives.hpp)
+        std::array<int, kJetWidth> coordinate;
+        for (int d = 0; d < kJetWidth; ++d) coordinate[d] = z0 + d < nv ? z0 + d : -1;
+        seed_joint_jacobians<kJetWidth>(model_, ws.data, coordinate, ws.data_j);
+        fd_j_.compute_effects(model_j_, ws.data_j, ws.fdd_j);
+      } else if (z0 < nv + kJetWidth) {  // first chunk without q directions: constant kinematics and effects
+        for (int b = 1; b < model_.nbodies(); ++b) ws.data_j.oMi[b] = ws.data.oMi[b].cast<Jet>();
+        ws.data_j.J = ws.data.J.cast<Jet>();
+        ws.fdd_j.C = ws.fdd.C.cast<Jet>();
+        for (int i = 0; i < fd_.n_points(); ++i) {
+          ws.fdd_j.rotations[i] = ws.fdd.rotations[i].cast<Jet>();
+          ws.fdd_j.positions[i] = ws.fdd.positions[i].cast<Jet>();
+        }
+      }
+      const bool moves_beta = z0 + kJetWidth > 3 * nv;
+      const bool ok = z0 < nv || moves_beta
+                          ? fd_j_.solve_from_effects(model_j_, ws.data_j, ws.Dj, ws.betaj, ws.targets_j, ws.fdd_j, false)
+                          : fd_j_.solve_along_dynamics(model_j_, ws.data_j, ws.Dj, ws.betaj, ws.fdd, ws.fdd_j);
+      if (!ok) throw EvaluationError("sample " + std::to_string(k) + ": " + ws.fdd_j.message);
       const SampleView<Jet> view{model_j_, ws.data_j, fd_j_, ws.fdd_j, ws.qj, ws.vj, ws.aj, smp.s, k, is_first, is_last};
       int r = 0;
       for (const auto& t : terms_) {

@@ -47,7 +47,9 @@ template <typename Scalar>
 struct SampleView {
   using VectorX = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
   const ModelTpl<Scalar>& model;
-  const DataTpl<Scalar>& data;  ///< after rnea and compute_joint_jacobians
+  /// Placements and joint Jacobian (oMi, J) of q. Terms read only these: the motion problem's
+  /// derivative passes take the dynamics from their analytic derivatives, not from a Jet RNEA in `data`.
+  const DataTpl<Scalar>& data;
   const ForceDistributionTpl<Scalar>& distribution;
   const ForceDistributionDataTpl<Scalar>& forces;  ///< forces and Γ (forces.tau)
   const VectorX &q, &v, &a;
