@@ -53,6 +53,7 @@ long allocations_of_all_algorithms(const ModelTpl<S>& model) {
                                             a = test::random_vector(model.nv(), rng).template cast<S>();
   std::vector<ForceTpl<S>> fext(model.nbodies(), ForceTpl<S>::Zero());
   Eigen::Matrix<S, 6, Eigen::Dynamic> J(6, model.nv());
+  RneaDerivativesTpl<S> rd(model);
   const int f = model.nframes() - 1;
   const long before = g_allocations.load();
   Eigen::internal::set_is_malloc_allowed(false);
@@ -77,6 +78,7 @@ long allocations_of_all_algorithms(const ModelTpl<S>& model) {
   nonlinear_effects(model, data, q, v);
   compute_generalized_gravity(model, data, q);
   crba(model, data, q);
+  compute_rnea_derivatives(model, data, q, v, a, rd);
   center_of_mass(model, data, q);
   center_of_mass(model, data, q, v);
   jacobian_center_of_mass(model, data, q);
