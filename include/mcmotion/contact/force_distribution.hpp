@@ -214,8 +214,7 @@ class ForceDistributionTpl {
     const MatrixXN ld = base.ldlt_values.solve(bd);
     for (int r = 0; r < n_rows(); ++r) fd.lambda[r] = Scalar(base.lambda[r], ld.row(r).transpose());
     for (int i = 0; i < n_points(); ++i) {
-      const double bt = scalar_value(beta[point_contact_[i]]), al = scalar_value(point_alpha_[i]);
-      const Eigen::Vector3d winv(1.0 / (bt * al), 1.0 / (bt * al), 1.0 / bt);
+      const Eigen::Vector3d winv = inverse_weights(scalar_value(beta[point_contact_[i]]), scalar_value(point_alpha_[i]));
       const Eigen::Matrix<double, 3, N> Fd = winv.asDiagonal() * (base.C.middleCols(3 * i, 3).transpose() * ld);
       const Eigen::Matrix<double, 3, N> Wd = base.rotations[i] * Fd;
       for (int c = 0; c < 3; ++c) {
@@ -240,12 +239,17 @@ class ForceDistributionTpl {
   }
 
  private:
+  /// W_i⁻¹ = diag(β α, β α, β)⁻¹ (eq. 8).
+  template <typename T>
+  static Eigen::Matrix<T, 3, 1> inverse_weights(const T& beta, const T& alpha) {
+    const T t = T(1) / (beta * alpha);
+    return Eigen::Matrix<T, 3, 1>(t, t, T(1) / beta);
+  }
   bool solve_impl(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data, const VectorX& D, const VectorX& beta,
                   const VectorX& targets, Data& fd, bool check_condition) const {
     fd.Omega.setZero();
     for (int i = 0; i < n_points(); ++i) {
-      const Scalar& bt = beta[point_contact_[i]];
-      const Eigen::Matrix<Scalar, 3, 1> winv(Scalar(1) / (bt * point_alpha_[i]), Scalar(1) / (bt * point_alpha_[i]), Scalar(1) / bt);
+      const Eigen::Matrix<Scalar, 3, 1> winv = inverse_weights(beta[point_contact_[i]], point_alpha_[i]);
       const auto Ci = fd.C.middleCols(3 * i, 3);
       fd.Omega.noalias() += Ci * winv.asDiagonal() * Ci.transpose();
     }
@@ -261,8 +265,7 @@ class ForceDistributionTpl {
       fd.lambda = fd.ldlt.solve(fd.b);
     }
     for (int i = 0; i < n_points(); ++i) {
-      const Scalar& bt = beta[point_contact_[i]];
-      const Eigen::Matrix<Scalar, 3, 1> winv(Scalar(1) / (bt * point_alpha_[i]), Scalar(1) / (bt * point_alpha_[i]), Scalar(1) / bt);
+      const Eigen::Matrix<Scalar, 3, 1> winv = inverse_weights(beta[point_contact_[i]], point_alpha_[i]);
       fd.forces[i] = winv.asDiagonal() * (fd.C.middleCols(3 * i, 3).transpose() * fd.lambda);
       fd.world_forces[i] = fd.rotations[i] * fd.forces[i];
     }
