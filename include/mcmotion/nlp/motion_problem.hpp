@@ -12,7 +12,8 @@
 ///
 /// Derivatives: per sample, y(q, q̇, q̈, β) is differentiated with Jets in chunks of kJetWidth directions
 /// over (q, q̇, q̈, β) — the dynamics D(q, q̇, q̈) by their analytic derivatives, seeded into the Jet
-/// passes of the kinematics, the force distribution and the terms — then chained to X through the (K+1) active basis functions and T:
+/// passes of the kinematics, the force distribution and the terms — then chained to X through the (K+1)
+/// active basis functions and T:
 ///   ∂y/∂p_{j,i} = ∂y/∂q_j b_i + ∂y/∂q̇_j b_i'/T + ∂y/∂q̈_j b_i''/T²,  ∂y/∂T = −(∂y/∂q̇ · q̇ + 2 ∂y/∂q̈ · q̈)/T.
 /// The Jacobian structure follows from the B-spline supports. Samples are evaluated in parallel with one
 /// workspace per thread; each sample writes its own block, so results do not depend on the thread count.
@@ -790,7 +791,6 @@ class MotionProblem {
         const Eigen::MatrixXd& dD = z < nv ? ws.rd.dtau_dq : z < 2 * nv ? ws.rd.dtau_dv : ws.rd.M;
         for (int i = 0; i < nv; ++i) ws.Dj[i].v[d] = dD(i, z % nv);
       }
-      // Ω was checked by the double solve at this point; the Jet passes skip the test.
       if (z0 < nv) {  // placements and Jacobian from the twists (kinematics_derivatives.hpp)
         std::array<int, kJetWidth> coordinate;
         for (int d = 0; d < kJetWidth; ++d) coordinate[d] = z0 + d < nv ? z0 + d : -1;
@@ -805,6 +805,7 @@ class MotionProblem {
           ws.fdd_j.positions[i] = ws.fdd.positions[i].cast<Jet>();
         }
       }
+      // Ω was checked by the double solve at this point; the Jet passes skip the test.
       const bool moves_beta = z0 + kJetWidth > 3 * nv;
       const bool ok = z0 < nv || moves_beta
                           ? fd_j_.solve_from_effects(model_j_, ws.data_j, ws.Dj, ws.betaj, ws.targets_j, ws.fdd_j, false)
