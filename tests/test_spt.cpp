@@ -1,7 +1,8 @@
 // The SPT study end to end (the study's settings) on a short scenario list: the healthy case, then knees passive at 50 and
 // 40 N.m (warm-started in that order, as the study does). Checks convergence, the fine-grid constraint
 // check, the prescribed knee torques and the direction of the trend (more FES torque, less hand force);
-// and the configuration's bad-input paths.
+// one scenario with its torque limits over whole pieces (interval mode, issue 8); and the configuration's
+// bad-input paths.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -48,6 +49,65 @@ TEST(SptStudy, ThreeScenariosConvergeAndFesReducesHandForces) {
   mcmotion::io::write_file_atomically(run.output + "/bad.json", R"({"x": ["a"]})");
   EXPECT_THROW(spt::read_solution(run.output + "/bad.json", *sp->problem), std::invalid_argument);
   EXPECT_THROW(spt::read_solution(run.output + "/Sc7_summary.json", *sp->problem), std::invalid_argument);  // no "x"
+}
+
+// Issue 8 on the SPT: Sc7 (coarser, 10 control points) with no torque margin. The grid solution exceeds a
+// torque limit between its samples; with the torque limits over whole pieces (interval mode, warm-started
+// from it) a dense check, 100 points per knot span, finds no torque above its limit beyond Ipopt's
+// constraint tolerance plus the reported truncation, and the scenario stays accepted.
+TEST(SptStudy, IntervalTorqueLimitsHoldBetweenSamplesWhereTheGridDoesNot) {
+  spt::Config c;
+  c.threads = 2;
+  c.control_points = 10;
+  c.torque_limit_margin = 0.0;
+  const spt::Scenario sc{"Sc7", 50.0};
+  mcmotion::nlp::SolverOptions so;
+  so.max_iterations = c.max_iterations;
+  so.tolerance = c.tolerance;
+  so.acceptable_tolerance = c.acceptable_tolerance;
+  auto dense = [](const mcmotion::nlp::MotionProblem& p, const Eigen::VectorXd& x) {
+    const int spans = static_cast<int>(p.knots().spans().size());
+    const int factor = (100 * spans + p.n_samples() - 1) / p.n_samples();
+    return mcmotion::nlp::check_constraints(p, x, factor);
+  };
+  auto torque = [](const mcmotion::nlp::ConstraintReport& rep) {
+    for (const auto& e : rep.worst)
+      if (e.term == "torque_limit") return e;
+    ADD_FAILURE() << "no torque_limit term";
+    return mcmotion::nlp::ConstraintEntry{};
+  };
+
+  auto grid = spt::build_scenario(c, sc);
+  const mcmotion::nlp::SolveResult gs = mcmotion::nlp::solve(*grid->problem, spt::initial_guess(*grid, c), so);
+  ASSERT_TRUE(gs.success) << gs.status;
+  const auto gd = dense(*grid->problem, gs.x);
+  const auto gt = torque(gd);
+
+  c.evaluation = "interval";
+  auto iv = spt::build_scenario(c, sc);
+  mcmotion::nlp::MotionProblem& p = *iv->problem;
+  ASSERT_TRUE(p.has_interval_terms());
+  mcmotion::nlp::RefineOptions ro;
+  ro.truncation_tolerance = c.truncation_tolerance;
+  ro.max_rounds = c.max_refinements;
+  ro.focus_margin = c.focus_margin;
+  const mcmotion::nlp::SolveResult is = mcmotion::nlp::solve_refined(p, gs.x, so, ro);
+  ASSERT_TRUE(is.success) << is.status;
+  const auto id = dense(p, is.x);
+  const auto it = torque(id);
+  spt::ScenarioResult rg, r;
+  spt::measure_solution(*grid, sc, gs.x, rg);
+  spt::measure_solution(*iv, sc, is.x, r);
+  std::printf("Sc7, %d dense points: grid worst torque %s %.4f of %.0f (violation %.3e), %d iterations; interval worst %s %.4f "
+              "(violation %.3e), truncation %.3e, %zu pieces, %d refinements, %d iterations; peak hand force grid/interval %.1f N / %.1f N\n",
+              gd.grid_points, gt.row.c_str(), gt.value, gt.upper, gt.violation, gs.iterations, it.row.c_str(), it.value, it.violation,
+              is.max_truncation, p.pieces().size(), is.refinements, is.iterations, rg.peak_leading, r.peak_leading);
+  EXPECT_GT(gt.violation, 1e-3) << "the grid solution should exceed a torque limit between its samples";
+  EXPECT_LE(is.max_truncation, c.truncation_tolerance);
+  EXPECT_LE(it.violation, 1e-4 + is.max_truncation) << it.row << " at s = " << it.s;
+  EXPECT_LT(r.knee_torque_error, 1e-6);
+  EXPECT_LE(r.max_violation, c.acceptable_violation) << r.report;
+  EXPECT_GE(is.cost, gs.cost - 1e-6 * std::abs(gs.cost));  // tighter constraints (by the hull gap)
 }
 
 TEST(SptConfig, RejectsBadInput) {

@@ -62,8 +62,8 @@ struct Config {
   // Trajectory and samples
   int degree = 5, control_points = 11, nodes_per_span = 3;
   double duration_min = 0.3, duration_max = 6.0, duration_initial = 1.5;
-  double lift_height = 0.05;
-  bool rest_acceleration = false;  ///< also q̈ = 0 at both ends (static seat-off and seat-on)  ///< m, rise of the back frame at mid-motion in the initial guess
+  double lift_height = 0.05;        ///< m, rise of the back frame at mid-motion in the initial guess
+  bool rest_acceleration = false;  ///< also q̈ = 0 at both ends (static seat-off and seat-on)
   // Solver
   int max_iterations = 800;
   double tolerance = 1e-6, acceptable_tolerance = 1e-4;
