@@ -54,6 +54,17 @@ double torque_peak(const nlp::MotionProblem& p, const Eigen::VectorXd& x) {
   }
   return peak;
 }
+
+// The seated humanoid (four contacts) on one knot span, its friction and torque limits in interval mode.
+nlp::MotionProblemSettings humanoid_interval_settings(int beta_control_points = 1) {
+  nlp::MotionProblemSettings s;
+  s.degree = 5;
+  s.n_ctrl = 6;
+  s.nodes_per_span = 2;
+  s.evaluation = nlp::Evaluation::Interval;
+  s.beta_control_points = beta_control_points;
+  return s;
+}
 }  // namespace
 
 TEST(IntervalMode, LayoutHasOneBernsteinRowPerCoefficient) {
@@ -86,14 +97,35 @@ TEST(IntervalMode, DerivativesMatchFiniteDifferencesOnThePlanarExample) {
 
 TEST(IntervalMode, DerivativesMatchFiniteDifferencesOnTheHumanoidWithFourContacts) {
   static const human::HumanModel h = seated::model();
-  nlp::MotionProblemSettings s;
-  s.degree = 5;
-  s.n_ctrl = 6;
-  s.nodes_per_span = 2;
-  s.evaluation = nlp::Evaluation::Interval;
-  nlp::MotionProblem p = seated::problem(h, s);
+  nlp::MotionProblem p = seated::problem(h, humanoid_interval_settings());
   const Eigen::VectorXd x = seated::perturbed_sitting(h, p);
   test::check_derivatives(p, x, 2e-6);
+}
+
+// A time-varying β (cubic B-spline, 6 control points: interior knots at 1/3 and 2/3, inside the knot span)
+// is expanded on the pieces like q: pieces are also cut at β's knots, the Bernstein rows have exact
+// derivatives, and the truncation falls by ~2^7 when the pieces are halved (a β frozen over a piece would
+// leave a first-order error that halving only halves).
+TEST(IntervalMode, TimeVaryingBetaIsExpandedOnThePieces) {
+  static const human::HumanModel h = seated::model();
+  nlp::MotionProblem p = seated::problem(h, humanoid_interval_settings(6));
+  ASSERT_EQ(p.knots().spans().size(), 1u);
+  ASSERT_EQ(p.pieces().size(), 3u);
+  EXPECT_NEAR(p.pieces()[0].s1, 1.0 / 3.0, 1e-15);
+  EXPECT_NEAR(p.pieces()[1].s1, 2.0 / 3.0, 1e-15);
+  Eigen::VectorXd x = seated::perturbed_sitting(h, p);
+  for (int c = 0; c < p.distribution().n_contacts(); ++c)
+    for (int i = 0; i < 6; ++i) x[p.beta_index(c, i)] = 0.4 + 0.5 * c + 0.6 * std::abs(i - 2.5);
+  ASSERT_GT((p.beta_at(x, 0.1) - p.beta_at(x, 0.5)).norm(), 0.3);
+  test::check_derivatives(p, x, 2e-6);
+  const auto before = p.interval_truncation(x);
+  ASSERT_EQ(p.refine_intervals(x, 0.0), static_cast<int>(before.size()));
+  const auto after = p.interval_truncation(x);
+  for (std::size_t k = 0; k < before.size(); ++k) {
+    std::printf("piece [%.3f, %.3f]: truncation %.3e -> %.3e, %.3e (%s)\n", before[k].s0, before[k].s1, before[k].error, after[2 * k].error,
+                after[2 * k + 1].error, before[k].where.c_str());
+    EXPECT_LT(std::max(after[2 * k].error, after[2 * k + 1].error), before[k].error / 30.0) << "piece " << k;
+  }
 }
 
 TEST(IntervalMode, OneAndTwoThreadsGiveBitIdenticalResults) {

@@ -98,9 +98,9 @@ TEST(MotionProblem, TimeVaryingBetaValuesAndDerivatives) {
     EXPECT_LT(mid, 0.5 + 0.3 * c + 1.2);
   }
   test::check_derivatives(p, x, 2e-6);
-  // Interval pieces do not expand a time-varying β yet: a clear error, not wrong derivatives.
+  // Interval pieces expand β(s) as a polynomial too: exact derivatives of the Bernstein rows.
   p.set_evaluation("friction", nlp::Evaluation::Interval);
-  EXPECT_THROW(p.n_constraints(), std::invalid_argument);
+  test::check_derivatives(p, x, 2e-6);
   nlp::MotionProblemSettings bad = s;
   bad.beta_control_points = 0;
   EXPECT_THROW(seated::problem(h, bad), std::invalid_argument);

@@ -8,6 +8,7 @@
 /// seed a Taylor-scalar run of the pipeline; every constraint comes out as a polynomial in τ, and its
 /// Bernstein coefficients on [−1, 1] bound it over the whole piece (taylor_to_bernstein_matrix).
 
+#include <algorithm>
 #include <vector>
 
 #include "mcmotion/math/taylor.hpp"
@@ -28,6 +29,22 @@ struct IntervalPiece {
   double at(double tau) const { return center() + radius() * tau; }
 };
 
+/// \brief Taylor table of a spline basis on the piece with centre `center` and radius `radius`:
+/// out(m, i) = b_{first+i}^{(m+k)}(center) radius^m / m!, m = 0..order, i = 0..degree (the coefficient of
+/// control point first+i in the order-m Taylor coefficient of the k-th s-derivative). Returns `first`.
+inline int basis_taylor_table(const KnotVector& knots, double center, double radius, int order, int k, Eigen::MatrixXd& out) {
+  const int K = knots.degree();
+  BasisValues<double> b;
+  basis_derivatives(knots, center, K, b);
+  out.setZero(order + 1, K + 1);
+  double scale = 1.0;  // radius^m / m!
+  for (int m = 0; m <= order; ++m) {
+    if (m > 0) scale *= radius / m;
+    if (m + k <= K) out.row(m) = scale * b.d.row(m + k).head(K + 1);
+  }
+  return b.first;
+}
+
 /// \brief Pieces [s0, s1] (each inside one knot span) with their Taylor coefficient tables up to `order`.
 inline IntervalPiece make_piece(const KnotVector& knots, int span, double s0, double s1, int order) {
   if (!(s1 > s0) || s0 < knots[span] || s1 > knots[span + 1])
@@ -37,32 +54,24 @@ inline IntervalPiece make_piece(const KnotVector& knots, int span, double s0, do
   p.span = span;
   p.s0 = s0;
   p.s1 = s1;
-  const int K = knots.degree();
-  BasisValues<double> b;
-  basis_derivatives(knots, p.center(), K, b);
-  p.first = b.first;
-  const double r = p.radius();
-  for (int k = 0; k < 3; ++k) {
-    p.G[k].setZero(order + 1, K + 1);
-    double scale = 1.0;  // r^m / m!
-    for (int m = 0; m <= order; ++m) {
-      if (m > 0) scale *= r / m;
-      if (m + k <= K) p.G[k].row(m) = scale * b.d.row(m + k).head(K + 1);
-    }
-  }
+  for (int k = 0; k < 3; ++k) p.first = basis_taylor_table(knots, p.center(), p.radius(), order, k, p.G[k]);
   return p;
 }
 
-/// \brief Every knot span cut into `per_span` equal pieces.
-inline std::vector<IntervalPiece> split_spans(const KnotVector& knots, int per_span, int order) {
-  if (per_span < 1) throw std::invalid_argument("interval pieces: need at least one piece per knot span");
-  std::vector<IntervalPiece> pieces;
-  for (int span : knots.spans()) {
-    const double lo = knots[span], h = knots[span + 1] - lo;
-    for (int k = 0; k < per_span; ++k)
-      pieces.push_back(make_piece(knots, span, lo + h * k / per_span, k + 1 == per_span ? knots[span + 1] : lo + h * (k + 1) / per_span, order));
-  }
-  return pieces;
+/// \brief Knot span `span` cut into `n` equal pieces, and also at every `breaks` value inside it (the
+/// interior knots of another spline, e.g. a time-varying β, so that it too is one polynomial per piece).
+inline std::vector<IntervalPiece> split_span(const KnotVector& knots, int span, int n, const std::vector<double>& breaks, int order) {
+  if (n < 1) throw std::invalid_argument("interval pieces: need at least one piece per knot span");
+  const double lo = knots[span], hi = knots[span + 1];
+  std::vector<double> at;
+  for (int k = 0; k <= n; ++k) at.push_back(k == n ? hi : lo + (hi - lo) * k / n);
+  for (double b : breaks)
+    if (b > lo && b < hi) at.push_back(b);
+  std::sort(at.begin(), at.end());
+  std::vector<IntervalPiece> out;
+  for (std::size_t k = 0; k + 1 < at.size(); ++k)
+    if (at[k + 1] - at[k] > 1e-12 * (hi - lo)) out.push_back(make_piece(knots, span, at[k], at[k + 1], order));
+  return out;
 }
 
 /// \brief Taylor coefficients (values) of q, q̇, q̈ on a piece from the control points P (nv x n) and T.

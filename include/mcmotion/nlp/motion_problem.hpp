@@ -102,8 +102,6 @@ class MotionProblem {
     }
     samples_.push_back({1.0, 0.0, -1, {}, {}});
     for (auto& smp : samples_) basis_derivatives(knots_, smp.s, 2, smp.basis);
-    pieces_ = split_spans(knots_, settings.interval_pieces, kIntervalOrder);
-    for (const auto& pc : pieces_) piece_spans_.insert(pc.span);
     for (const auto& smp : samples_) sample_span_.push_back(knots_.span(smp.s));
     bernstein_ = taylor_to_bernstein_matrix(kIntervalOrder);
     n_ctrl_vars_ = param_.n_free();
@@ -112,11 +110,14 @@ class MotionProblem {
     if (n_bc_ > 1) {
       beta_knots_ = std::make_shared<KnotVector>(KnotVector::clamped_uniform(std::min(3, n_bc_ - 1), n_bc_));
       for (auto& smp : samples_) smp.beta_weights = beta_weights(smp.s);
+      for (int i = beta_knots_->degree() + 1; i < beta_knots_->n_ctrl(); ++i) beta_breaks_.push_back((*beta_knots_)[i]);
     } else {
       for (auto& smp : samples_) smp.beta_weights = VectorX::Ones(1);
     }
     n_beta_ = settings.optimize_beta ? fd_.n_contacts() * n_bc_ : 0;
     n_vars_ = n_ctrl_vars_ + n_beta_ + 1;
+    const std::vector<int> spans = knots_.spans();
+    set_interval_spans(std::set<int>(spans.begin(), spans.end()));
     // Torque-limited coordinates: every actuated one.
     const std::vector<int> actuated = fd_.torque_limited_coordinates(model);
     const auto& rows = fd_.row_coordinates();
@@ -384,10 +385,8 @@ class MotionProblem {
             if (parent) parent->push_back(static_cast<int>(p));
           }
       } else {
-        const double lo = knots_[sp], h = knots_[sp + 1] - lo;
-        const int n = settings_.interval_pieces;
-        for (int k = 0; k < n; ++k) {
-          next.push_back(make_piece(knots_, sp, lo + h * k / n, k + 1 == n ? knots_[sp + 1] : lo + h * (k + 1) / n, kIntervalOrder));
+        for (auto& pc : split_span(knots_, sp, settings_.interval_pieces, beta_breaks_, kIntervalOrder)) {
+          next.push_back(std::move(pc));
           if (parent) parent->push_back(-1);
         }
       }
@@ -550,9 +549,6 @@ class MotionProblem {
                                     "' is imposed at some samples only (e.g. an end posture); it has no interval evaluation");
       interval_terms_.push_back(static_cast<int>(t));
     }
-    if (!interval_terms_.empty() && n_bc_ > 1)
-      throw std::invalid_argument("motion problem: interval mode (term '" + terms_[interval_terms_[0]]->name() +
-                                  "') needs a constant beta (beta_control_points = 1): pieces do not expand a time-varying beta yet");
     piece_rows_ = 0;
     for (int t : interval_terms_) piece_rows_ += terms_[t]->dim();
     piece_row0_.assign(pieces_.size(), 0);
@@ -598,6 +594,7 @@ class MotionProblem {
     // Piece blocks: the local variables of their knot span (any sample of the span has the same ones).
     piece_vars_.assign(pieces_.size(), {});
     piece_seeds_.assign(pieces_.size(), {});
+    piece_beta_.assign(pieces_.size(), {});
     piece_nnz0_.assign(pieces_.size(), 0);
     for (std::size_t p = 0; p < (interval_terms_.empty() ? 0 : pieces_.size()); ++p) {
       const int first = pieces_[p].first;
@@ -614,6 +611,17 @@ class MotionProblem {
       seeds[col_of(duration_index())].duration = true;
       piece_vars_[p] = vars;
       piece_seeds_[p] = seeds;
+      // β(s) on the piece (one polynomial: pieces are also cut at β's knots): its Taylor table over all of
+      // a contact's β control points; constant β is the first unit row.
+      Eigen::MatrixXd& B = piece_beta_[p];
+      B.setZero(kIntervalOrder + 1, n_bc_);
+      if (n_bc_ == 1) {
+        B(0, 0) = 1.0;
+      } else {
+        Eigen::MatrixXd local;
+        const int f = basis_taylor_table(*beta_knots_, pieces_[p].center(), pieces_[p].radius(), kIntervalOrder, 0, local);
+        B.middleCols(f, local.cols()) = local;
+      }
       piece_nnz0_[p] = static_cast<int>(jac_rows_.size());
       for (int r = 0; r < piece_rows_ * (kIntervalOrder + 1); ++r)
         for (int v : vars) {
@@ -850,7 +858,7 @@ class MotionProblem {
   /// What a local variable of a piece moves: control points (coordinate, index in the span's window), a β, T.
   struct PieceSeed {
     std::vector<std::pair<int, int>> points;
-    int beta = -1;
+    int beta = -1;  ///< index among the β variables (contact-major)
     bool duration = false;
   };
 
@@ -862,7 +870,11 @@ class MotionProblem {
     ws.qt = ws.qt0;
     ws.vt = ws.vt0;
     ws.at = ws.at0;
-    ws.betat = bt.cast<TaylorJet>();
+    const Eigen::MatrixXd& B = piece_beta_[p];
+    const int nc = fd_.n_contacts();
+    ws.betat = VectorX::Zero(nc).cast<TaylorJet>();
+    for (int c = 0; c < nc; ++c)
+      for (int m = 0; m <= kIntervalOrder; ++m) ws.betat[c].c[m].a = B.row(m).dot(bt.segment(c * n_bc_, n_bc_));
     ws.targets_t = targets_.cast<TaylorJet>();
     if (seeds) {
       const auto& sd = piece_seeds_[p];
@@ -874,7 +886,8 @@ class MotionProblem {
             ws.vt[j].c[m].v[d] += pc.G[1](m, i) / T;
             ws.at[j].c[m].v[d] += pc.G[2](m, i) / (T * T);
           }
-        if (e.beta >= 0) ws.betat[e.beta].c[0].v[d] = 1.0;
+        if (e.beta >= 0)
+          for (int m = 0; m <= kIntervalOrder; ++m) ws.betat[e.beta / n_bc_].c[m].v[d] = B(m, e.beta % n_bc_);
         if (e.duration)
           for (int j = 0; j < model_.nv(); ++j)
             for (int m = 0; m <= kIntervalOrder; ++m) {
@@ -944,6 +957,7 @@ class MotionProblem {
   int piece_rows_ = 0;  ///< interval rows per piece before the Bernstein expansion
   std::vector<std::vector<int>> piece_vars_;
   std::vector<std::vector<PieceSeed>> piece_seeds_;
+  std::vector<Eigen::MatrixXd> piece_beta_;  ///< per piece: Taylor table of β(s) over a contact's β control points
   Eigen::MatrixXd gram_;
   std::vector<Sample> samples_;
   std::vector<std::shared_ptr<ConstraintTerm>> terms_;
@@ -953,6 +967,7 @@ class MotionProblem {
   int n_ctrl_vars_ = 0, n_beta_ = 0, n_vars_ = 0;
   int n_bc_ = 1;                             ///< β control points per contact
   std::shared_ptr<const KnotVector> beta_knots_;  ///< when n_bc_ > 1
+  std::vector<double> beta_breaks_;               ///< its interior knots (pieces are cut there too)
   // layout
   bool layout_valid_ = false;
   int n_rows_ = 0, n_sample_rows_ = 0, lin_nnz0_ = 0;
