@@ -178,6 +178,13 @@ TEST(IntervalMode, SolutionHoldsBetweenSamplesWhereTheGridSolutionDoesNot) {
   EXPECT_GT(gd.worst, 1e-4) << "the grid solution should exceed the active limit between samples";
   EXPECT_LE(id.worst, 1e-6 + truncation) << id.where;
   EXPECT_LE(truncation, 1e-5);
+  EXPECT_EQ(is.interval_gaps, "");
+  // Without refinement rounds the result says what the pieces leave uncovered.
+  nlp::MotionProblem once = limited(nlp::Evaluation::Interval);
+  ro.max_rounds = 0;
+  ro.truncation_tolerance = 1e-12;
+  const nlp::SolveResult os = nlp::solve_refined(once, free_solution.x, {}, ro);
+  EXPECT_NE(os.interval_gaps.find("truncation above"), std::string::npos) << os.interval_gaps;
   EXPECT_GE(is.cost, gs.cost - 1e-6);  // the interval constraints are tighter (by the hull gap)
   EXPECT_LT(is.cost, 1.01 * gs.cost);
 }

@@ -104,6 +104,7 @@ TEST(SptStudy, IntervalTorqueLimitsHoldBetweenSamplesWhereTheGridDoesNot) {
               is.max_truncation, p.pieces().size(), is.refinements, is.iterations, rg.peak_leading, r.peak_leading);
   EXPECT_GT(gt.violation, 1e-3) << "the grid solution should exceed a torque limit between its samples";
   EXPECT_LE(is.max_truncation, c.truncation_tolerance);
+  EXPECT_EQ(is.interval_gaps, "");
   EXPECT_LE(it.violation, 1e-4 + is.max_truncation) << it.row << " at s = " << it.s;
   EXPECT_LT(r.knee_torque_error, 1e-6);
   EXPECT_LE(r.max_violation, c.acceptable_violation) << r.report;

@@ -31,6 +31,7 @@ struct ScenarioResult {
   std::string report;                  ///< the fine-grid constraint report
   double max_truncation = 0.0;         ///< interval mode: largest Taylor truncation of the interval rows
   int interval_pieces = 0;             ///< interval mode: pieces after refinement (0 in grid mode)
+  std::string interval_gaps;           ///< interval mode: what the pieces leave uncovered (nlp::SolveResult)
 };
 
 inline nlohmann::json optional_json(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
@@ -61,6 +62,7 @@ inline nlohmann::json result_json(const ScenarioResult& r) {
           {"warm_start_from", r.warm_start_from},
           {"interval_pieces", r.interval_pieces},
           {"max_truncation", r.max_truncation},
+          {"interval_gaps", r.interval_gaps},
           {"beta", std::vector<double>(r.beta.data(), r.beta.data() + r.beta.size())}};
 }
 

@@ -71,6 +71,7 @@ inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const 
       mcmotion::nlp::SolveResult res = mcmotion::nlp::solve_refined(p, start, so, ro);
       out.max_truncation = res.max_truncation;
       out.interval_pieces = p.has_interval_terms() ? static_cast<int>(p.pieces().size()) : 0;
+      out.interval_gaps = res.interval_gaps;
       out.iterations += res.iterations;
       out.cost = res.cost;
       out.cost_terms = res.cost_terms;
@@ -98,6 +99,7 @@ inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const 
     r.status = r.success ? sr.status
                          : sr.status + (sr.success ? " but" : ";") + " fine-grid violation " + std::to_string(r.max_violation) + " (" +
                                r.worst_constraint + ")";
+    if (!r.interval_gaps.empty()) r.status += "; interval mode: " + r.interval_gaps;
     const std::string base = folder + "/" + sc.name;
     mcmotion::io::write_file_atomically(base + "_trajectory.csv", trajectory_csv(*sp, sr.x));
     mcmotion::io::write_file_atomically(base + "_skeleton.csv", skeleton_csv(*sp, sr.x));

@@ -46,6 +46,10 @@ struct SolveResult {
   double max_violation = 0.0;  ///< at the returned X on the optimization samples
   double max_truncation = 0.0; ///< interval mode: largest truncation of the interval rows at X (solve_refined)
   int refinements = 0;         ///< interval mode: re-solves after splitting pieces (solve_refined)
+  /// interval mode (solve_refined): empty when every piece's truncation is within the tolerance and every
+  /// knot span where an interval row is nearly active has pieces; otherwise what is left uncovered (the
+  /// refinement rounds ran out)
+  std::string interval_gaps;
   Eigen::VectorXd x;
   Eigen::VectorXd z_lower, z_upper, lambda;  ///< multipliers (bounds, constraints), for warm starts
 };
@@ -297,7 +301,17 @@ inline SolveResult solve_refined(MotionProblem& problem, const Eigen::VectorXd& 
     r.seconds += seconds;
     r.iterations += iterations;
   }
-  for (const auto& t : problem.interval_truncation(r.x)) r.max_truncation = std::max(r.max_truncation, t.error);
+  int above = 0;
+  for (const auto& t : problem.interval_truncation(r.x)) {
+    r.max_truncation = std::max(r.max_truncation, t.error);
+    above += !(t.error <= refine.truncation_tolerance);
+  }
+  if (above) r.interval_gaps = std::to_string(above) + " piece(s) with truncation above " + std::to_string(refine.truncation_tolerance);
+  if (refine.focus_margin >= 0.0) {
+    int missing = 0;
+    for (int sp : problem.near_active_spans(r.x, refine.focus_margin)) missing += !problem.interval_spans().count(sp);
+    if (missing) r.interval_gaps += (above ? "; " : "") + std::to_string(missing) + " nearly active knot span(s) without pieces";
+  }
   return r;
 }
 
