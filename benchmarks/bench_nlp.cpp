@@ -2,7 +2,7 @@
 // degree 5, 10 control points, 3 Gauss nodes per span: 17 samples): values only (f, g) and with
 // derivatives (∇f, sparse Jacobian), beside one double RNEA of the same model in the same run; and the
 // same with the friction and torque-limit terms over whole knot spans (interval mode, issue 8: 5 pieces
-// replace the 15 interior samples of those terms).
+// replace the 15 interior samples of those terms), with Taylor or Chebyshev-interpolated pieces.
 #include <benchmark/benchmark.h>
 
 #include "../examples/seated_humanoid.hpp"
@@ -14,14 +14,16 @@ struct Fixture {
   human::HumanModel h = seated::model();
   nlp::MotionProblem p;
   Eigen::VectorXd x0, x1;
-  explicit Fixture(int threads, nlp::Evaluation e = nlp::Evaluation::Grid) : p(seated::problem(h, settings(threads, e))) {
+  /// mode 0: grid; 1: interval, Taylor pieces; 2: interval, Chebyshev pieces
+  explicit Fixture(int threads, int mode = 0) : p(seated::problem(h, settings(threads, mode))) {
     x0 = seated::perturbed_sitting(h, p);
     x1 = x0;
     x1[0] += 1e-9;  // alternate two points so that the evaluation cache never hits
   }
-  static nlp::MotionProblemSettings settings(int threads, nlp::Evaluation e) {
+  static nlp::MotionProblemSettings settings(int threads, int mode) {
     nlp::MotionProblemSettings s;
-    s.evaluation = e;
+    s.evaluation = mode ? nlp::Evaluation::Interval : nlp::Evaluation::Grid;
+    s.interval_polynomial = mode == 2 ? nlp::IntervalPolynomial::Chebyshev : nlp::IntervalPolynomial::Taylor;
     s.degree = 5;
     s.n_ctrl = 10;
     s.nodes_per_span = 3;
@@ -49,7 +51,7 @@ void BM_EvaluateValues(benchmark::State& st) {
   st.counters["samples"] = f.p.n_samples();
 }
 void BM_EvaluateWithDerivatives(benchmark::State& st) {
-  Fixture f(static_cast<int>(st.range(0)), st.range(1) ? nlp::Evaluation::Interval : nlp::Evaluation::Grid);
+  Fixture f(static_cast<int>(st.range(0)), static_cast<int>(st.range(1)));
   Eigen::VectorXd grad, jac;
   bool flip = false;
   for (auto _ : st) {
@@ -65,4 +67,4 @@ void BM_EvaluateWithDerivatives(benchmark::State& st) {
 
 BENCHMARK(BM_RneaBaseline);
 BENCHMARK(BM_EvaluateValues)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_EvaluateWithDerivatives)->Args({1, 0})->Args({2, 0})->Args({1, 1})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EvaluateWithDerivatives)->Args({1, 0})->Args({2, 0})->Args({1, 1})->Args({1, 2})->Unit(benchmark::kMillisecond);

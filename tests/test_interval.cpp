@@ -10,8 +10,10 @@
 using namespace mcmotion;
 
 namespace {
-nlp::MotionProblemSettings planar_settings(nlp::Evaluation e, int pieces = 1) {
+nlp::MotionProblemSettings planar_settings(nlp::Evaluation e, int pieces = 1,
+                                           nlp::IntervalPolynomial poly = nlp::IntervalPolynomial::Taylor) {
   nlp::MotionProblemSettings s;
+  s.interval_polynomial = poly;
   s.degree = 5;
   s.n_ctrl = 9;
   s.evaluation = e;
@@ -56,8 +58,10 @@ double torque_peak(const nlp::MotionProblem& p, const Eigen::VectorXd& x) {
 }
 
 // The seated humanoid (four contacts) on one knot span, its friction and torque limits in interval mode.
-nlp::MotionProblemSettings humanoid_interval_settings(int beta_control_points = 1) {
+nlp::MotionProblemSettings humanoid_interval_settings(int beta_control_points = 1,
+                                                      nlp::IntervalPolynomial poly = nlp::IntervalPolynomial::Taylor) {
   nlp::MotionProblemSettings s;
+  s.interval_polynomial = poly;
   s.degree = 5;
   s.n_ctrl = 6;
   s.nodes_per_span = 2;
@@ -84,10 +88,14 @@ TEST(IntervalMode, LayoutHasOneBernsteinRowPerCoefficient) {
   EXPECT_THROW(iv.n_constraints(), std::invalid_argument);
 }
 
+const nlp::IntervalPolynomial kPolynomials[] = {nlp::IntervalPolynomial::Taylor, nlp::IntervalPolynomial::Chebyshev};
+
 TEST(IntervalMode, DerivativesMatchFiniteDifferencesOnThePlanarExample) {
   Eigen::Vector3d qa, qb;
+  for (auto poly : kPolynomials)
   for (int pieces : {1, 2}) {
-    nlp::MotionProblem p = planar::problem(2.0, planar_settings(nlp::Evaluation::Interval, pieces), &qa, &qb);
+    SCOPED_TRACE(poly == nlp::IntervalPolynomial::Taylor ? "Taylor" : "Chebyshev");
+    nlp::MotionProblem p = planar::problem(2.0, planar_settings(nlp::Evaluation::Interval, pieces, poly), &qa, &qb);
     p.set_evaluation("contact_placement", nlp::Evaluation::Interval);
     Eigen::VectorXd x = planar::initial_guess(p, qa, qb);
     x.head(x.size() - 1) += 0.05 * Eigen::VectorXd::Random(x.size() - 1);
@@ -97,9 +105,12 @@ TEST(IntervalMode, DerivativesMatchFiniteDifferencesOnThePlanarExample) {
 
 TEST(IntervalMode, DerivativesMatchFiniteDifferencesOnTheHumanoidWithFourContacts) {
   static const human::HumanModel h = seated::model();
-  nlp::MotionProblem p = seated::problem(h, humanoid_interval_settings());
-  const Eigen::VectorXd x = seated::perturbed_sitting(h, p);
-  test::check_derivatives(p, x, 2e-6);
+  for (auto poly : kPolynomials) {
+    SCOPED_TRACE(poly == nlp::IntervalPolynomial::Taylor ? "Taylor" : "Chebyshev");
+    nlp::MotionProblem p = seated::problem(h, humanoid_interval_settings(1, poly));
+    const Eigen::VectorXd x = seated::perturbed_sitting(h, p);
+    test::check_derivatives(p, x, 2e-6);
+  }
 }
 
 // A time-varying β (cubic B-spline, 6 control points: interior knots at 1/3 and 2/3, inside the knot span)
@@ -108,7 +119,9 @@ TEST(IntervalMode, DerivativesMatchFiniteDifferencesOnTheHumanoidWithFourContact
 // leave a first-order error that halving only halves).
 TEST(IntervalMode, TimeVaryingBetaIsExpandedOnThePieces) {
   static const human::HumanModel h = seated::model();
-  nlp::MotionProblem p = seated::problem(h, humanoid_interval_settings(6));
+  for (auto poly : kPolynomials) {
+  SCOPED_TRACE(poly == nlp::IntervalPolynomial::Taylor ? "Taylor" : "Chebyshev");
+  nlp::MotionProblem p = seated::problem(h, humanoid_interval_settings(6, poly));
   ASSERT_EQ(p.knots().spans().size(), 1u);
   ASSERT_EQ(p.pieces().size(), 3u);
   EXPECT_NEAR(p.pieces()[0].s1, 1.0 / 3.0, 1e-15);
@@ -125,6 +138,7 @@ TEST(IntervalMode, TimeVaryingBetaIsExpandedOnThePieces) {
     std::printf("piece [%.3f, %.3f]: truncation %.3e -> %.3e, %.3e (%s)\n", before[k].s0, before[k].s1, before[k].error, after[2 * k].error,
                 after[2 * k + 1].error, before[k].where.c_str());
     EXPECT_LT(std::max(after[2 * k].error, after[2 * k + 1].error), before[k].error / 30.0) << "piece " << k;
+  }
   }
 }
 
@@ -154,8 +168,8 @@ TEST(IntervalMode, SolutionHoldsBetweenSamplesWhereTheGridSolutionDoesNot) {
   const double peak = torque_peak(free_problem, free_solution.x);
   const double margin = 1.0 - 0.7 * peak / free_problem.model().effort_limit()[0];
 
-  auto limited = [&](nlp::Evaluation e) {
-    auto s = planar_settings(e);
+  auto limited = [&](nlp::Evaluation e, nlp::IntervalPolynomial poly = nlp::IntervalPolynomial::Taylor) {
+    auto s = planar_settings(e, 1, poly);
     s.torque_limit_margin = margin;
     return planar::problem(2.0, s, &qa, &qb);
   };
@@ -187,6 +201,20 @@ TEST(IntervalMode, SolutionHoldsBetweenSamplesWhereTheGridSolutionDoesNot) {
   EXPECT_NE(os.interval_gaps.find("truncation above"), std::string::npos) << os.interval_gaps;
   EXPECT_GE(is.cost, gs.cost - 1e-6);  // the interval constraints are tighter (by the hull gap)
   EXPECT_LT(is.cost, 1.01 * gs.cost);
+
+  // The same with Chebyshev-interpolated pieces: the same guarantee, about the same optimum.
+  nlp::MotionProblem ic = limited(nlp::Evaluation::Interval, nlp::IntervalPolynomial::Chebyshev);
+  ro.max_rounds = 3;
+  ro.truncation_tolerance = 1e-5;
+  const nlp::SolveResult cs = nlp::solve_refined(ic, free_solution.x, {}, ro);
+  ASSERT_TRUE(cs.success) << cs.status;
+  const DenseCheck cd = dense_check(ic, cs.x);
+  std::printf("Chebyshev: worst %.3e (%s), truncation %.3e, %zu pieces after %d refinements; cost %.6f\n", cd.worst, cd.where.c_str(),
+              cs.max_truncation, ic.pieces().size(), cs.refinements, cs.cost);
+  EXPECT_LE(cd.worst, 1e-6 + cs.max_truncation) << cd.where;
+  EXPECT_LE(cs.max_truncation, 1e-5);
+  EXPECT_EQ(cs.interval_gaps, "");
+  EXPECT_NEAR(cs.cost, is.cost, 1e-3 * is.cost);
 }
 
 // Refinement halves the pieces whose truncation is above the tolerance, and only those.

@@ -118,6 +118,7 @@ TEST(SptConfig, RejectsBadInput) {
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"contacts": {"left_hand": {"position": [1, 2]}}})")), std::invalid_argument);
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"constraints": {"evaluation": "everywhere"}})")), std::invalid_argument);
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"constraints": {"interval_pieces": 0}})")), std::invalid_argument);
+  EXPECT_THROW(spt::config_from_json(json::parse(R"({"constraints": {"interval_polynomial": "pade"}})")), std::invalid_argument);
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"solver": {"retry_from_guess": "sometimes"}})")), std::invalid_argument);
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"constraints": {"truncation_tolerance": 0}})")), std::invalid_argument);
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"contacts": {"hand_points": "fingertips"}})")), std::invalid_argument);

@@ -11,7 +11,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> only;
     std::optional<double> knee_torque, mass, height;
     std::optional<int> threads, control_points, max_iterations, beta_control_points;
-    std::optional<std::string> evaluation;
+    std::optional<std::string> evaluation, interval_polynomial;
     std::optional<double> torque_margin;
     bool no_warm_start = false;
   } opt;
@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   app.add_option("--beta-control-points", opt.beta_control_points, "override: beta control points per contact (1: constant beta)");
   app.add_option("--max-iterations", opt.max_iterations, "override: Ipopt iteration limit");
   app.add_option("--evaluation", opt.evaluation, "override: constraints between samples, \"grid\" or \"interval\" (issue 8)");
+  app.add_option("--interval-polynomial", opt.interval_polynomial, "override: interval pieces as \"taylor\" series or \"chebyshev\" interpolation");
   app.add_option("--torque-margin", opt.torque_margin, "override: torque-limit margin at the samples (fraction)");
   app.add_option("--initial", run.initial, "start from this solution file (a *_solution.json of the same settings)");
   app.add_option("--progress-every", run.progress_every, "print a progress line every N Ipopt iterations")->capture_default_str();
@@ -49,6 +50,7 @@ int main(int argc, char** argv) {
     if (opt.no_warm_start) cfg.warm_start = false;
     if (opt.evaluation) cfg.evaluation = *opt.evaluation;
     if (opt.torque_margin) cfg.torque_limit_margin = *opt.torque_margin;
+    if (opt.interval_polynomial) cfg.interval_polynomial = *opt.interval_polynomial;
     if (opt.knee_torque)
       for (auto& s : cfg.scenarios)
         if (s.knee_torque) s.knee_torque = *opt.knee_torque;

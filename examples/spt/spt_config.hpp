@@ -80,6 +80,9 @@ struct Config {
   std::string evaluation = "grid";
   std::vector<std::string> interval_terms = {"torque_limit"};
   int interval_pieces = 1;                ///< pieces per knot span to start from
+  /// how a piece's rows become polynomials: "taylor" (Taylor<Jet> series) or "chebyshev" (interpolation of
+  /// the sample pipeline at Chebyshev nodes; nlp::IntervalPolynomial)
+  std::string interval_polynomial = "taylor";
   double truncation_tolerance = 1e-2;     ///< in the rows' units (N·m for torques); pieces above are halved
   int max_refinements = 2;
   /// pieces only on the knot spans where an interval row comes within this of its bounds (rows' units, N·m
@@ -119,6 +122,7 @@ struct Config {
          "solver.retry_from_guess must be \"always\", \"never\" or \"unless_infeasible\"");
     need(evaluation == "grid" || evaluation == "interval", "constraints.evaluation must be \"grid\" or \"interval\"");
     need(interval_pieces >= 1 && interval_pieces <= 16, "constraints.interval_pieces must be in 1..16");
+    need(interval_polynomial == "taylor" || interval_polynomial == "chebyshev", "constraints.interval_polynomial must be \"taylor\" or \"chebyshev\"");
     need(placement_band >= 0 && std::isfinite(placement_band), "constraints: placement_band must be >= 0");
     need(truncation_tolerance > 0 && max_refinements >= 0 && equality_tolerance >= 0,
          "constraints: truncation_tolerance > 0, max_refinements >= 0 and equality_tolerance >= 0");
@@ -227,9 +231,10 @@ inline Config config_from_json(const nlohmann::json& j) {
   }
   if (j.contains("constraints")) {
     const auto& s = j["constraints"];
-    detail::reject_unknown(s, {"evaluation", "interval_terms", "interval_pieces", "truncation_tolerance", "max_refinements", "focus_margin", "equality_tolerance", "placement_band"}, "constraints");
+    detail::reject_unknown(s, {"evaluation", "interval_terms", "interval_pieces", "interval_polynomial", "truncation_tolerance", "max_refinements", "focus_margin", "equality_tolerance", "placement_band"}, "constraints");
     get(s, "focus_margin", c.focus_margin), get(s, "equality_tolerance", c.equality_tolerance), get(s, "placement_band", c.placement_band);
     get(s, "evaluation", c.evaluation), get(s, "interval_terms", c.interval_terms), get(s, "interval_pieces", c.interval_pieces);
+    get(s, "interval_polynomial", c.interval_polynomial);
     get(s, "truncation_tolerance", c.truncation_tolerance), get(s, "max_refinements", c.max_refinements);
   }
   if (j.contains("scenarios")) {
@@ -305,6 +310,7 @@ inline nlohmann::json config_to_json(const Config& c) {
            {{"evaluation", c.evaluation},
             {"interval_terms", c.interval_terms},
             {"interval_pieces", c.interval_pieces},
+            {"interval_polynomial", c.interval_polynomial},
             {"truncation_tolerance", c.truncation_tolerance},
             {"max_refinements", c.max_refinements},
             {"focus_margin", c.focus_margin},

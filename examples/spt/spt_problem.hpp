@@ -144,6 +144,7 @@ inline mcmotion::nlp::MotionProblemSettings problem_settings(const Config& c) {
   s.threads = c.threads;
   s.interval_pieces = c.interval_pieces;
   s.interval_equality_tolerance = c.equality_tolerance;
+  s.interval_polynomial = c.interval_polynomial == "chebyshev" ? mcmotion::nlp::IntervalPolynomial::Chebyshev : mcmotion::nlp::IntervalPolynomial::Taylor;
   s.placement_band = c.placement_band;
   return s;
 }

@@ -9,6 +9,7 @@
 /// Bernstein coefficients on [−1, 1] bound it over the whole piece (taylor_to_bernstein_matrix).
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "mcmotion/math/taylor.hpp"
@@ -72,6 +73,33 @@ inline std::vector<IntervalPiece> split_span(const KnotVector& knots, int span, 
   for (std::size_t k = 0; k + 1 < at.size(); ++k)
     if (at[k + 1] - at[k] > 1e-12 * (hi - lo)) out.push_back(make_piece(knots, span, at[k], at[k + 1], order));
   return out;
+}
+
+/// \brief How a piece's rows become a polynomial of degree `order` in τ.
+enum class IntervalPolynomial {
+  /// the pipeline on Taylor<Jet> scalars, expanded at the piece centre (Taylor coefficients)
+  Taylor,
+  /// the double pipeline and its sample derivatives at order + 1 Chebyshev nodes of the piece,
+  /// interpolated: the same kind of approximation (its error is measured the same way), at the cost of
+  /// order + 1 samples instead of a Taylor<Jet> pass per chunk of 8 variables
+  Chebyshev,
+};
+
+/// Chebyshev nodes τ_n = cos((2n + 1)π / (2(order + 1))) on [−1, 1].
+inline Eigen::VectorXd chebyshev_nodes(int order) {
+  Eigen::VectorXd t(order + 1);
+  const double pi = std::acos(-1.0);
+  for (int n = 0; n <= order; ++n) t[n] = std::cos((2.0 * n + 1.0) * pi / (2.0 * (order + 1)));
+  return t;
+}
+
+/// (order + 1)² matrix taking values at `nodes` to the monomial coefficients of their interpolant.
+inline Eigen::MatrixXd interpolation_to_monomial_matrix(const Eigen::VectorXd& nodes) {
+  const int n = static_cast<int>(nodes.size());
+  Eigen::MatrixXd V(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int m = 0; m < n; ++m) V(i, m) = std::pow(nodes[i], m);
+  return V.fullPivLu().inverse();
 }
 
 /// \brief Taylor coefficients (values) of q, q̇, q̈ on a piece from the control points P (nv x n) and T.

@@ -22,7 +22,9 @@
 /// instead, on every piece of every knot span, the pipeline runs on TaylorJet scalars and the term's rows
 /// are the Bernstein coefficients of its Taylor polynomial (kIntervalOrder + 1 per row), each within the
 /// row's bounds, which bounds the polynomial over the whole piece. Seeds go straight to the control points,
-/// β and T. interval_truncation() measures how far the polynomial is from the pipeline on the piece;
+/// β and T. With IntervalPolynomial::Chebyshev the polynomial is instead the interpolant of the sample
+/// pipeline (values and derivatives, point_rows) at kIntervalOrder + 1 Chebyshev nodes of the piece.
+/// interval_truncation() measures how far the polynomial is from the pipeline on the piece;
 /// refine_intervals() halves the pieces where that is too large.
 
 #include <chrono>
@@ -62,6 +64,8 @@ struct MotionProblemSettings {
   double placement_band = 0.0;
   Evaluation evaluation = Evaluation::Grid;   ///< how the built-in friction and torque-limit terms are imposed
   int interval_pieces = 1;                    ///< pieces per knot span in interval mode
+  /// how a piece's rows become polynomials (interval_pieces.hpp): Taylor series or Chebyshev interpolation
+  IntervalPolynomial interval_polynomial = IntervalPolynomial::Taylor;
   double interval_equality_tolerance = 1e-3;  ///< |residual| bound of an equality row in interval mode
 };
 
@@ -104,6 +108,8 @@ class MotionProblem {
     for (auto& smp : samples_) basis_derivatives(knots_, smp.s, 2, smp.basis);
     for (const auto& smp : samples_) sample_span_.push_back(knots_.span(smp.s));
     bernstein_ = taylor_to_bernstein_matrix(kIntervalOrder);
+    cheb_monomial_ = interpolation_to_monomial_matrix(chebyshev_nodes(kIntervalOrder));
+    cheb_bernstein_ = bernstein_ * cheb_monomial_;
     n_ctrl_vars_ = param_.n_free();
     if (settings.beta_control_points < 1) throw std::invalid_argument("motion problem: beta_control_points must be >= 1");
     n_bc_ = settings.optimize_beta ? settings.beta_control_points : 1;
@@ -339,9 +345,9 @@ class MotionProblem {
     const VectorX bt = beta(x);
     for (int p = 0; p < static_cast<int>(pieces_.size()); ++p) {
       PieceTruncation tr{p, pieces_[p].s0, pieces_[p].s1, 0.0, ""};
-      if (!piece_rows(p, P, duration(x), bt, 0, false, ws)) {
+      Eigen::MatrixXd C;
+      if (!piece_monomials(p, P, duration(x), bt, ws, C, tr.where)) {
         tr.error = std::numeric_limits<double>::infinity();
-        tr.where = ws.fdd_t.message;
         out.push_back(tr);
         continue;
       }
@@ -352,7 +358,7 @@ class MotionProblem {
         for (int t : interval_terms_) {
           for (int i = 0; i < terms_[t]->dim(); ++i, ++r) {
             double poly = 0.0;
-            for (int m = kIntervalOrder; m >= 0; --m) poly = poly * tau + ws.yt[r].c[m].a;
+            for (int m = kIntervalOrder; m >= 0; --m) poly = poly * tau + C(r, m);
             const double e = pv.ok ? std::abs(poly - pv.terms[t][i]) : std::numeric_limits<double>::infinity();
             if (e > tr.error || !(e == e)) {
               tr.error = e;
@@ -492,8 +498,12 @@ class MotionProblem {
     VectorX q, v, a;
     VectorJ qj, vj, aj, betaj, targets_j, yj, Dj;
     RneaDerivatives rd;  ///< analytic ∂D/∂(q, q̇, q̈) of the sample
-    VectorX y;
+    VectorX y, integrand;
     Eigen::MatrixXd dy;  ///< rows x (3 nv + n_contacts)
+    Eigen::MatrixXd dX;  ///< rows x local variables
+    std::vector<int> point_terms;
+    Eigen::MatrixXd Y;                 ///< Chebyshev pieces: rows x nodes
+    std::vector<Eigen::MatrixXd> node_dX;
     DataTpl<TaylorJet> data_t;
     ForceDistributionDataTpl<TaylorJet> fdd_t;
     VectorT qt0, vt0, at0, qt, vt, at, betat, targets_t, yt;
@@ -595,6 +605,7 @@ class MotionProblem {
     piece_vars_.assign(pieces_.size(), {});
     piece_seeds_.assign(pieces_.size(), {});
     piece_beta_.assign(pieces_.size(), {});
+    piece_nodes_.assign(pieces_.size(), {});
     piece_nnz0_.assign(pieces_.size(), 0);
     for (std::size_t p = 0; p < (interval_terms_.empty() ? 0 : pieces_.size()); ++p) {
       const int first = pieces_[p].first;
@@ -613,6 +624,15 @@ class MotionProblem {
       piece_seeds_[p] = seeds;
       // β(s) on the piece (one polynomial: pieces are also cut at β's knots): its Taylor table over all of
       // a contact's β control points; constant β is the first unit row.
+      if (settings_.interval_polynomial == IntervalPolynomial::Chebyshev) {
+        const Eigen::VectorXd tau = chebyshev_nodes(kIntervalOrder);
+        for (int n = 0; n < tau.size(); ++n) {
+          Sample smp{pieces_[p].at(tau[n]), 0.0, -1, {}, {}};
+          basis_derivatives(knots_, smp.s, 2, smp.basis);
+          smp.beta_weights = n_bc_ > 1 ? beta_weights(smp.s) : VectorX::Ones(1);
+          piece_nodes_[p].push_back(std::move(smp));
+        }
+      }
       Eigen::MatrixXd& B = piece_beta_[p];
       B.setZero(kIntervalOrder + 1, n_bc_);
       if (n_bc_ == 1) {
@@ -734,9 +754,31 @@ class MotionProblem {
 
   void evaluate_sample(int k, const Eigen::MatrixXd& P, double T, const VectorX& beta_vars, bool derivatives, Workspace& ws,
                        VectorX& cost, VectorX& cost_grad) {
-    const int nv = model_.nv(), nc = fd_.n_contacts();
     const Sample& smp = samples_[k];
-    const VectorX bt = beta_of(beta_vars, smp.beta_weights);  // β of each contact at this sample
+    ws.point_terms.clear();
+    for (int t = 0; t < static_cast<int>(terms_.size()); ++t)
+      if (grid_active(t, k)) ws.point_terms.push_back(t);
+    const int rows = sample_rows_[k];
+    const std::vector<int>& vars = local_vars_[k];
+    point_rows(smp, k, ws.point_terms, true, vars, P, T, beta_vars, derivatives, ws);
+    g_.segment(sample_row0_[k], rows) = ws.y.head(rows);
+    // Integrands: L = Σ weight · L_term; the sample contributes T w_k L.
+    cost = T * smp.w * ws.integrand;
+    if (!derivatives) return;
+    int e = sample_nnz0_[k];
+    for (int r = 0; r < rows; ++r)
+      for (std::size_t c = 0; c < vars.size(); ++c) jac_values_[e++] = ws.dX(r, c);
+    cost_grad = T * smp.w * ws.dX.row(rows).transpose();
+    cost_grad[static_cast<int>(std::lower_bound(vars.begin(), vars.end(), duration_index()) - vars.begin())] += smp.w * ws.integrand.sum();
+  }
+
+  /// \brief The rows of `terms` at one point of the motion (a sample, or a piece's Chebyshev node): values
+  /// into ws.y, with `with_cost` the weighted integrands into ws.integrand and their sum as the last row of
+  /// y; with `derivatives`, ws.dX = ∂y/∂(the local variables `vars` of X). k: the sample index (−1 off the grid).
+  void point_rows(const Sample& smp, int k, const std::vector<int>& terms, bool with_cost, const std::vector<int>& vars,
+                  const Eigen::MatrixXd& P, double T, const VectorX& beta_vars, bool derivatives, Workspace& ws) const {
+    const int nv = model_.nv(), nc = fd_.n_contacts();
+    const VectorX bt = beta_of(beta_vars, smp.beta_weights);  // β of each contact at this point
     const int K = knots_.degree(), first = smp.basis.first;
     ws.q.setZero(nv);
     ws.v.setZero(nv);
@@ -748,40 +790,37 @@ class MotionProblem {
     }
     ws.v /= T;
     ws.a /= T * T;
-    const bool is_first = k == 0, is_last = k + 1 == n_samples();
-    const int rows = sample_rows_[k];
+    const bool is_first = k == 0, is_last = k >= 0 && k + 1 == n_samples();
+    int rows = 0;
+    for (int t : terms) rows += terms_[t]->dim();
+    const int nrows = rows + (with_cost ? 1 : 0);
     // Values.
     if (!fd_.compute(model_, ws.data, ws.q, ws.v, ws.a, bt, targets_, ws.fdd))
-      throw EvaluationError("sample " + std::to_string(k) + " (s = " + std::to_string(smp.s) + "): " + ws.fdd.message);
+      throw EvaluationError((k >= 0 ? "sample " + std::to_string(k) : std::string("point")) + " (s = " + std::to_string(smp.s) +
+                            "): " + ws.fdd.message);
+    ws.y.resize(nrows);
     {
       const SampleView<double> view{model_, ws.data, fd_, ws.fdd, ws.q, ws.v, ws.a, smp.s, k, is_first, is_last};
-      int r = sample_row0_[k];
-      for (const auto& t : terms_) {
-        if (!grid_active(static_cast<int>(&t - terms_.data()), k)) continue;
-        t->calc(view, g_.segment(r, t->dim()));
-        r += t->dim();
+      int r = 0;
+      for (int t : terms) {
+        terms_[t]->calc(view, ws.y.segment(r, terms_[t]->dim()));
+        r += terms_[t]->dim();
       }
-    }
-    // Integrands: L = Σ weight · L_term; the sample contributes T w_k L.
-    cost.resize(static_cast<Eigen::Index>(integrands_.size()));
-    double L = 0.0;
-    {
-      const SampleView<double> view{model_, ws.data, fd_, ws.fdd, ws.q, ws.v, ws.a, smp.s, k, is_first, is_last};
-      for (std::size_t t = 0; t < integrands_.size(); ++t) {
-        const double l = integrands_[t]->weight() * integrands_[t]->calc(view);
-        cost[t] = T * smp.w * l;
-        L += l;
+      if (with_cost) {
+        ws.integrand.resize(static_cast<Eigen::Index>(integrands_.size()));
+        for (std::size_t t = 0; t < integrands_.size(); ++t) ws.integrand[t] = integrands_[t]->weight() * integrands_[t]->calc(view);
+        ws.y[rows] = ws.integrand.sum();
       }
     }
     if (!derivatives) return;
-    // Jacobian of y = [sample rows; Σ Γ²] w.r.t. z = (q, q̇, q̈, β) by chunks of Jet directions. The
-    // dynamics D = rnea(q, q̇, q̈) enter through their analytic derivatives (rnea_derivatives.hpp): each
-    // direction seeds D with its column of ∂D/∂q, ∂D/∂q̇ or M, so the Jet passes never run the RNEA, and
-    // chunks without q directions take the kinematics from the double pass.
+    // Jacobian of y w.r.t. z = (q, q̇, q̈, β) by chunks of Jet directions. The dynamics D = rnea(q, q̇, q̈)
+    // enter through their analytic derivatives (rnea_derivatives.hpp): each direction seeds D with its
+    // column of ∂D/∂q, ∂D/∂q̇ or M, so the Jet passes never run the RNEA, and chunks without q directions
+    // take the kinematics from the double pass.
     compute_rnea_derivatives(model_, ws.data, ws.q, ws.v, ws.a, ws.rd);
     const int nz = 3 * nv + nc;
-    ws.dy.resize(rows + 1, nz);
-    ws.yj.resize(rows + 1);
+    ws.dy.resize(nrows, nz);
+    ws.yj.resize(nrows);
     for (int z0 = 0; z0 < nz; z0 += kJetWidth) {
       ws.qj = ws.q.cast<Jet>();
       ws.vj = ws.v.cast<Jet>();
@@ -818,41 +857,36 @@ class MotionProblem {
       const bool ok = z0 < nv || moves_beta
                           ? fd_j_.solve_from_effects(model_j_, ws.data_j, ws.Dj, ws.betaj, ws.targets_j, ws.fdd_j, false)
                           : fd_j_.solve_along_dynamics(model_j_, ws.data_j, ws.Dj, ws.betaj, ws.fdd, ws.fdd_j);
-      if (!ok) throw EvaluationError("sample " + std::to_string(k) + ": " + ws.fdd_j.message);
+      if (!ok) throw EvaluationError((k >= 0 ? "sample " + std::to_string(k) : std::string("point")) + ": " + ws.fdd_j.message);
       const SampleView<Jet> view{model_j_, ws.data_j, fd_j_, ws.fdd_j, ws.qj, ws.vj, ws.aj, smp.s, k, is_first, is_last};
       int r = 0;
-      for (const auto& t : terms_) {
-        if (!grid_active(static_cast<int>(&t - terms_.data()), k)) continue;
-        t->calc(view, ws.yj.segment(r, t->dim()));
-        r += t->dim();
+      for (int t : terms) {
+        terms_[t]->calc(view, ws.yj.segment(r, terms_[t]->dim()));
+        r += terms_[t]->dim();
       }
-      Jet lj(0.0);
-      for (const auto& it : integrands_) lj += it->weight() * it->calc(view);
-      ws.yj[rows] = lj;
+      if (with_cost) {
+        Jet lj(0.0);
+        for (const auto& it : integrands_) lj += it->weight() * it->calc(view);
+        ws.yj[rows] = lj;
+      }
       for (int d = 0; d < kJetWidth && z0 + d < nz; ++d)
-        for (int i = 0; i <= rows; ++i) ws.dy(i, z0 + d) = ws.yj[i].v[d];
+        for (int i = 0; i < nrows; ++i) ws.dy(i, z0 + d) = ws.yj[i].v[d];
     }
     // Chain to the local variables of X.
-    const auto& vars = local_vars_[k];
-    Eigen::MatrixXd dX = Eigen::MatrixXd::Zero(rows + 1, vars.size());
+    ws.dX.setZero(nrows, static_cast<Eigen::Index>(vars.size()));
     auto col_of = [&](int v) { return static_cast<int>(std::lower_bound(vars.begin(), vars.end(), v) - vars.begin()); };
     for (int j = 0; j < nv; ++j)
       for (int i = 0; i <= K; ++i) {
         const int v = param_.variable(j, first + i);
         if (v < 0) continue;
-        dX.col(col_of(v)) += ws.dy.col(j) * smp.basis.d(0, i) + ws.dy.col(nv + j) * (smp.basis.d(1, i) / T) +
-                             ws.dy.col(2 * nv + j) * (smp.basis.d(2, i) / (T * T));
+        ws.dX.col(col_of(v)) += ws.dy.col(j) * smp.basis.d(0, i) + ws.dy.col(nv + j) * (smp.basis.d(1, i) / T) +
+                                ws.dy.col(2 * nv + j) * (smp.basis.d(2, i) / (T * T));
       }
     if (n_beta_)
       for (int c = 0; c < nc; ++c)
         for (int i = 0; i < n_bc_; ++i)
-          if (smp.beta_weights[i] != 0.0) dX.col(col_of(beta_index(c, i))) += smp.beta_weights[i] * ws.dy.col(3 * nv + c);
-    dX.col(col_of(duration_index())) -= (ws.dy.middleCols(nv, nv) * ws.v + 2.0 * ws.dy.middleCols(2 * nv, nv) * ws.a) / T;
-    int e = sample_nnz0_[k];
-    for (int r = 0; r < rows; ++r)
-      for (std::size_t c = 0; c < vars.size(); ++c) jac_values_[e++] = dX(r, c);
-    cost_grad = T * smp.w * dX.row(rows).transpose();
-    cost_grad[col_of(duration_index())] += smp.w * L;
+          if (smp.beta_weights[i] != 0.0) ws.dX.col(col_of(beta_index(c, i))) += smp.beta_weights[i] * ws.dy.col(3 * nv + c);
+    ws.dX.col(col_of(duration_index())) -= (ws.dy.middleCols(nv, nv) * ws.v + 2.0 * ws.dy.middleCols(2 * nv, nv) * ws.a) / T;
   }
 
   /// What a local variable of a piece moves: control points (coordinate, index in the span's window), a β, T.
@@ -907,9 +941,63 @@ class MotionProblem {
     return true;
   }
 
+  /// \brief Monomial coefficients in τ (rows x (kIntervalOrder + 1)) of the interval rows on piece p;
+  /// false with the reason when the force distribution fails there.
+  bool piece_monomials(int p, const Eigen::MatrixXd& P, double T, const VectorX& bt, Workspace& ws, Eigen::MatrixXd& C,
+                       std::string& error) const {
+    C.resize(piece_rows_, kIntervalOrder + 1);
+    if (settings_.interval_polynomial == IntervalPolynomial::Chebyshev) {
+      try {
+        chebyshev_node_rows(p, P, T, bt, false, ws);
+      } catch (const EvaluationError& e) {
+        error = e.what();
+        return false;
+      }
+      C = ws.Y * cheb_monomial_.transpose();
+      return true;
+    }
+    if (!piece_rows(p, P, T, bt, 0, false, ws)) {
+      error = ws.fdd_t.message;
+      return false;
+    }
+    for (int r = 0; r < piece_rows_; ++r)
+      for (int m = 0; m <= kIntervalOrder; ++m) C(r, m) = ws.yt[r].c[m].a;
+    return true;
+  }
+
+  /// Chebyshev pieces: the interval rows (ws.Y, rows x nodes) and their derivatives (ws.node_dX) at the
+  /// piece's nodes, by the sample pipeline.
+  void chebyshev_node_rows(int p, const Eigen::MatrixXd& P, double T, const VectorX& bt, bool derivatives, Workspace& ws) const {
+    const auto& nodes = piece_nodes_[p];
+    ws.Y.resize(piece_rows_, static_cast<Eigen::Index>(nodes.size()));
+    ws.node_dX.resize(nodes.size());
+    for (std::size_t n = 0; n < nodes.size(); ++n) {
+      point_rows(nodes[n], -1, interval_terms_, false, piece_vars_[p], P, T, bt, derivatives, ws);
+      ws.Y.col(static_cast<Eigen::Index>(n)) = ws.y;
+      if (derivatives) ws.node_dX[n] = ws.dX;
+    }
+  }
+
   /// Bernstein coefficients of every interval row of piece p into g (and the Jacobian block).
   void evaluate_piece(int p, const Eigen::MatrixXd& P, double T, const VectorX& bt, bool derivatives, Workspace& ws) {
     constexpr int N1 = kIntervalOrder + 1;
+    if (settings_.interval_polynomial == IntervalPolynomial::Chebyshev) {
+      chebyshev_node_rows(p, P, T, bt, derivatives, ws);
+      const int nloc = static_cast<int>(piece_vars_[p].size());
+      for (int r = 0; r < piece_rows_; ++r)
+        for (int i = 0; i < N1; ++i) {
+          const int row = r * N1 + i;
+          g_[piece_row0_[p] + row] = cheb_bernstein_.row(i).dot(ws.Y.row(r));
+          if (!derivatives) continue;
+          const int e0 = piece_nnz0_[p] + row * nloc;
+          for (int c = 0; c < nloc; ++c) {
+            double dv = 0.0;
+            for (int n = 0; n < N1; ++n) dv += cheb_bernstein_(i, n) * ws.node_dX[n](r, c);
+            jac_values_[e0 + c] = dv;
+          }
+        }
+      return;
+    }
     const int nloc = static_cast<int>(piece_vars_[p].size());
     for (int z0 = 0; z0 < (derivatives ? nloc : 1); z0 += kJetWidth) {
       if (!piece_rows(p, P, T, bt, z0, derivatives, ws))
@@ -958,6 +1046,8 @@ class MotionProblem {
   std::vector<std::vector<int>> piece_vars_;
   std::vector<std::vector<PieceSeed>> piece_seeds_;
   std::vector<Eigen::MatrixXd> piece_beta_;  ///< per piece: Taylor table of β(s) over a contact's β control points
+  std::vector<std::vector<Sample>> piece_nodes_;  ///< Chebyshev pieces: their nodes as samples
+  Eigen::MatrixXd cheb_monomial_, cheb_bernstein_;  ///< node values -> monomial / Bernstein coefficients
   Eigen::MatrixXd gram_;
   std::vector<Sample> samples_;
   std::vector<std::shared_ptr<ConstraintTerm>> terms_;
