@@ -622,8 +622,7 @@ class MotionProblem {
       seeds[col_of(duration_index())].duration = true;
       piece_vars_[p] = vars;
       piece_seeds_[p] = seeds;
-      // β(s) on the piece (one polynomial: pieces are also cut at β's knots): its Taylor table over all of
-      // a contact's β control points; constant β is the first unit row.
+      // Chebyshev pieces: their nodes as samples (basis and β weights at each node).
       if (settings_.interval_polynomial == IntervalPolynomial::Chebyshev) {
         const Eigen::VectorXd tau = chebyshev_nodes(kIntervalOrder);
         for (int n = 0; n < tau.size(); ++n) {
@@ -633,6 +632,8 @@ class MotionProblem {
           piece_nodes_[p].push_back(std::move(smp));
         }
       }
+      // β(s) on the piece (one polynomial: pieces are also cut at β's knots): its Taylor table over all of
+      // a contact's β control points; constant β is the first unit row.
       Eigen::MatrixXd& B = piece_beta_[p];
       B.setZero(kIntervalOrder + 1, n_bc_);
       if (n_bc_ == 1) {
