@@ -69,6 +69,9 @@ nlp::MotionProblemSettings humanoid_interval_settings(int beta_control_points = 
   s.beta_control_points = beta_control_points;
   return s;
 }
+
+const nlp::IntervalPolynomial kPolynomials[] = {nlp::IntervalPolynomial::Taylor, nlp::IntervalPolynomial::Chebyshev};
+const char* name(nlp::IntervalPolynomial poly) { return poly == nlp::IntervalPolynomial::Taylor ? "Taylor" : "Chebyshev"; }
 }  // namespace
 
 TEST(IntervalMode, LayoutHasOneBernsteinRowPerCoefficient) {
@@ -88,25 +91,23 @@ TEST(IntervalMode, LayoutHasOneBernsteinRowPerCoefficient) {
   EXPECT_THROW(iv.n_constraints(), std::invalid_argument);
 }
 
-const nlp::IntervalPolynomial kPolynomials[] = {nlp::IntervalPolynomial::Taylor, nlp::IntervalPolynomial::Chebyshev};
-
 TEST(IntervalMode, DerivativesMatchFiniteDifferencesOnThePlanarExample) {
   Eigen::Vector3d qa, qb;
   for (auto poly : kPolynomials)
-  for (int pieces : {1, 2}) {
-    SCOPED_TRACE(poly == nlp::IntervalPolynomial::Taylor ? "Taylor" : "Chebyshev");
-    nlp::MotionProblem p = planar::problem(2.0, planar_settings(nlp::Evaluation::Interval, pieces, poly), &qa, &qb);
-    p.set_evaluation("contact_placement", nlp::Evaluation::Interval);
-    Eigen::VectorXd x = planar::initial_guess(p, qa, qb);
-    x.head(x.size() - 1) += 0.05 * Eigen::VectorXd::Random(x.size() - 1);
-    test::check_derivatives(p, x, 1e-6);
-  }
+    for (int pieces : {1, 2}) {
+      SCOPED_TRACE(name(poly));
+      nlp::MotionProblem p = planar::problem(2.0, planar_settings(nlp::Evaluation::Interval, pieces, poly), &qa, &qb);
+      p.set_evaluation("contact_placement", nlp::Evaluation::Interval);
+      Eigen::VectorXd x = planar::initial_guess(p, qa, qb);
+      x.head(x.size() - 1) += 0.05 * Eigen::VectorXd::Random(x.size() - 1);
+      test::check_derivatives(p, x, 1e-6);
+    }
 }
 
 TEST(IntervalMode, DerivativesMatchFiniteDifferencesOnTheHumanoidWithFourContacts) {
   static const human::HumanModel h = seated::model();
   for (auto poly : kPolynomials) {
-    SCOPED_TRACE(poly == nlp::IntervalPolynomial::Taylor ? "Taylor" : "Chebyshev");
+    SCOPED_TRACE(name(poly));
     nlp::MotionProblem p = seated::problem(h, humanoid_interval_settings(1, poly));
     const Eigen::VectorXd x = seated::perturbed_sitting(h, p);
     test::check_derivatives(p, x, 2e-6);
@@ -120,25 +121,25 @@ TEST(IntervalMode, DerivativesMatchFiniteDifferencesOnTheHumanoidWithFourContact
 TEST(IntervalMode, TimeVaryingBetaIsExpandedOnThePieces) {
   static const human::HumanModel h = seated::model();
   for (auto poly : kPolynomials) {
-  SCOPED_TRACE(poly == nlp::IntervalPolynomial::Taylor ? "Taylor" : "Chebyshev");
-  nlp::MotionProblem p = seated::problem(h, humanoid_interval_settings(6, poly));
-  ASSERT_EQ(p.knots().spans().size(), 1u);
-  ASSERT_EQ(p.pieces().size(), 3u);
-  EXPECT_NEAR(p.pieces()[0].s1, 1.0 / 3.0, 1e-15);
-  EXPECT_NEAR(p.pieces()[1].s1, 2.0 / 3.0, 1e-15);
-  Eigen::VectorXd x = seated::perturbed_sitting(h, p);
-  for (int c = 0; c < p.distribution().n_contacts(); ++c)
-    for (int i = 0; i < 6; ++i) x[p.beta_index(c, i)] = 0.4 + 0.5 * c + 0.6 * std::abs(i - 2.5);
-  ASSERT_GT((p.beta_at(x, 0.1) - p.beta_at(x, 0.5)).norm(), 0.3);
-  test::check_derivatives(p, x, 2e-6);
-  const auto before = p.interval_truncation(x);
-  ASSERT_EQ(p.refine_intervals(x, 0.0), static_cast<int>(before.size()));
-  const auto after = p.interval_truncation(x);
-  for (std::size_t k = 0; k < before.size(); ++k) {
-    std::printf("piece [%.3f, %.3f]: truncation %.3e -> %.3e, %.3e (%s)\n", before[k].s0, before[k].s1, before[k].error, after[2 * k].error,
-                after[2 * k + 1].error, before[k].where.c_str());
-    EXPECT_LT(std::max(after[2 * k].error, after[2 * k + 1].error), before[k].error / 30.0) << "piece " << k;
-  }
+    SCOPED_TRACE(name(poly));
+    nlp::MotionProblem p = seated::problem(h, humanoid_interval_settings(6, poly));
+    ASSERT_EQ(p.knots().spans().size(), 1u);
+    ASSERT_EQ(p.pieces().size(), 3u);
+    EXPECT_NEAR(p.pieces()[0].s1, 1.0 / 3.0, 1e-15);
+    EXPECT_NEAR(p.pieces()[1].s1, 2.0 / 3.0, 1e-15);
+    Eigen::VectorXd x = seated::perturbed_sitting(h, p);
+    for (int c = 0; c < p.distribution().n_contacts(); ++c)
+      for (int i = 0; i < 6; ++i) x[p.beta_index(c, i)] = 0.4 + 0.5 * c + 0.6 * std::abs(i - 2.5);
+    ASSERT_GT((p.beta_at(x, 0.1) - p.beta_at(x, 0.5)).norm(), 0.3);
+    test::check_derivatives(p, x, 2e-6);
+    const auto before = p.interval_truncation(x);
+    ASSERT_EQ(p.refine_intervals(x, 0.0), static_cast<int>(before.size()));
+    const auto after = p.interval_truncation(x);
+    for (std::size_t k = 0; k < before.size(); ++k) {
+      std::printf("piece [%.3f, %.3f]: truncation %.3e -> %.3e, %.3e (%s)\n", before[k].s0, before[k].s1, before[k].error, after[2 * k].error,
+                  after[2 * k + 1].error, before[k].where.c_str());
+      EXPECT_LT(std::max(after[2 * k].error, after[2 * k + 1].error), before[k].error / 30.0) << "piece " << k;
+    }
   }
 }
 

@@ -97,29 +97,25 @@ class MotionProblem {
     if (!(settings.duration_min > 0.0) || settings.duration_max < settings.duration_min)
       throw std::invalid_argument("motion problem: bad duration bounds");
     gram_ = derivative_gram_matrix(knots_, 3);
-    // Samples: s = 0, the Gauss–Legendre nodes of every span, s = 1.
-    const GaussLegendre gl(settings.nodes_per_span);
-    samples_.push_back({0.0, 0.0, -1, {}, {}});
-    for (int span : knots_.spans()) {
-      const double lo = knots_[span], h = knots_[span + 1] - lo;
-      for (int k = 0; k < gl.nodes.size(); ++k) samples_.push_back({lo + h * gl.nodes[k], h * gl.weights[k], k, {}, {}});
-    }
-    samples_.push_back({1.0, 0.0, -1, {}, {}});
-    for (auto& smp : samples_) basis_derivatives(knots_, smp.s, 2, smp.basis);
-    for (const auto& smp : samples_) sample_span_.push_back(knots_.span(smp.s));
-    bernstein_ = taylor_to_bernstein_matrix(kIntervalOrder);
-    cheb_monomial_ = interpolation_to_monomial_matrix(chebyshev_nodes(kIntervalOrder));
-    cheb_bernstein_ = bernstein_ * cheb_monomial_;
     n_ctrl_vars_ = param_.n_free();
     if (settings.beta_control_points < 1) throw std::invalid_argument("motion problem: beta_control_points must be >= 1");
     n_bc_ = settings.optimize_beta ? settings.beta_control_points : 1;
     if (n_bc_ > 1) {
       beta_knots_ = std::make_shared<KnotVector>(KnotVector::clamped_uniform(std::min(3, n_bc_ - 1), n_bc_));
-      for (auto& smp : samples_) smp.beta_weights = beta_weights(smp.s);
       for (int i = beta_knots_->degree() + 1; i < beta_knots_->n_ctrl(); ++i) beta_breaks_.push_back((*beta_knots_)[i]);
-    } else {
-      for (auto& smp : samples_) smp.beta_weights = VectorX::Ones(1);
     }
+    // Samples: s = 0, the Gauss–Legendre nodes of every span, s = 1.
+    const GaussLegendre gl(settings.nodes_per_span);
+    samples_.push_back(sample_at(0.0, 0.0, -1));
+    for (int span : knots_.spans()) {
+      const double lo = knots_[span], h = knots_[span + 1] - lo;
+      for (int k = 0; k < gl.nodes.size(); ++k) samples_.push_back(sample_at(lo + h * gl.nodes[k], h * gl.weights[k], k));
+    }
+    samples_.push_back(sample_at(1.0, 0.0, -1));
+    for (const auto& smp : samples_) sample_span_.push_back(knots_.span(smp.s));
+    bernstein_ = taylor_to_bernstein_matrix(kIntervalOrder);
+    cheb_monomial_ = interpolation_to_monomial_matrix(chebyshev_nodes(kIntervalOrder));
+    cheb_bernstein_ = bernstein_ * cheb_monomial_;
     n_beta_ = settings.optimize_beta ? fd_.n_contacts() * n_bc_ : 0;
     n_vars_ = n_ctrl_vars_ + n_beta_ + 1;
     const std::vector<int> spans = knots_.spans();
@@ -467,6 +463,13 @@ class MotionProblem {
     BasisValues<double> basis;
     VectorX beta_weights;  ///< weights of a contact's β control points at s (one 1 when β is constant)
   };
+  /// A point of the motion with its spline basis (up to q̈) and β weights; w: its quadrature weight.
+  Sample sample_at(double s, double w, int node) const {
+    Sample smp{s, w, node, {}, {}};
+    basis_derivatives(knots_, s, 2, smp.basis);
+    smp.beta_weights = n_bc_ > 1 ? beta_weights(s) : VectorX::Ones(1);
+    return smp;
+  }
   /// Weights of the β control points at s (dense, n_bc_).
   VectorX beta_weights(double s) const {
     BasisValues<double> b;
@@ -501,7 +504,6 @@ class MotionProblem {
     VectorX y, integrand;
     Eigen::MatrixXd dy;  ///< rows x (3 nv + n_contacts)
     Eigen::MatrixXd dX;  ///< rows x local variables
-    std::vector<int> point_terms;
     Eigen::MatrixXd Y;                 ///< Chebyshev pieces: rows x nodes
     std::vector<Eigen::MatrixXd> node_dX;
     DataTpl<TaylorJet> data_t;
@@ -530,6 +532,7 @@ class MotionProblem {
     const int nv = model_.nv();
     row_info_.clear();
     sample_rows_.assign(samples_.size(), 0);
+    sample_terms_.assign(samples_.size(), {});
     sample_row0_.assign(samples_.size(), 0);
     g_lo_.resize(0);
     std::vector<double> lo, hi;
@@ -537,6 +540,7 @@ class MotionProblem {
       sample_row0_[k] = static_cast<int>(lo.size());
       for (std::size_t t = 0; t < terms_.size(); ++t) {
         if (!grid_active(static_cast<int>(t), static_cast<int>(k))) continue;
+        sample_terms_[k].push_back(static_cast<int>(t));
         VectorX l, h;
         terms_[t]->bounds(l, h);
         for (int r = 0; r < terms_[t]->dim(); ++r) {
@@ -625,23 +629,19 @@ class MotionProblem {
       // Chebyshev pieces: their nodes as samples (basis and β weights at each node).
       if (settings_.interval_polynomial == IntervalPolynomial::Chebyshev) {
         const Eigen::VectorXd tau = chebyshev_nodes(kIntervalOrder);
-        for (int n = 0; n < tau.size(); ++n) {
-          Sample smp{pieces_[p].at(tau[n]), 0.0, -1, {}, {}};
-          basis_derivatives(knots_, smp.s, 2, smp.basis);
-          smp.beta_weights = n_bc_ > 1 ? beta_weights(smp.s) : VectorX::Ones(1);
-          piece_nodes_[p].push_back(std::move(smp));
-        }
-      }
-      // β(s) on the piece (one polynomial: pieces are also cut at β's knots): its Taylor table over all of
-      // a contact's β control points; constant β is the first unit row.
-      Eigen::MatrixXd& B = piece_beta_[p];
-      B.setZero(kIntervalOrder + 1, n_bc_);
-      if (n_bc_ == 1) {
-        B(0, 0) = 1.0;
+        for (int n = 0; n < tau.size(); ++n) piece_nodes_[p].push_back(sample_at(pieces_[p].at(tau[n]), 0.0, -1));
       } else {
-        Eigen::MatrixXd local;
-        const int f = basis_taylor_table(*beta_knots_, pieces_[p].center(), pieces_[p].radius(), kIntervalOrder, 0, local);
-        B.middleCols(f, local.cols()) = local;
+        // Taylor pieces: β(s) on the piece (one polynomial: pieces are also cut at β's knots) as its Taylor
+        // table over all of a contact's β control points; constant β is the first unit row.
+        Eigen::MatrixXd& B = piece_beta_[p];
+        B.setZero(kIntervalOrder + 1, n_bc_);
+        if (n_bc_ == 1) {
+          B(0, 0) = 1.0;
+        } else {
+          Eigen::MatrixXd local;
+          const int f = basis_taylor_table(*beta_knots_, pieces_[p].center(), pieces_[p].radius(), kIntervalOrder, 0, local);
+          B.middleCols(f, local.cols()) = local;
+        }
       }
       piece_nnz0_[p] = static_cast<int>(jac_rows_.size());
       for (int r = 0; r < piece_rows_ * (kIntervalOrder + 1); ++r)
@@ -756,12 +756,9 @@ class MotionProblem {
   void evaluate_sample(int k, const Eigen::MatrixXd& P, double T, const VectorX& beta_vars, bool derivatives, Workspace& ws,
                        VectorX& cost, VectorX& cost_grad) {
     const Sample& smp = samples_[k];
-    ws.point_terms.clear();
-    for (int t = 0; t < static_cast<int>(terms_.size()); ++t)
-      if (grid_active(t, k)) ws.point_terms.push_back(t);
     const int rows = sample_rows_[k];
     const std::vector<int>& vars = local_vars_[k];
-    point_rows(smp, k, ws.point_terms, true, vars, P, T, beta_vars, derivatives, ws);
+    point_rows(smp, k, sample_terms_[k], true, vars, P, T, beta_vars, derivatives, ws);
     g_.segment(sample_row0_[k], rows) = ws.y.head(rows);
     // Integrands: L = Σ weight · L_term; the sample contributes T w_k L.
     cost = T * smp.w * ws.integrand;
@@ -795,10 +792,9 @@ class MotionProblem {
     int rows = 0;
     for (int t : terms) rows += terms_[t]->dim();
     const int nrows = rows + (with_cost ? 1 : 0);
+    const auto where = [&] { return (k >= 0 ? "sample " + std::to_string(k) : std::string("point")) + " (s = " + std::to_string(smp.s) + "): "; };
     // Values.
-    if (!fd_.compute(model_, ws.data, ws.q, ws.v, ws.a, bt, targets_, ws.fdd))
-      throw EvaluationError((k >= 0 ? "sample " + std::to_string(k) : std::string("point")) + " (s = " + std::to_string(smp.s) +
-                            "): " + ws.fdd.message);
+    if (!fd_.compute(model_, ws.data, ws.q, ws.v, ws.a, bt, targets_, ws.fdd)) throw EvaluationError(where() + ws.fdd.message);
     ws.y.resize(nrows);
     {
       const SampleView<double> view{model_, ws.data, fd_, ws.fdd, ws.q, ws.v, ws.a, smp.s, k, is_first, is_last};
@@ -858,7 +854,7 @@ class MotionProblem {
       const bool ok = z0 < nv || moves_beta
                           ? fd_j_.solve_from_effects(model_j_, ws.data_j, ws.Dj, ws.betaj, ws.targets_j, ws.fdd_j, false)
                           : fd_j_.solve_along_dynamics(model_j_, ws.data_j, ws.Dj, ws.betaj, ws.fdd, ws.fdd_j);
-      if (!ok) throw EvaluationError((k >= 0 ? "sample " + std::to_string(k) : std::string("point")) + ": " + ws.fdd_j.message);
+      if (!ok) throw EvaluationError(where() + ws.fdd_j.message);
       const SampleView<Jet> view{model_j_, ws.data_j, fd_j_, ws.fdd_j, ws.qj, ws.vj, ws.aj, smp.s, k, is_first, is_last};
       int r = 0;
       for (int t : terms) {
@@ -1046,7 +1042,7 @@ class MotionProblem {
   int piece_rows_ = 0;  ///< interval rows per piece before the Bernstein expansion
   std::vector<std::vector<int>> piece_vars_;
   std::vector<std::vector<PieceSeed>> piece_seeds_;
-  std::vector<Eigen::MatrixXd> piece_beta_;  ///< per piece: Taylor table of β(s) over a contact's β control points
+  std::vector<Eigen::MatrixXd> piece_beta_;  ///< Taylor pieces: table of β(s) over a contact's β control points
   std::vector<std::vector<Sample>> piece_nodes_;  ///< Chebyshev pieces: their nodes as samples
   Eigen::MatrixXd cheb_monomial_, cheb_bernstein_;  ///< node values -> monomial / Bernstein coefficients
   Eigen::MatrixXd gram_;
@@ -1063,6 +1059,7 @@ class MotionProblem {
   bool layout_valid_ = false;
   int n_rows_ = 0, n_sample_rows_ = 0, lin_nnz0_ = 0;
   std::vector<int> sample_rows_, sample_row0_, sample_nnz0_;
+  std::vector<std::vector<int>> sample_terms_;  ///< per sample: the terms with grid rows there
   std::vector<std::vector<int>> local_vars_;
   std::vector<int> jac_rows_, jac_cols_;
   std::vector<double> lin_entries_;
