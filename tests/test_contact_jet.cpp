@@ -105,3 +105,66 @@ TEST(ForceDistributionJet, SolveAlongDynamicsEqualsTheFullJetSolve) {
   EXPECT_FALSE(fdj.solve_along_dynamics(mj, dj, Dj, bj, failed, along));
   EXPECT_EQ(along.message, "Omega is singular");
 }
+
+// Contact placement residual (every orientation mode): zero on target; a turn about the hinge axis (y) is
+// free for Hinge and not for Yaw/Normal; a turn about x is not free for Hinge; Jet rows match central
+// differences in q.
+TEST(ContactPlacementResidual, OrientationModesOnTargetOffTargetAndDerivatives) {
+  const Model model = test::human38();
+  const auto mj = model.cast<Jet8>();
+  Data data(model);
+  DataTpl<Jet8> dj(mj);
+  std::mt19937 rng(7);
+  const int nv = model.nv();
+  const Eigen::VectorXd q = test::random_vector(nv, rng, 0.5);
+  forward_kinematics(model, data, q);
+  const auto& fr = model.frame(model.frame_id("l_hand"));
+  const SE3 oMc = data.oMi[fr.body] * fr.body_T_frame;
+  auto turned = [&](const Eigen::Vector3d& axis, double angle) {
+    return SE3(oMc.rotation * Eigen::AngleAxisd(angle, axis).toRotationMatrix(), oMc.translation);
+  };
+  auto residual = [&](const Contact& c, const Eigen::VectorXd& y) {
+    forward_kinematics(model, data, y);
+    Eigen::VectorXd r(contact_placement_dim(c));
+    contact_placement_residual(model, data, c, r);
+    return r;
+  };
+  for (OrientationMatch o : {OrientationMatch::None, OrientationMatch::Normal, OrientationMatch::Yaw, OrientationMatch::Hinge}) {
+    SCOPED_TRACE(static_cast<int>(o));
+    const Contact on = make_contact(model, "hand", "l_hand", {ContactPoint{}}, oMc, o);
+    EXPECT_EQ(contact_placement_dim(on), o == OrientationMatch::None ? 3 : (o == OrientationMatch::Yaw ? 6 : 5));
+    EXPECT_LT(residual(on, q).norm(), 1e-12);
+    const double about_y = residual(make_contact(model, "hand", "l_hand", {ContactPoint{}}, turned(Eigen::Vector3d::UnitY(), 0.3), o), q).norm();
+    const double about_x = residual(make_contact(model, "hand", "l_hand", {ContactPoint{}}, turned(Eigen::Vector3d::UnitX(), 0.3), o), q).norm();
+    if (o == OrientationMatch::None || o == OrientationMatch::Hinge) {
+      EXPECT_LT(about_y, 1e-12);
+    } else {
+      EXPECT_NEAR(about_y, std::sin(0.3), 1e-12);
+    }
+    if (o == OrientationMatch::None) {
+      EXPECT_LT(about_x, 1e-12);
+    } else {
+      EXPECT_NEAR(about_x, std::sin(0.3), 1e-12);
+    }
+    // Derivatives off target (a generic placement) against central differences.
+    const Contact c = make_contact(model, "hand", "l_hand", {ContactPoint{}}, turned(Eigen::Vector3d(1, 2, 3).normalized(), 0.4), o);
+    const ContactTpl<Jet8> cj = c.cast<Jet8>();
+    double worst = 0;
+    for (int c0 = 0; c0 < nv; c0 += 8) {
+      Eigen::Matrix<Jet8, Eigen::Dynamic, 1> qj = q.cast<Jet8>();
+      for (int k = 0; k < 8 && c0 + k < nv; ++k) qj[c0 + k].v[k] = 1.0;
+      forward_kinematics(mj, dj, qj);
+      Eigen::Matrix<Jet8, Eigen::Dynamic, 1> rj(contact_placement_dim(c));
+      contact_placement_residual(mj, dj, cj, rj);
+      for (int k = 0; k < 8 && c0 + k < nv; ++k) {
+        const double h = 1e-6;
+        Eigen::VectorXd qp = q, qm = q;
+        qp[c0 + k] += h;
+        qm[c0 + k] -= h;
+        const Eigen::VectorXd fdiff = (residual(c, qp) - residual(c, qm)) / (2 * h);
+        for (int i = 0; i < rj.size(); ++i) worst = std::max(worst, std::abs(rj[i].v[k] - fdiff[i]));
+      }
+    }
+    EXPECT_LT(worst, 1e-7);
+  }
+}

@@ -42,10 +42,17 @@ struct Config {
   double seat_depth = 0.3;
   /// m: where the initial guess puts the back behind those points (a comfortable knee angle for the subject).
   double back_shift_guess = 0.15;
+  /// deg: how far the back frame may tilt (pitch or roll) on a seat. Table IV-A gives the back frames'
+  /// position and heading only; a pelvis on a seat rocks (0: held level).
+  double seat_tilt_deg = 0.0;
   /// "corners": each hand on the four corners of its palm patch (carries a couple, as a grip on a handle
   /// does); "centre": one point at the palm centre (no couple: the whole hand load acts 4.3 cm from the
   /// wrist centre, so the wrist and forearm torques carry its moment).
   std::string hand_points = "corners";
+  /// "palm": the hand frame held with its full orientation (a palm flat on a support); "handle": the hand
+  /// may turn about the handle, the palm's y axis (across the knuckles) along the Table IV-A heading: a
+  /// grip on a bar fixes the hand's position and the bar's direction, not the wrist's pitch about it.
+  std::string hand_grip = "palm";
   // Contacts: friction coefficients and α (eq. 10 weights) per point.
   double mu_feet = 0.8, mu_hands = 1.0;
   double alpha_feet = 1.0, alpha_hands = 1.0;
@@ -104,9 +111,11 @@ struct Config {
     for (const auto& [name, limit] : effort_override) need(limit > 0, "subject.effort_override of '" + name + "' must be positive");
     need(sex == "male" || sex == "female", "subject sex must be \"male\" or \"female\"");
     need(seat_depth >= 0 && back_shift_guess >= 0 && back_shift_guess <= seat_depth, "contacts: need 0 <= back_shift_guess <= seat_depth");
+    need(seat_tilt_deg >= 0 && seat_tilt_deg < 90, "contacts.seat_tilt_deg must be in [0, 90)");
     need(mu_feet > 0 && mu_hands > 0, "friction coefficients must be positive");
     need(alpha_feet > 0 && alpha_hands > 0, "alpha must be positive");
     need(hand_points == "corners" || hand_points == "centre", "contacts.hand_points must be \"corners\" or \"centre\", not \"" + hand_points + "\"");
+    need(hand_grip == "palm" || hand_grip == "handle", "contacts.hand_grip must be \"palm\" or \"handle\", not \"" + hand_grip + "\"");
     need(beta_min > 0 && beta_max >= beta_min && beta_initial >= beta_min && beta_initial <= beta_max, "beta bounds/initial value");
     need(beta_control_points >= 1 && beta_control_points <= 20, "beta.control_points must be in 1..20");
     need(a >= 0 && b >= 0 && c >= 0, "cost weights must be non-negative");
@@ -174,8 +183,9 @@ inline Config config_from_json(const nlohmann::json& j) {
   }
   if (j.contains("contacts")) {
     const auto& s = j["contacts"];
-    detail::reject_unknown(s, {"right_foot", "left_foot", "right_hand", "left_hand", "initial_back", "final_back", "seat_depth", "back_shift_guess", "hand_points"}, "contacts");
+    detail::reject_unknown(s, {"right_foot", "left_foot", "right_hand", "left_hand", "initial_back", "final_back", "seat_depth", "back_shift_guess", "seat_tilt_deg", "hand_points", "hand_grip"}, "contacts");
     get(s, "seat_depth", c.seat_depth), get(s, "back_shift_guess", c.back_shift_guess), get(s, "hand_points", c.hand_points);
+    get(s, "seat_tilt_deg", c.seat_tilt_deg), get(s, "hand_grip", c.hand_grip);
     detail::get_placement(s, "right_foot", c.right_foot), detail::get_placement(s, "left_foot", c.left_foot);
     detail::get_placement(s, "right_hand", c.right_hand), detail::get_placement(s, "left_hand", c.left_hand);
     detail::get_placement(s, "initial_back", c.initial_back), detail::get_placement(s, "final_back", c.final_back);
@@ -288,7 +298,9 @@ inline nlohmann::json config_to_json(const Config& c) {
             {"final_back", placement_json(c.final_back)},
             {"seat_depth", c.seat_depth},
             {"back_shift_guess", c.back_shift_guess},
-            {"hand_points", c.hand_points}}},
+            {"seat_tilt_deg", c.seat_tilt_deg},
+            {"hand_points", c.hand_points},
+            {"hand_grip", c.hand_grip}}},
           {"friction", {{"feet", c.mu_feet}, {"hands", c.mu_hands}, {"unilateral_epsilon", c.unilateral_epsilon}}},
           {"alpha", {{"feet", c.alpha_feet}, {"hands", c.alpha_hands}}},
           {"beta", {{"optimize", c.optimize_beta}, {"min", c.beta_min}, {"max", c.beta_max}, {"initial", c.beta_initial}, {"control_points", c.beta_control_points}}},

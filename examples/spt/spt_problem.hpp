@@ -38,7 +38,8 @@ inline const std::vector<std::string>& contact_names() {
 }
 
 /// Feet: the four sole corners; hands: the four palm-patch corners or one point at the palm centre
-/// (`hand_points`). Palms face down on the handles: the handle pushes up along the palm's z axis.
+/// (`hand_points`). Palms face down on the handles: the handle pushes up along the palm's z axis; with
+/// `hand_grip` = "handle" the hand may turn about the handle (the palm's y axis).
 inline std::vector<mcmotion::Contact> build_contacts(const mcmotion::human::HumanModel& h, const Config& c) {
   using namespace mcmotion;
   std::vector<Contact> out;
@@ -48,7 +49,8 @@ inline std::vector<mcmotion::Contact> build_contacts(const mcmotion::human::Huma
   for (const auto& [side, where] : {std::pair<std::string, Placement>{"r_", c.right_hand}, {"l_", c.left_hand}}) {
     const std::vector<ContactPoint> points = c.hand_points == "corners" ? human::palm_corners(h, side, c.mu_hands, c.alpha_hands)
                                                                         : std::vector<ContactPoint>{ContactPoint{Eigen::Vector3d::Zero(), c.mu_hands, c.alpha_hands}};
-    out.push_back(make_contact(h.model, side == "r_" ? "right_hand" : "left_hand", side + "palm", points, placement_se3(where)));
+    out.push_back(make_contact(h.model, side == "r_" ? "right_hand" : "left_hand", side + "palm", points, placement_se3(where),
+                               c.hand_grip == "handle" ? OrientationMatch::Hinge : OrientationMatch::Yaw));
   }
   return out;
 }
@@ -192,6 +194,8 @@ inline std::unique_ptr<ScenarioProblem> build_scenario(const Config& c, const Sc
     auto term = std::make_shared<FP>(m, name, "seat", placement_se3(where), mcmotion::OrientationMatch::Yaw, when);
     Eigen::VectorXd lo = Eigen::VectorXd::Zero(6), hi = Eigen::VectorXd::Zero(6);
     lo[0] = -c.seat_depth;  // world x: anywhere along the seat, behind the configured point
+    hi[3] = hi[4] = std::sin(c.seat_tilt_deg * M_PI / 180.0);  // rows 3, 4: the frame's z axis off vertical
+    lo[3] = lo[4] = -hi[3];
     term->set_bounds(lo, hi);
     out->problem->add_constraint(term);
   }

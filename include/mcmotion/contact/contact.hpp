@@ -35,6 +35,7 @@ enum class OrientationMatch {
   None,    ///< position only
   Normal,  ///< z axes aligned (2 equations)
   Yaw,     ///< z axes aligned and the same heading about z (3 equations: the full orientation)
+  Hinge,   ///< y axes aligned (2 equations): free to turn about y, as a hand gripping a bar along y
 };
 
 template <typename Scalar>
@@ -96,11 +97,13 @@ inline Contact make_contact(const Model& model, const std::string& name, const s
 template <typename Scalar>
 inline int contact_placement_dim(const ContactTpl<Scalar>& c) {
   return static_cast<int>(c.position_mask.count()) +
-         (c.orientation == OrientationMatch::None ? 0 : (c.orientation == OrientationMatch::Normal ? 2 : 3));
+         (c.orientation == OrientationMatch::None ? 0 : (c.orientation == OrientationMatch::Yaw ? 3 : 2));
 }
 
 /// \brief Residual of the contact placement (zero when the contact frame is on its environment frame):
 /// the masked position rows (world axes), then 0, 2 or 3 orientation rows by `orientation`. Needs data.oMi.
+/// Each orientation row is one component of a contact axis in the environment frame that vanishes on target;
+/// near it the rows are independent (a small rotation ω changes them by ±ω_x, ±ω_y, ±ω_z).
 template <typename Scalar, typename Out>
 inline void contact_placement_residual(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data, const ContactTpl<Scalar>& c,
                                        Out&& r) {
@@ -114,6 +117,11 @@ inline void contact_placement_residual(const ModelTpl<Scalar>& model, const Data
   // Contact axes in the environment frame: R = Re^T Rc. Normal: the x, y components of R e_z vanish;
   // yaw: additionally the y component of R e_x (near the target orientation).
   const Matrix3Tpl<Scalar> R = Re.transpose() * oMc.rotation;
+  if (c.orientation == OrientationMatch::Hinge) {  // the x, z components of R e_y
+    r[k++] = R(0, 1);
+    r[k++] = R(2, 1);
+    return;
+  }
   r[k++] = R(0, 2);
   r[k++] = R(1, 2);
   if (c.orientation == OrientationMatch::Yaw) r[k++] = R(1, 0);
