@@ -179,6 +179,12 @@ TEST(MotionProblem, FailuresAreReportedNotThrown) {
   const nlp::SolveResult s = nlp::solve(p, planar::initial_guess(p, qa, qb), o);
   EXPECT_EQ(s.status, "stopped by the callback");
   EXPECT_THROW(nlp::solve(p, Eigen::VectorXd::Zero(3)), std::invalid_argument);
+  nlp::SolverOptions bad;  // an option Ipopt does not know, or of the wrong type, is named in the error
+  bad.numeric_options["acceptable_obj_change_toll"] = 1e-6;
+  EXPECT_THROW(nlp::solve(p, planar::initial_guess(p, qa, qb), bad), std::invalid_argument);
+  bad.numeric_options.clear();
+  bad.numeric_options["max_iter"] = 3.5;
+  EXPECT_THROW(nlp::solve(p, planar::initial_guess(p, qa, qb), bad), std::invalid_argument);
 }
 
 TEST(MotionProblem, BadProblemsAreRejected) {

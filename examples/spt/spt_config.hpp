@@ -77,6 +77,9 @@ struct Config {
   /// largest violation on the fine grid (10x the samples) of any constraint, in its own unit (m or rad of
   /// contact placement, body-weight units of the friction rows, N·m of torque limits) for a scenario to be accepted
   double acceptable_violation = 0.02;
+  /// further Ipopt options by name (JSON strings, integers and reals become string, integer and numeric
+  /// options); an option Ipopt does not know is an error when the scenario is solved
+  nlohmann::json ipopt_options = nlohmann::json::object();
   int threads = 2;
   bool warm_start = true;
   /// when a warm-started scenario fails, solve it again from the initial guess: "always", "never", or
@@ -115,6 +118,9 @@ struct Config {
     need(mu_feet > 0 && mu_hands > 0, "friction coefficients must be positive");
     need(alpha_feet > 0 && alpha_hands > 0, "alpha must be positive");
     need(hand_points == "corners" || hand_points == "centre", "contacts.hand_points must be \"corners\" or \"centre\", not \"" + hand_points + "\"");
+    need(ipopt_options.is_object(), "solver.ipopt_options must be an object (name: value)");
+    for (const auto& [k, v] : ipopt_options.items())
+      need(v.is_string() || v.is_number(), "solver.ipopt_options." + k + " must be a string or a number");
     need(hand_grip == "palm" || hand_grip == "handle", "contacts.hand_grip must be \"palm\" or \"handle\", not \"" + hand_grip + "\"");
     need(beta_min > 0 && beta_max >= beta_min && beta_initial >= beta_min && beta_initial <= beta_max, "beta bounds/initial value");
     need(beta_control_points >= 1 && beta_control_points <= 20, "beta.control_points must be in 1..20");
@@ -233,8 +239,9 @@ inline Config config_from_json(const nlohmann::json& j) {
   }
   if (j.contains("solver")) {
     const auto& s = j["solver"];
-    detail::reject_unknown(s, {"max_iterations", "tolerance", "acceptable_tolerance", "acceptable_violation", "threads", "warm_start", "torque_limit_margin", "retry_from_guess"}, "solver");
+    detail::reject_unknown(s, {"max_iterations", "tolerance", "acceptable_tolerance", "acceptable_violation", "threads", "warm_start", "torque_limit_margin", "retry_from_guess", "ipopt_options"}, "solver");
     get(s, "retry_from_guess", c.retry_from_guess);
+    if (s.contains("ipopt_options")) c.ipopt_options = s["ipopt_options"];
     get(s, "torque_limit_margin", c.torque_limit_margin);
     get(s, "max_iterations", c.max_iterations), get(s, "tolerance", c.tolerance), get(s, "acceptable_tolerance", c.acceptable_tolerance);
     get(s, "acceptable_violation", c.acceptable_violation), get(s, "threads", c.threads), get(s, "warm_start", c.warm_start);
@@ -317,7 +324,8 @@ inline nlohmann::json config_to_json(const Config& c) {
             {"threads", c.threads},
             {"warm_start", c.warm_start},
             {"retry_from_guess", c.retry_from_guess},
-            {"torque_limit_margin", c.torque_limit_margin}}},
+            {"torque_limit_margin", c.torque_limit_margin},
+            {"ipopt_options", c.ipopt_options}}},
           {"constraints",
            {{"evaluation", c.evaluation},
             {"interval_terms", c.interval_terms},

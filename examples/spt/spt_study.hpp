@@ -22,6 +22,15 @@ inline double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+/// `solver.ipopt_options` into the solver's typed option maps (JSON strings, integers, reals).
+inline void apply_ipopt_options(const Config& cfg, mcmotion::nlp::SolverOptions& so) {
+  for (const auto& [k, v] : cfg.ipopt_options.items()) {
+    if (v.is_string()) so.string_options[k] = v.get<std::string>();
+    else if (v.is_number_integer()) so.integer_options[k] = v.get<int>();
+    else so.numeric_options[k] = v.get<double>();
+  }
+}
+
 /// Solves one scenario; every failure ends up in the result (status), never as an exception.
 inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const RunOptions& opt, const EndPostures* ends,
                                  std::map<std::string, Eigen::VectorXd>& solved, const std::vector<Scenario>& all) {
@@ -54,6 +63,7 @@ inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const 
     so.max_iterations = cfg.max_iterations;
     so.tolerance = cfg.tolerance;
     so.acceptable_tolerance = cfg.acceptable_tolerance;
+    apply_ipopt_options(cfg, so);
     const std::string tag = sc.name;
     so.callback = [&](const mcmotion::nlp::IterationInfo& it) {
       if (!opt.quiet && it.iteration % opt.progress_every == 0)

@@ -210,9 +210,12 @@ inline SolveResult solve(MotionProblem& problem, const Eigen::VectorXd& x0, cons
     app->Options()->SetNumericValue("warm_start_mult_bound_push", 1e-9);
     app->Options()->SetStringValue("mu_strategy", "monotone");
   }
-  for (const auto& [k, v] : options.string_options) app->Options()->SetStringValue(k, v);
-  for (const auto& [k, v] : options.numeric_options) app->Options()->SetNumericValue(k, v);
-  for (const auto& [k, v] : options.integer_options) app->Options()->SetIntegerValue(k, v);
+  auto set = [](bool ok, const std::string& k) {
+    if (!ok) throw std::invalid_argument("solve: Ipopt rejected option '" + k + "' (unknown name, wrong type or out of range)");
+  };
+  for (const auto& [k, v] : options.string_options) set(app->Options()->SetStringValue(k, v), k);
+  for (const auto& [k, v] : options.numeric_options) set(app->Options()->SetNumericValue(k, v), k);
+  for (const auto& [k, v] : options.integer_options) set(app->Options()->SetIntegerValue(k, v), k);
   if (app->Initialize() != Ipopt::Solve_Succeeded) throw std::runtime_error("solve: Ipopt failed to initialize (bad option?)");
   detail::MotionTNLP* raw = new detail::MotionTNLP(problem, x0, options, warm);
   Ipopt::SmartPtr<Ipopt::TNLP> nlp = raw;
