@@ -185,6 +185,10 @@ TEST(MotionProblem, FailuresAreReportedNotThrown) {
   bad.numeric_options.clear();
   bad.numeric_options["max_iter"] = 3.5;
   EXPECT_THROW(nlp::solve(p, planar::initial_guess(p, qa, qb), bad), std::invalid_argument);
+  nlp::SolverOptions fine;  // an integer for a real option is that real
+  fine.max_iterations = 2;
+  fine.integer_options["bound_push"] = 1;
+  EXPECT_EQ(nlp::solve(p, planar::initial_guess(p, qa, qb), fine).status, "maximum iterations reached");
 }
 
 TEST(MotionProblem, BadProblemsAreRejected) {

@@ -78,7 +78,7 @@ struct Config {
   /// contact placement, body-weight units of the friction rows, N·m of torque limits) for a scenario to be accepted
   double acceptable_violation = 0.02;
   /// further Ipopt options by name (JSON strings, integers and reals become string, integer and numeric
-  /// options); an option Ipopt does not know is an error when the scenario is solved
+  /// options; an integer for a real option is that real); an option Ipopt rejects fails the scenario
   nlohmann::json ipopt_options = nlohmann::json::object();
   int threads = 2;
   bool warm_start = true;

@@ -215,7 +215,11 @@ inline SolveResult solve(MotionProblem& problem, const Eigen::VectorXd& x0, cons
   };
   for (const auto& [k, v] : options.string_options) set(app->Options()->SetStringValue(k, v), k);
   for (const auto& [k, v] : options.numeric_options) set(app->Options()->SetNumericValue(k, v), k);
-  for (const auto& [k, v] : options.integer_options) set(app->Options()->SetIntegerValue(k, v), k);
+  for (const auto& [k, v] : options.integer_options) {  // an integer for a real option (e.g. "bound_push": 1) is that real
+    const Ipopt::SmartPtr<const Ipopt::RegisteredOption> reg = app->RegOptions()->GetOption(k);
+    const bool real = Ipopt::IsValid(reg) && reg->Type() == Ipopt::OT_Number;
+    set(real ? app->Options()->SetNumericValue(k, static_cast<double>(v)) : app->Options()->SetIntegerValue(k, v), k);
+  }
   if (app->Initialize() != Ipopt::Solve_Succeeded) throw std::runtime_error("solve: Ipopt failed to initialize (bad option?)");
   detail::MotionTNLP* raw = new detail::MotionTNLP(problem, x0, options, warm);
   Ipopt::SmartPtr<Ipopt::TNLP> nlp = raw;
