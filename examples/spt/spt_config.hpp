@@ -91,8 +91,9 @@ struct Config {
   std::vector<std::string> interval_terms = {"torque_limit"};
   int interval_pieces = 1;                ///< pieces per knot span to start from
   /// how a piece's rows become polynomials: "taylor" (Taylor<Jet> series) or "chebyshev" (interpolation of
-  /// the sample pipeline at Chebyshev nodes; nlp::IntervalPolynomial)
-  std::string interval_polynomial = "taylor";
+  /// the sample pipeline at Chebyshev nodes; nlp::IntervalPolynomial). Chebyshev: ~50x smaller truncation
+  /// on the same pieces and no pieces left above the tolerance on Sc4-Sc6 where Taylor left some.
+  std::string interval_polynomial = "chebyshev";
   double truncation_tolerance = 1e-2;     ///< in the rows' units (N·m for torques); pieces above are halved
   int max_refinements = 2;
   /// pieces only on the knot spans where an interval row comes within this of its bounds (rows' units, N·m
