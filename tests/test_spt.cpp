@@ -123,10 +123,10 @@ TEST(SptConfig, RejectsBadInput) {
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"constraints": {"truncation_tolerance": 0}})")), std::invalid_argument);
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"contacts": {"hand_points": "fingertips"}})")), std::invalid_argument);
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"contacts": {"seat_tilt_deg": -5}})")), std::invalid_argument);
+  EXPECT_THROW(spt::config_from_json(json::parse(R"({"contacts": {"seat_tilt_deg": 90}})")), std::invalid_argument);
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"contacts": {"hand_grip": "pinch"}})")), std::invalid_argument);
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"solver": {"ipopt_options": {"acceptable_iter": [5]}}})")), std::invalid_argument);
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"solver": {"ipopt_options": 5}})")), std::invalid_argument);
-  EXPECT_THROW(spt::config_from_json(json::parse(R"({"contacts": {"seat_tilt_deg": 90}})")), std::invalid_argument);
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"subject": {"effort_override": {"lumbar_rotation": -1}}})")), std::invalid_argument);
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"scenarios": [{"name": "A"}, {"name": "A"}]})")), std::invalid_argument);
   EXPECT_THROW(spt::load_config("/nonexistent/spt.json"), std::invalid_argument);

@@ -119,9 +119,6 @@ struct Config {
     need(mu_feet > 0 && mu_hands > 0, "friction coefficients must be positive");
     need(alpha_feet > 0 && alpha_hands > 0, "alpha must be positive");
     need(hand_points == "corners" || hand_points == "centre", "contacts.hand_points must be \"corners\" or \"centre\", not \"" + hand_points + "\"");
-    need(ipopt_options.is_object(), "solver.ipopt_options must be an object (name: value)");
-    for (const auto& [k, v] : ipopt_options.items())
-      need(v.is_string() || v.is_number(), "solver.ipopt_options." + k + " must be a string or a number");
     need(hand_grip == "palm" || hand_grip == "handle", "contacts.hand_grip must be \"palm\" or \"handle\", not \"" + hand_grip + "\"");
     need(beta_min > 0 && beta_max >= beta_min && beta_initial >= beta_min && beta_initial <= beta_max, "beta bounds/initial value");
     need(beta_control_points >= 1 && beta_control_points <= 20, "beta.control_points must be in 1..20");
@@ -136,6 +133,9 @@ struct Config {
     need(max_iterations >= 1, "max_iterations must be >= 1");
     need(retry_from_guess == "always" || retry_from_guess == "never" || retry_from_guess == "unless_infeasible",
          "solver.retry_from_guess must be \"always\", \"never\" or \"unless_infeasible\"");
+    need(ipopt_options.is_object(), "solver.ipopt_options must be an object (name: value)");
+    for (const auto& [k, v] : ipopt_options.items())
+      need(v.is_string() || v.is_number(), "solver.ipopt_options." + k + " must be a string or a number");
     need(evaluation == "grid" || evaluation == "interval", "constraints.evaluation must be \"grid\" or \"interval\"");
     need(interval_pieces >= 1 && interval_pieces <= 16, "constraints.interval_pieces must be in 1..16");
     need(interval_polynomial == "taylor" || interval_polynomial == "chebyshev", "constraints.interval_polynomial must be \"taylor\" or \"chebyshev\"");
