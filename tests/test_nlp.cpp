@@ -165,6 +165,50 @@ TEST(MotionProblem, PlanarExampleConvergesAndSatisfiesItsConstraints) {
   EXPECT_NEAR(again.cost, r.cost, 1e-6 * std::abs(r.cost));
 }
 
+TEST(MotionProblem, StalledObjectiveAcceptanceStopsAtTheOptimumNotBefore) {
+  Eigen::Vector3d qa, qb;
+  nlp::MotionProblem p = planar::problem(2.0, small_settings(), &qa, &qb);
+  const Eigen::VectorXd x0 = planar::initial_guess(p, qa, qb);
+  nlp::SolverOptions tight;  // Ipopt's own tests cannot stop it: tol and acceptable_tol out of reach
+  tight.tolerance = 1e-14;
+  tight.acceptable_tolerance = 1e-14;
+  tight.max_iterations = 400;
+  tight.numeric_options["acceptable_obj_change_tol"] = 0.0;
+  const nlp::SolveResult ref = nlp::solve(p, x0, nlp::SolverOptions{});
+  ASSERT_EQ(ref.status, "converged");
+  nlp::SolverOptions st = tight;
+  st.stall_iterations = 8;
+  st.stall_relative_change = 1e-9;
+  st.stall_violation = 1e-8;
+  std::vector<nlp::IterationInfo> seen;
+  st.callback = [&](const nlp::IterationInfo& it) { return seen.push_back(it), true; };
+  const nlp::SolveResult r = nlp::solve(p, x0, st);
+  ASSERT_EQ(r.status, "stalled objective");
+  EXPECT_TRUE(r.success);
+  EXPECT_LT(r.iterations, tight.max_iterations);
+  EXPECT_LE(r.max_violation, 1e-8);
+  EXPECT_NEAR(r.cost, ref.cost, 1e-6 * std::abs(ref.cost));
+  // No feasible iterate of the last 8 lowered the best feasible cost before them by more than 1e-9
+  // (relative); the returned iterate is feasible and within that of the best.
+  ASSERT_GT(seen.size(), 8u);
+  const std::size_t end = seen.size();
+  double best = 1e300;
+  for (std::size_t k = 0; k + 8 < end; ++k)
+    if (seen[k].infeasibility <= 1e-8) best = std::min(best, seen[k].cost);
+  ASSERT_LT(best, 1e300);
+  const double tol = 1e-9 * std::max(1.0, std::abs(best));
+  for (std::size_t k = end - 8; k < end; ++k)
+    if (seen[k].infeasibility <= 1e-8) EXPECT_GE(seen[k].cost, best - tol) << k;
+  EXPECT_LE(seen.back().infeasibility, 1e-8);
+  EXPECT_LE(seen.back().cost, best + tol);
+  // A window longer than the solve: never accepted on a stall.
+  st.stall_iterations = 1000;
+  st.max_iterations = 60;
+  EXPECT_EQ(nlp::solve(p, x0, st).status, "maximum iterations reached");
+  st.stall_iterations = -1;
+  EXPECT_THROW(nlp::solve(p, x0, st), std::invalid_argument);
+}
+
 TEST(MotionProblem, FailuresAreReportedNotThrown) {
   Eigen::Vector3d qa, qb;
   nlp::MotionProblem p = planar::problem(2.0, small_settings(), &qa, &qb);

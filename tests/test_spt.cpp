@@ -127,11 +127,13 @@ TEST(SptConfig, RejectsBadInput) {
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"contacts": {"hand_grip": "pinch"}})")), std::invalid_argument);
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"solver": {"ipopt_options": {"acceptable_iter": [5]}}})")), std::invalid_argument);
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"solver": {"ipopt_options": 5}})")), std::invalid_argument);
+  EXPECT_THROW(spt::config_from_json(json::parse(R"({"solver": {"stall_iterations": -3}})")), std::invalid_argument);
+  EXPECT_THROW(spt::config_from_json(json::parse(R"({"solver": {"stall_relative_change": -1e-6}})")), std::invalid_argument);
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"subject": {"effort_override": {"lumbar_rotation": -1}}})")), std::invalid_argument);
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"scenarios": [{"name": "A"}, {"name": "A"}]})")), std::invalid_argument);
   EXPECT_THROW(spt::load_config("/nonexistent/spt.json"), std::invalid_argument);
   const spt::Config c = spt::config_from_json(json::parse(
-      R"({"subject": {"mass": 80}, "solver": {"ipopt_options": {"acceptable_iter": 5, "acceptable_obj_change_tol": 1e-6, "mu_oracle": "loqo"}},
+      R"({"subject": {"mass": 80}, "solver": {"ipopt_options": {"acceptable_iter": 5, "acceptable_obj_change_tol": 1e-6, "mu_oracle": "loqo"}, "stall_iterations": 12},
           "scenarios": [{"name": "X", "knee_torque": 25}]})"));
   mcmotion::nlp::SolverOptions so;
   spt::apply_ipopt_options(c, so);
@@ -139,6 +141,7 @@ TEST(SptConfig, RejectsBadInput) {
   EXPECT_EQ(so.numeric_options.at("acceptable_obj_change_tol"), 1e-6);
   EXPECT_EQ(so.string_options.at("mu_oracle"), "loqo");
   EXPECT_EQ(c.mass, 80.0);
+  EXPECT_EQ(c.stall_iterations, 12);
   ASSERT_EQ(c.scenarios.size(), 1u);
   EXPECT_EQ(*c.scenarios[0].knee_torque, 25.0);
   // The written configuration reads back to the same values.

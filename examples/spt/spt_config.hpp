@@ -80,6 +80,11 @@ struct Config {
   /// further Ipopt options by name (JSON strings, integers and reals become string, integer and numeric
   /// options; an integer for a real option is that real); an option Ipopt rejects fails the scenario
   nlohmann::json ipopt_options = nlohmann::json::object();
+  /// stalled-objective acceptance (nlp::SolverOptions): stop, accepted, after this many consecutive
+  /// iterates with infeasibility <= stall_violation whose cost stays within stall_relative_change
+  /// (relative) of the first; 0: off (only Ipopt's own tests)
+  int stall_iterations = 0;
+  double stall_relative_change = 1e-6, stall_violation = 1e-6;
   int threads = 2;
   bool warm_start = true;
   /// when a warm-started scenario fails, solve it again from the initial guess: "always", "never", or
@@ -131,6 +136,8 @@ struct Config {
     need(threads >= 1, "threads must be >= 1");
     need(torque_limit_margin >= 0 && torque_limit_margin < 1, "solver.torque_limit_margin must be in [0, 1)");
     need(max_iterations >= 1, "max_iterations must be >= 1");
+    need(stall_iterations >= 0 && stall_relative_change >= 0 && stall_violation >= 0,
+         "solver.stall_iterations, stall_relative_change and stall_violation must be >= 0");
     need(retry_from_guess == "always" || retry_from_guess == "never" || retry_from_guess == "unless_infeasible",
          "solver.retry_from_guess must be \"always\", \"never\" or \"unless_infeasible\"");
     need(ipopt_options.is_object(), "solver.ipopt_options must be an object (name: value)");
@@ -240,9 +247,10 @@ inline Config config_from_json(const nlohmann::json& j) {
   }
   if (j.contains("solver")) {
     const auto& s = j["solver"];
-    detail::reject_unknown(s, {"max_iterations", "tolerance", "acceptable_tolerance", "acceptable_violation", "threads", "warm_start", "torque_limit_margin", "retry_from_guess", "ipopt_options"}, "solver");
+    detail::reject_unknown(s, {"max_iterations", "tolerance", "acceptable_tolerance", "acceptable_violation", "threads", "warm_start", "torque_limit_margin", "retry_from_guess", "ipopt_options", "stall_iterations", "stall_relative_change", "stall_violation"}, "solver");
     get(s, "retry_from_guess", c.retry_from_guess);
     if (s.contains("ipopt_options")) c.ipopt_options = s["ipopt_options"];
+    get(s, "stall_iterations", c.stall_iterations), get(s, "stall_relative_change", c.stall_relative_change), get(s, "stall_violation", c.stall_violation);
     get(s, "torque_limit_margin", c.torque_limit_margin);
     get(s, "max_iterations", c.max_iterations), get(s, "tolerance", c.tolerance), get(s, "acceptable_tolerance", c.acceptable_tolerance);
     get(s, "acceptable_violation", c.acceptable_violation), get(s, "threads", c.threads), get(s, "warm_start", c.warm_start);
@@ -326,7 +334,10 @@ inline nlohmann::json config_to_json(const Config& c) {
             {"warm_start", c.warm_start},
             {"retry_from_guess", c.retry_from_guess},
             {"torque_limit_margin", c.torque_limit_margin},
-            {"ipopt_options", c.ipopt_options}}},
+            {"ipopt_options", c.ipopt_options},
+            {"stall_iterations", c.stall_iterations},
+            {"stall_relative_change", c.stall_relative_change},
+            {"stall_violation", c.stall_violation}}},
           {"constraints",
            {{"evaluation", c.evaluation},
             {"interval_terms", c.interval_terms},

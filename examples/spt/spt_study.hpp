@@ -63,6 +63,9 @@ inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const 
     so.max_iterations = cfg.max_iterations;
     so.tolerance = cfg.tolerance;
     so.acceptable_tolerance = cfg.acceptable_tolerance;
+    so.stall_iterations = cfg.stall_iterations;
+    so.stall_relative_change = cfg.stall_relative_change;
+    so.stall_violation = cfg.stall_violation;
     apply_ipopt_options(cfg, so);
     const std::string tag = sc.name;
     so.callback = [&](const mcmotion::nlp::IterationInfo& it) {

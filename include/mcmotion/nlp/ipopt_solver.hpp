@@ -7,7 +7,9 @@
 
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <functional>
 #include <map>
 #include <set>
@@ -34,11 +36,21 @@ struct SolverOptions {
   std::map<std::string, int> integer_options;
   /// Called every iteration; return false to stop the solve.
   std::function<bool(const IterationInfo&)> callback;
+  /// Stalled-objective acceptance, off when 0. A feasible iterate has a primal infeasibility <=
+  /// `stall_violation`; an improvement lowers the best feasible cost f* by more than
+  /// `stall_relative_change` * max(1, |f*|). The solve stops, accepted, at a feasible iterate within that
+  /// tolerance of f* once `stall_iterations` iterations have passed without an improvement (restoration
+  /// phases start the count again). For problems where the limited-memory multipliers keep flapping
+  /// around an optimum that no longer moves, so that Ipopt's own tests, which need a small dual
+  /// infeasibility, are not met.
+  int stall_iterations = 0;
+  double stall_relative_change = 1e-6;
+  double stall_violation = 1e-6;
 };
 
 struct SolveResult {
-  std::string status;    ///< "converged", "acceptable", or Ipopt's reason
-  bool success = false;  ///< converged or acceptable
+  std::string status;    ///< "converged", "acceptable", "stalled objective", or Ipopt's reason
+  bool success = false;  ///< converged, acceptable or stalled objective
   int iterations = 0;
   double seconds = 0.0;
   double cost = 0.0;
@@ -144,13 +156,27 @@ class MotionTNLP : public Ipopt::TNLP {
       Eigen::Map<Eigen::VectorXd>(values, nele) = v;
     });
   }
-  bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number obj, Ipopt::Number inf_pr, Ipopt::Number inf_du,
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Ipopt::Index iter, Ipopt::Number obj, Ipopt::Number inf_pr, Ipopt::Number inf_du,
                              Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Index,
                              const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     iterations_ = iter;
-    if (!o_.callback) return true;
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    return o_.callback(IterationInfo{iter, obj, inf_pr, inf_du, t});
+    if (o_.callback && !o_.callback(IterationInfo{iter, obj, inf_pr, inf_du, t})) return false;
+    if (o_.stall_iterations <= 0) return true;
+    if (mode != Ipopt::RegularMode) {  // the restoration phase has its own objective
+      stall_since_ = -1;
+      return true;
+    }
+    const bool feasible = inf_pr <= o_.stall_violation;
+    const auto tol = [&] { return o_.stall_relative_change * std::max(1.0, std::abs(stall_best_)); };
+    if (feasible && (stall_since_ < 0 || obj < stall_best_ - tol())) {
+      stall_best_ = obj;  // a feasible iterate lowered the cost by more than the tolerance
+      stall_since_ = 0;
+      return true;
+    }
+    if (stall_since_ < 0) return true;
+    stalled_ = ++stall_since_ >= o_.stall_iterations && feasible && obj <= stall_best_ + tol();
+    return !stalled_;
   }
   void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number* zl, const Ipopt::Number* zu,
                          Ipopt::Index m, const Ipopt::Number* g, const Ipopt::Number* lambda, Ipopt::Number obj, const Ipopt::IpoptData*,
@@ -158,8 +184,9 @@ class MotionTNLP : public Ipopt::TNLP {
     result_.z_lower = Eigen::Map<const Eigen::VectorXd>(zl, n);
     result_.z_upper = Eigen::Map<const Eigen::VectorXd>(zu, n);
     result_.lambda = Eigen::Map<const Eigen::VectorXd>(lambda, m);
-    result_.status = status_name(status);
-    result_.success = status == Ipopt::SUCCESS || status == Ipopt::STOP_AT_ACCEPTABLE_POINT;
+    const bool stalled = stalled_ && status == Ipopt::USER_REQUESTED_STOP;
+    result_.status = stalled ? "stalled objective" : status_name(status);
+    result_.success = status == Ipopt::SUCCESS || status == Ipopt::STOP_AT_ACCEPTABLE_POINT || stalled;
     result_.x = Eigen::Map<const Eigen::VectorXd>(x, n);
     result_.cost = obj;
     Eigen::VectorXd lo, hi;
@@ -170,6 +197,7 @@ class MotionTNLP : public Ipopt::TNLP {
   }
   SolveResult result_;
   int iterations_ = 0;
+  bool stalled_ = false;  ///< the stall acceptance stopped the solve
 
  private:
   template <typename F>
@@ -186,6 +214,8 @@ class MotionTNLP : public Ipopt::TNLP {
   SolverOptions o_;
   const SolveResult* warm_;
   std::chrono::steady_clock::time_point start_;
+  double stall_best_ = 0.0;  ///< lowest cost of a feasible iterate (improvements above the tolerance only)
+  int stall_since_ = -1;     ///< iterations since it was set; -1: none yet
 };
 }  // namespace detail
 
@@ -194,6 +224,8 @@ class MotionTNLP : public Ipopt::TNLP {
 inline SolveResult solve(MotionProblem& problem, const Eigen::VectorXd& x0, const SolverOptions& options = {},
                          const SolveResult* warm = nullptr) {
   if (x0.size() != problem.n_variables()) throw std::invalid_argument("solve: x0 has the wrong size");
+  if (options.stall_iterations < 0 || !(options.stall_relative_change >= 0.0) || !(options.stall_violation >= 0.0))
+    throw std::invalid_argument("solve: stall_iterations, stall_relative_change and stall_violation must be >= 0");
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetStringValue("sb", "yes");
   app->Options()->SetIntegerValue("print_level", options.print_level);
