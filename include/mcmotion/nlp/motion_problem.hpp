@@ -506,6 +506,7 @@ class MotionProblem {
     Eigen::MatrixXd dX;  ///< rows x local variables
     Eigen::MatrixXd Y;                 ///< Chebyshev pieces: rows x nodes
     std::vector<Eigen::MatrixXd> node_dX;
+    Eigen::MatrixXd row_dX;  ///< one interval row's derivatives at the Chebyshev nodes (nodes x local variables)
     DataTpl<TaylorJet> data_t;
     ForceDistributionDataTpl<TaylorJet> fdd_t;
     VectorT qt0, vt0, at0, qt, vt, at, betat, targets_t, yt;
@@ -616,7 +617,7 @@ class MotionProblem {
       const std::vector<int> vars = local_variables(first);
       // What each local variable moves: control points (coordinate j, local index i), a β, or T.
       std::vector<PieceSeed> seeds(vars.size());
-      auto col_of = [&](int v) { return static_cast<int>(std::lower_bound(vars.begin(), vars.end(), v) - vars.begin()); };
+      const auto col_of = [&](int v) { return local_column(vars, v); };
       for (int j = 0; j < nv; ++j)
         for (int i = 0; i <= knots_.degree(); ++i) {
           const int v = param_.variable(j, first + i);
@@ -753,6 +754,11 @@ class MotionProblem {
     cached_ok_ = true;
   }
 
+  /// Column of variable v among the sorted local variables `vars` of a sample or piece.
+  static int local_column(const std::vector<int>& vars, int v) {
+    return static_cast<int>(std::lower_bound(vars.begin(), vars.end(), v) - vars.begin());
+  }
+
   void evaluate_sample(int k, const Eigen::MatrixXd& P, double T, const VectorX& beta_vars, bool derivatives, Workspace& ws,
                        VectorX& cost, VectorX& cost_grad) {
     const Sample& smp = samples_[k];
@@ -767,7 +773,7 @@ class MotionProblem {
     for (int r = 0; r < rows; ++r)
       for (std::size_t c = 0; c < vars.size(); ++c) jac_values_[e++] = ws.dX(r, c);
     cost_grad = T * smp.w * ws.dX.row(rows).transpose();
-    cost_grad[static_cast<int>(std::lower_bound(vars.begin(), vars.end(), duration_index()) - vars.begin())] += smp.w * ws.integrand.sum();
+    cost_grad[local_column(vars, duration_index())] += smp.w * ws.integrand.sum();
   }
 
   /// \brief The rows of `terms` at one point of the motion (a sample, or a piece's Chebyshev node): values
@@ -871,7 +877,7 @@ class MotionProblem {
     }
     // Chain to the local variables of X.
     ws.dX.setZero(nrows, static_cast<Eigen::Index>(vars.size()));
-    auto col_of = [&](int v) { return static_cast<int>(std::lower_bound(vars.begin(), vars.end(), v) - vars.begin()); };
+    const auto col_of = [&](int v) { return local_column(vars, v); };
     for (int j = 0; j < nv; ++j)
       for (int i = 0; i <= K; ++i) {
         const int v = param_.variable(j, first + i);
@@ -981,18 +987,15 @@ class MotionProblem {
     if (settings_.interval_polynomial == IntervalPolynomial::Chebyshev) {
       chebyshev_node_rows(p, P, T, bt, derivatives, ws);
       const int nloc = static_cast<int>(piece_vars_[p].size());
-      for (int r = 0; r < piece_rows_; ++r)
-        for (int i = 0; i < N1; ++i) {
-          const int row = r * N1 + i;
-          g_[piece_row0_[p] + row] = cheb_bernstein_.row(i).dot(ws.Y.row(r));
-          if (!derivatives) continue;
-          const int e0 = piece_nnz0_[p] + row * nloc;
-          for (int c = 0; c < nloc; ++c) {
-            double dv = 0.0;
-            for (int n = 0; n < N1; ++n) dv += cheb_bernstein_(i, n) * ws.node_dX[n](r, c);
-            jac_values_[e0 + c] = dv;
-          }
-        }
+      using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+      for (int r = 0; r < piece_rows_; ++r) {
+        g_.segment(piece_row0_[p] + r * N1, N1).noalias() = cheb_bernstein_ * ws.Y.row(r).transpose();
+        if (!derivatives) continue;
+        ws.row_dX.resize(N1, nloc);
+        for (int n = 0; n < N1; ++n) ws.row_dX.row(n) = ws.node_dX[n].row(r);
+        // Rows r*N1 + i of the piece, each nloc entries in the Jacobian: one row-major N1 x nloc block.
+        Eigen::Map<RowMajor>(jac_values_.data() + piece_nnz0_[p] + r * N1 * nloc, N1, nloc).noalias() = cheb_bernstein_ * ws.row_dX;
+      }
       return;
     }
     const int nloc = static_cast<int>(piece_vars_[p].size());
