@@ -4,6 +4,7 @@
 #include <fstream>
 #include <mcmotion/nlp/ipopt_solver.hpp>
 #include <mcmotion/nlp/report.hpp>
+#include <set>
 #include <sstream>
 
 #include "../examples/planar_transfer.hpp"
@@ -207,6 +208,33 @@ TEST(MotionProblem, StalledObjectiveAcceptanceStopsAtTheOptimumNotBefore) {
   EXPECT_EQ(nlp::solve(p, x0, st).status, "maximum iterations reached");
   st.stall_iterations = -1;
   EXPECT_THROW(nlp::solve(p, x0, st), std::invalid_argument);
+}
+
+TEST(MotionProblem, RowKeysCarryMultipliersToAProblemWithOtherRows) {
+  Eigen::VectorXd x0;
+  nlp::MotionProblem p = humanoid_problem(1, x0);
+  const std::vector<std::string> keys = p.row_keys();
+  ASSERT_EQ(static_cast<int>(keys.size()), p.n_constraints());
+  EXPECT_EQ(std::set<std::string>(keys.begin(), keys.end()).size(), keys.size()) << "row keys must be unique";
+  EXPECT_EQ(seated::problem(humanoid(), humanoid_settings(2)).row_keys(), keys);  // built alike: same keys
+  nlp::SolveResult from;
+  from.x = x0;
+  from.z_lower = Eigen::VectorXd::Constant(x0.size(), 0.5);
+  from.z_upper = Eigen::VectorXd::Constant(x0.size(), 0.25);
+  from.lambda = Eigen::VectorXd::LinSpaced(p.n_constraints(), 1.0, static_cast<double>(p.n_constraints()));
+  // The target drops the first row and has one the source lacks; the others keep their multipliers.
+  std::vector<std::string> to(keys.begin() + 1, keys.end());
+  to.insert(to.begin() + 3, "new row");
+  const nlp::SolveResult w = nlp::carry_multipliers(from, keys, to);
+  ASSERT_EQ(w.lambda.size(), static_cast<Eigen::Index>(to.size()));
+  EXPECT_EQ(w.lambda[0], 2.0);
+  EXPECT_EQ(w.lambda[3], 0.0);
+  EXPECT_EQ(w.lambda[4], 5.0);
+  EXPECT_EQ(w.lambda[w.lambda.size() - 1], from.lambda[from.lambda.size() - 1]);
+  EXPECT_EQ(w.x, from.x);
+  EXPECT_EQ(w.z_lower, from.z_lower);
+  const std::vector<std::string> fewer(keys.begin() + 1, keys.end());
+  EXPECT_THROW(nlp::carry_multipliers(from, fewer, keys), std::invalid_argument);  // keys of another solution
 }
 
 TEST(MotionProblem, FailuresAreReportedNotThrown) {

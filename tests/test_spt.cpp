@@ -51,7 +51,9 @@ TEST(SptStudy, ThreeScenariosConvergeAndFesReducesHandForces) {
   EXPECT_THROW(spt::read_solution(run.output + "/Sc7_summary.json", *sp->problem), std::invalid_argument);  // no "x"
 }
 
-// Issue 8 on the SPT: Sc7 (coarser, 10 control points) with no torque margin. The grid solution exceeds a
+// Issue 8 on the SPT: Sc7 (coarser, 10 control points) with no torque margin and flat palms (with the
+// study's handle grip this grid solution keeps every torque within its limits between samples too:
+// r_shoulder_rotation 49.77 of 50, measured, so it could not show the difference). The grid solution exceeds a
 // torque limit between its samples; with the torque limits over whole pieces (interval mode, warm-started
 // from it) a dense check, 100 points per knot span, finds no torque above its limit beyond Ipopt's
 // constraint tolerance plus the reported truncation, and the scenario stays accepted.
@@ -60,11 +62,9 @@ TEST(SptStudy, IntervalTorqueLimitsHoldBetweenSamplesWhereTheGridDoesNot) {
   c.threads = 2;
   c.control_points = 10;
   c.torque_limit_margin = 0.0;
+  c.hand_grip = "palm";
   const spt::Scenario sc{"Sc7", 50.0};
-  mcmotion::nlp::SolverOptions so;
-  so.max_iterations = c.max_iterations;
-  so.tolerance = c.tolerance;
-  so.acceptable_tolerance = c.acceptable_tolerance;
+  const mcmotion::nlp::SolverOptions so = spt::solver_options(c);
   auto dense = [](const mcmotion::nlp::MotionProblem& p, const Eigen::VectorXd& x) {
     const int spans = static_cast<int>(p.knots().spans().size());
     const int factor = (100 * spans + p.n_samples() - 1) / p.n_samples();

@@ -52,7 +52,9 @@ struct Config {
   /// "palm": the hand frame held with its full orientation (a palm flat on a support); "handle": the hand
   /// may turn about the handle, the palm's y axis (across the knuckles) along the Table IV-A heading: a
   /// grip on a bar fixes the hand's position and the bar's direction, not the wrist's pitch about it.
-  std::string hand_grip = "palm";
+  /// The paper's subject holds handles (§IV-A); with "palm" both wrists sit at their extension limit all
+  /// motion and Sc2/Sc3 are locally infeasible (docs/spt.md).
+  std::string hand_grip = "handle";
   // Contacts: friction coefficients and α (eq. 10 weights) per point.
   double mu_feet = 0.8, mu_hands = 1.0;
   double alpha_feet = 1.0, alpha_hands = 1.0;
@@ -80,13 +82,18 @@ struct Config {
   /// further Ipopt options by name (JSON strings, integers and reals become string, integer and numeric
   /// options; an integer for a real option is that real); an option Ipopt rejects fails the scenario
   nlohmann::json ipopt_options = nlohmann::json::object();
-  /// stalled-objective acceptance (nlp::SolverOptions): stop, accepted, after this many consecutive
-  /// iterates with infeasibility <= stall_violation whose cost stays within stall_relative_change
-  /// (relative) of the first; 0: off (only Ipopt's own tests)
-  int stall_iterations = 0;
-  double stall_relative_change = 1e-6, stall_violation = 1e-6;
+  /// stalled-objective acceptance (nlp::SolverOptions): stop, accepted, at a feasible iterate (infeasibility
+  /// <= stall_violation) once this many iterations have not lowered the best feasible cost by more than
+  /// stall_relative_change (relative); 0: off (only Ipopt's own tests). The handle grip's optima are
+  /// reached but not certified by Ipopt's tests (flapping multipliers, docs/spt.md)
+  int stall_iterations = 30;
+  double stall_relative_change = 1e-5, stall_violation = 1e-6;
   int threads = 2;
   bool warm_start = true;
+  /// a warm start also takes the neighbour's multipliers (Ipopt warm_start_init_point, barrier 1e-6) when
+  /// its rows match (not from the healthy case to a passive-knee one); without them, Sc6 from Sc7 needs
+  /// more than 800 iterations, with them 514
+  bool warm_start_multipliers = true;
   /// when a warm-started scenario fails, solve it again from the initial guess: "always", "never", or
   /// "unless_infeasible" (a locally infeasible warm start was never rescued by the guess in our runs, and
   /// the retries cost 380 s of a 668 s study)
@@ -247,10 +254,11 @@ inline Config config_from_json(const nlohmann::json& j) {
   }
   if (j.contains("solver")) {
     const auto& s = j["solver"];
-    detail::reject_unknown(s, {"max_iterations", "tolerance", "acceptable_tolerance", "acceptable_violation", "threads", "warm_start", "torque_limit_margin", "retry_from_guess", "ipopt_options", "stall_iterations", "stall_relative_change", "stall_violation"}, "solver");
+    detail::reject_unknown(s, {"max_iterations", "tolerance", "acceptable_tolerance", "acceptable_violation", "threads", "warm_start", "torque_limit_margin", "retry_from_guess", "ipopt_options", "stall_iterations", "stall_relative_change", "stall_violation", "warm_start_multipliers"}, "solver");
     get(s, "retry_from_guess", c.retry_from_guess);
     if (s.contains("ipopt_options")) c.ipopt_options = s["ipopt_options"];
     get(s, "stall_iterations", c.stall_iterations), get(s, "stall_relative_change", c.stall_relative_change), get(s, "stall_violation", c.stall_violation);
+    get(s, "warm_start_multipliers", c.warm_start_multipliers);
     get(s, "torque_limit_margin", c.torque_limit_margin);
     get(s, "max_iterations", c.max_iterations), get(s, "tolerance", c.tolerance), get(s, "acceptable_tolerance", c.acceptable_tolerance);
     get(s, "acceptable_violation", c.acceptable_violation), get(s, "threads", c.threads), get(s, "warm_start", c.warm_start);
@@ -332,6 +340,7 @@ inline nlohmann::json config_to_json(const Config& c) {
             {"acceptable_violation", c.acceptable_violation},
             {"threads", c.threads},
             {"warm_start", c.warm_start},
+            {"warm_start_multipliers", c.warm_start_multipliers},
             {"retry_from_guess", c.retry_from_guess},
             {"torque_limit_margin", c.torque_limit_margin},
             {"ipopt_options", c.ipopt_options},

@@ -31,9 +31,28 @@ inline void apply_ipopt_options(const Config& cfg, mcmotion::nlp::SolverOptions&
   }
 }
 
+/// The study's Ipopt settings (`solver` section): limits, tolerances, stall acceptance, further options.
+inline mcmotion::nlp::SolverOptions solver_options(const Config& cfg) {
+  mcmotion::nlp::SolverOptions so;
+  so.max_iterations = cfg.max_iterations;
+  so.tolerance = cfg.tolerance;
+  so.acceptable_tolerance = cfg.acceptable_tolerance;
+  so.stall_iterations = cfg.stall_iterations;
+  so.stall_relative_change = cfg.stall_relative_change;
+  so.stall_violation = cfg.stall_violation;
+  apply_ipopt_options(cfg, so);
+  return so;
+}
+
+/// An accepted scenario, for its neighbours' warm starts: the solution and its rows' names.
+struct Solved {
+  mcmotion::nlp::SolveResult result;
+  std::vector<std::string> row_keys;
+};
+
 /// Solves one scenario; every failure ends up in the result (status), never as an exception.
 inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const RunOptions& opt, const EndPostures* ends,
-                                 std::map<std::string, Eigen::VectorXd>& solved, const std::vector<Scenario>& all) {
+                                 std::map<std::string, Solved>& solved, const std::vector<Scenario>& all) {
   const std::string& folder = opt.output;
   ScenarioResult r;
   r.name = sc.name;
@@ -45,6 +64,7 @@ inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const 
     mcmotion::nlp::MotionProblem& p = *sp->problem;
     // Start: a given solution file, else the solved scenario with the nearest knee torque (warm start), else the guess.
     Eigen::VectorXd x0;
+    const Solved* neighbour = nullptr;
     if (!opt.initial.empty()) {
       x0 = read_solution(opt.initial, p);
       r.warm_start_from = opt.initial;
@@ -52,21 +72,14 @@ inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const 
       double best = 1e300;
       for (const auto& other : all) {
         auto it = solved.find(other.name);
-        if (it == solved.end() || it->second.size() != p.n_variables()) continue;
+        if (it == solved.end() || it->second.result.x.size() != p.n_variables()) continue;
         const double d = (sc.knee_torque && other.knee_torque) ? std::abs(*sc.knee_torque - *other.knee_torque)
                                                                : (!sc.knee_torque && !other.knee_torque ? 0.0 : 1e6);
-        if (d < best) best = d, x0 = it->second, r.warm_start_from = other.name;
+        if (d < best) best = d, x0 = it->second.result.x, neighbour = &it->second, r.warm_start_from = other.name;
       }
     }
     if (x0.size() == 0) x0 = initial_guess(*sp, cfg);
-    mcmotion::nlp::SolverOptions so;
-    so.max_iterations = cfg.max_iterations;
-    so.tolerance = cfg.tolerance;
-    so.acceptable_tolerance = cfg.acceptable_tolerance;
-    so.stall_iterations = cfg.stall_iterations;
-    so.stall_relative_change = cfg.stall_relative_change;
-    so.stall_violation = cfg.stall_violation;
-    apply_ipopt_options(cfg, so);
+    mcmotion::nlp::SolverOptions so = solver_options(cfg);
     const std::string tag = sc.name;
     so.callback = [&](const mcmotion::nlp::IterationInfo& it) {
       if (!opt.quiet && it.iteration % opt.progress_every == 0)
@@ -76,12 +89,20 @@ inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const 
       return true;
     };
     // Accepted: Ipopt converged (or stopped at its acceptable level) and the fine grid confirms it.
-    auto attempt = [&](const Eigen::VectorXd& start, ScenarioResult& out) {
+    // With `warm_start_multipliers`, a neighbour's multipliers start Ipopt too (small barrier parameter),
+    // row by row (the healthy case has knee torque-limit rows the passive cases do not).
+    mcmotion::nlp::SolveResult carried;
+    const mcmotion::nlp::SolveResult* warm = nullptr;
+    if (cfg.warm_start_multipliers && neighbour) {
+      carried = mcmotion::nlp::carry_multipliers(neighbour->result, neighbour->row_keys, p.row_keys());
+      warm = &carried;
+    }
+    auto attempt = [&](const Eigen::VectorXd& start, ScenarioResult& out, const mcmotion::nlp::SolveResult* with) {
       mcmotion::nlp::RefineOptions ro;
       ro.truncation_tolerance = cfg.truncation_tolerance;
       ro.max_rounds = cfg.max_refinements;
       ro.focus_margin = cfg.focus_margin;
-      mcmotion::nlp::SolveResult res = mcmotion::nlp::solve_refined(p, start, so, ro);
+      mcmotion::nlp::SolveResult res = mcmotion::nlp::solve_refined(p, start, so, ro, with);
       out.max_truncation = res.max_truncation;
       out.interval_pieces = p.has_interval_terms() ? static_cast<int>(p.pieces().size()) : 0;
       out.interval_gaps = res.interval_gaps;
@@ -92,7 +113,7 @@ inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const 
       out.success = res.success && out.max_violation <= cfg.acceptable_violation;
       return res;
     };
-    mcmotion::nlp::SolveResult sr = attempt(x0, r);
+    mcmotion::nlp::SolveResult sr = attempt(x0, r, warm);
     const bool infeasible = sr.status.find("infeasible") != std::string::npos;
     const bool retry = cfg.retry_from_guess == "always" || (cfg.retry_from_guess == "unless_infeasible" && !infeasible);
     if (!r.success && retry && !r.warm_start_from.empty() && opt.initial.empty()) {
@@ -101,7 +122,7 @@ inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const 
       ScenarioResult again = r;
       again.warm_start_from.clear();
       again.placement_violation = again.friction_violation = again.knee_torque_error = again.peak_leading = again.peak_trailing = 0.0;
-      mcmotion::nlp::SolveResult sr2 = attempt(initial_guess(*sp, cfg), again);
+      mcmotion::nlp::SolveResult sr2 = attempt(initial_guess(*sp, cfg), again, nullptr);
       if (again.success || (!sr.success && sr2.success) || (sr.success == sr2.success && again.max_violation < r.max_violation)) {
         r = again;
         sr = sr2;
@@ -121,7 +142,7 @@ inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const 
     nlohmann::json summary = result_json(r);
     summary["constraint_report"] = r.report;
     write_json(base + "_summary.json", summary);
-    if (r.success) solved[sc.name] = sr.x;  // only accepted solutions seed the neighbours
+    if (r.success) solved[sc.name] = Solved{sr, p.row_keys()};  // only accepted solutions seed the neighbours
   } catch (const std::exception& e) {
     r.status = std::string("error: ") + e.what();
     r.success = false;
@@ -171,7 +192,7 @@ inline std::vector<ScenarioResult> run_study(const Config& cfg, const std::vecto
       return *a.knee_torque > *b.knee_torque;
     });
   std::map<std::string, ScenarioResult> by_name;
-  std::map<std::string, Eigen::VectorXd> solved;
+  std::map<std::string, Solved> solved;
   for (const auto& sc : order) {
     if (!opt.quiet) {
       if (sc.knee_torque) std::printf("%s (knees passive at %g N.m)\n", sc.name.c_str(), *sc.knee_torque);

@@ -275,6 +275,23 @@ inline SolveResult solve(MotionProblem& problem, const Eigen::VectorXd& x0, cons
   return r;
 }
 
+/// \brief A warm start for another problem from a solution `from` of a problem with rows `from_keys`
+/// (MotionProblem::row_keys): x and the bound multipliers as they are, each constraint multiplier of the
+/// row with the same key in `to_keys`, 0 for a row `from` did not have.
+inline SolveResult carry_multipliers(const SolveResult& from, const std::vector<std::string>& from_keys, const std::vector<std::string>& to_keys) {
+  if (from.lambda.size() != static_cast<Eigen::Index>(from_keys.size()))
+    throw std::invalid_argument("carry_multipliers: the keys do not match the solution's constraint multipliers");
+  std::map<std::string, double> by_key;
+  for (std::size_t i = 0; i < from_keys.size(); ++i) by_key[from_keys[i]] = from.lambda[static_cast<Eigen::Index>(i)];
+  SolveResult warm = from;
+  warm.lambda.setZero(static_cast<Eigen::Index>(to_keys.size()));
+  for (std::size_t i = 0; i < to_keys.size(); ++i) {
+    const auto it = by_key.find(to_keys[i]);
+    if (it != by_key.end()) warm.lambda[static_cast<Eigen::Index>(i)] = it->second;
+  }
+  return warm;
+}
+
 struct RefineOptions {
   double truncation_tolerance = 1e-3;  ///< pieces whose truncation is above (in the rows' units) are halved
   int max_rounds = 3;                  ///< re-solves after halving pieces or adding spans

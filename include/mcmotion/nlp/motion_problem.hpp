@@ -282,6 +282,19 @@ class MotionProblem {
     return row_info_;
   }
   int n_linear_rows() const { return static_cast<int>(vel_.A.rows()); }
+  /// \brief One name per constraint row (term index and name, sample or piece and coefficient, row
+  /// label; linear rows by index), equal for the same row of two problems built alike even when other
+  /// rows differ (e.g. a joint made passive drops its torque-limit rows): carries multipliers over.
+  std::vector<std::string> row_keys() {
+    build_layout();
+    std::vector<std::string> keys;
+    keys.reserve(row_info_.size() + static_cast<std::size_t>(n_linear_rows()));
+    for (const auto& ri : row_info_)
+      keys.push_back(std::to_string(ri.term) + " " + terms_[ri.term]->name() + " | " + std::to_string(ri.sample) + " " +
+                     std::to_string(ri.piece) + " " + std::to_string(ri.coefficient) + " | " + terms_[ri.term]->row_label(ri.row));
+    for (int i = 0; i < n_linear_rows(); ++i) keys.push_back("linear | " + std::to_string(i));
+    return keys;
+  }
 
   /// \brief Evaluates every sample term at normalized time s in double (fine-grid checks, outputs).
   /// Returns false (with the reason) if the force distribution fails there.
