@@ -5,6 +5,8 @@
 // bad-input paths.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 
 #include "spt_study.hpp"
@@ -21,7 +23,8 @@ spt::Config ci_config() {
 TEST(SptStudy, ThreeScenariosConvergeAndFesReducesHandForces) {
   const spt::Config c = ci_config();
   spt::RunOptions run;
-  run.output = (std::filesystem::temp_directory_path() / "mcmotion_test_spt").string();
+  // A folder of this process: two test runs at a time (two checkouts) must not read each other's files.
+  run.output = (std::filesystem::temp_directory_path() / ("mcmotion_test_spt_" + std::to_string(::getpid()))).string();
   run.quiet = true;
   std::filesystem::remove_all(run.output);
   const auto results = spt::run_study(c, c.scenarios, run);
@@ -45,10 +48,23 @@ TEST(SptStudy, ThreeScenariosConvergeAndFesReducesHandForces) {
   auto sp = spt::build_scenario(c, c.scenarios[2]);
   const Eigen::VectorXd x = spt::read_solution(run.output + "/Sc7_solution.json", *sp->problem);
   EXPECT_NEAR(sp->problem->duration(x), results[2].duration, 1e-12);
+  // It carries the solve's multipliers and row names (warm starts from a file as from a neighbour).
+  mcmotion::nlp::SolveResult m;
+  std::vector<std::string> keys;
+  ASSERT_TRUE(spt::read_multipliers(run.output + "/Sc7_solution.json", x, m, keys));
+  EXPECT_EQ(keys, sp->problem->row_keys());
+  EXPECT_EQ(m.lambda.size(), sp->problem->n_constraints());
+  EXPECT_EQ(m.z_lower.size(), x.size());
+  EXPECT_GT(m.lambda.cwiseAbs().maxCoeff(), 0.0);
+  mcmotion::io::write_file_atomically(run.output + "/plain.json", R"({"x": [1, 2]})");
+  EXPECT_FALSE(spt::read_multipliers(run.output + "/plain.json", x, m, keys));
+  mcmotion::io::write_file_atomically(run.output + "/badm.json", R"({"x": [1], "multipliers": {"lambda": "a"}})");
+  EXPECT_THROW(spt::read_multipliers(run.output + "/badm.json", x, m, keys), std::invalid_argument);
   // ... and a malformed one is rejected with the reason.
   mcmotion::io::write_file_atomically(run.output + "/bad.json", R"({"x": ["a"]})");
   EXPECT_THROW(spt::read_solution(run.output + "/bad.json", *sp->problem), std::invalid_argument);
   EXPECT_THROW(spt::read_solution(run.output + "/Sc7_summary.json", *sp->problem), std::invalid_argument);  // no "x"
+  if (!HasFailure()) std::filesystem::remove_all(run.output);  // kept for inspection when something failed
 }
 
 // Issue 8 on the SPT: Sc7 (coarser, 10 control points) with no torque margin and flat palms (with the

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include <mcmotion/io/atomic_file.hpp>
+#include <mcmotion/nlp/ipopt_solver.hpp>
 #include <mcmotion/nlp/report.hpp>
 
 #include "spt_problem.hpp"
@@ -163,8 +164,11 @@ inline std::string skeleton_csv(const ScenarioProblem& sp, const Eigen::VectorXd
 }
 
 /// The solution: X, its control points (coordinate x control point), β, T_f, knots and names.
-inline nlohmann::json solution_json(const ScenarioProblem& sp, const Eigen::VectorXd& x) {
-  const mcmotion::nlp::MotionProblem& p = *sp.problem;
+/// The solution file: X and what it means (T_f, β, knots, control points per coordinate); with `solved`
+/// (its solve, X = solved->x) also the multipliers and the rows' names, so `--initial` warm-starts
+/// Ipopt as the study's neighbours do.
+inline nlohmann::json solution_json(const ScenarioProblem& sp, const Eigen::VectorXd& x, const mcmotion::nlp::SolveResult* solved = nullptr) {
+  mcmotion::nlp::MotionProblem& p = *sp.problem;
   const Eigen::MatrixXd P = p.control_points(x);
   nlohmann::json cp = nlohmann::json::object();
   for (int k = 0; k < P.rows(); ++k) {
@@ -176,7 +180,7 @@ inline nlohmann::json solution_json(const ScenarioProblem& sp, const Eigen::Vect
   const Eigen::VectorXd beta = p.beta(x);
   nlohmann::json contacts = nlohmann::json::array();
   for (const auto& c : p.distribution().contacts()) contacts.push_back(c.name);
-  return {{"x", std::vector<double>(x.data(), x.data() + x.size())},
+  nlohmann::json j = {{"x", std::vector<double>(x.data(), x.data() + x.size())},
           {"duration", p.duration(x)},
           {"beta", std::vector<double>(beta.data(), beta.data() + beta.size())},
           {"beta_control_points", p.n_beta_control_points()},
@@ -184,6 +188,12 @@ inline nlohmann::json solution_json(const ScenarioProblem& sp, const Eigen::Vect
           {"degree", p.knots().degree()},
           {"knots", std::vector<double>(kv.data(), kv.data() + kv.size())},
           {"control_points", cp}};
+  if (solved && solved->lambda.size() == p.n_constraints() && solved->z_lower.size() == x.size()) {
+    const auto vec = [](const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
+    j["multipliers"] = {{"z_lower", vec(solved->z_lower)}, {"z_upper", vec(solved->z_upper)}, {"lambda", vec(solved->lambda)},
+                        {"row_keys", p.row_keys()}};
+  }
+  return j;
 }
 
 /// X from a solution file written by solution_json, checked against the problem's size.
@@ -210,6 +220,32 @@ inline Eigen::VectorXd read_solution(const std::string& path, const mcmotion::nl
     throw std::invalid_argument("solution '" + path + "' has " + std::to_string(v.size()) + " variables, the problem " +
                                 std::to_string(p.n_variables()) + " (different spline or model settings)");
   return Eigen::Map<const Eigen::VectorXd>(v.data(), v.size());
+}
+
+/// The multipliers of a solution file (solution_json with its solve) for X = `x`: false when the file has
+/// none or they belong to another number of variables; a malformed "multipliers" entry throws.
+inline bool read_multipliers(const std::string& path, const Eigen::VectorXd& x, mcmotion::nlp::SolveResult& out,
+                             std::vector<std::string>& row_keys) {
+  const nlohmann::json j = read_json_file(path, "solution");
+  if (!j.is_object() || !j.contains("multipliers")) return false;
+  std::vector<double> zl, zu, lambda;
+  try {
+    const auto& m = j.at("multipliers");
+    zl = m.at("z_lower").get<std::vector<double>>();
+    zu = m.at("z_upper").get<std::vector<double>>();
+    lambda = m.at("lambda").get<std::vector<double>>();
+    row_keys = m.at("row_keys").get<std::vector<std::string>>();
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument("solution '" + path + "': malformed \"multipliers\" (" + e.what() + ")");
+  }
+  if (lambda.size() != row_keys.size()) throw std::invalid_argument("solution '" + path + "': \"lambda\" and \"row_keys\" differ in size");
+  if (zl.size() != static_cast<std::size_t>(x.size()) || zu.size() != zl.size()) return false;
+  out = mcmotion::nlp::SolveResult{};
+  out.x = x;
+  out.z_lower = Eigen::Map<const Eigen::VectorXd>(zl.data(), static_cast<Eigen::Index>(zl.size()));
+  out.z_upper = Eigen::Map<const Eigen::VectorXd>(zu.data(), static_cast<Eigen::Index>(zu.size()));
+  out.lambda = Eigen::Map<const Eigen::VectorXd>(lambda.data(), static_cast<Eigen::Index>(lambda.size()));
+  return true;
 }
 
 inline std::string study_csv(const std::vector<ScenarioResult>& results) {

@@ -65,9 +65,11 @@ inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const 
     // Start: a given solution file, else the solved scenario with the nearest knee torque (warm start), else the guess.
     Eigen::VectorXd x0;
     const Solved* neighbour = nullptr;
+    Solved from_file;
     if (!opt.initial.empty()) {
       x0 = read_solution(opt.initial, p);
       r.warm_start_from = opt.initial;
+      if (read_multipliers(opt.initial, x0, from_file.result, from_file.row_keys)) neighbour = &from_file;
     } else if (cfg.warm_start) {
       double best = 1e300;
       for (const auto& other : all) {
@@ -137,7 +139,7 @@ inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const 
     const std::string base = folder + "/" + sc.name;
     mcmotion::io::write_file_atomically(base + "_trajectory.csv", trajectory_csv(*sp, sr.x));
     mcmotion::io::write_file_atomically(base + "_skeleton.csv", skeleton_csv(*sp, sr.x));
-    write_json(base + "_solution.json", solution_json(*sp, sr.x));
+    write_json(base + "_solution.json", solution_json(*sp, sr.x, &sr));
     r.solve_time = seconds_since(t0);
     nlohmann::json summary = result_json(r);
     summary["constraint_report"] = r.report;
