@@ -90,9 +90,10 @@ struct Config {
   double stall_relative_change = 1e-5, stall_violation = 1e-6;
   int threads = 2;
   bool warm_start = true;
-  /// a warm start also takes the neighbour's multipliers (Ipopt warm_start_init_point, barrier 1e-6) when
-  /// its rows match (not from the healthy case to a passive-knee one); without them, Sc6 from Sc7 needs
-  /// more than 800 iterations, with them 514
+  /// a warm start also takes the neighbour's (or the --initial file's) multipliers, carried row by row by
+  /// name (nlp::carry_multipliers; also from the healthy case, whose knee torque-limit rows the passive
+  /// cases lack), with Ipopt's warm_start_init_point and barrier 1e-6; without them, Sc6 from Sc7 ran into
+  /// the 800-iteration limit twice, with them 586 iterations
   bool warm_start_multipliers = true;
   /// when a warm-started scenario fails, solve it again from the initial guess: "always", "never", or
   /// "unless_infeasible" (a locally infeasible warm start was never rescued by the guess in our runs, and

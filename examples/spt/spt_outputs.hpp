@@ -163,8 +163,7 @@ inline std::string skeleton_csv(const ScenarioProblem& sp, const Eigen::VectorXd
   return os.str();
 }
 
-/// The solution: X, its control points (coordinate x control point), β, T_f, knots and names.
-/// The solution file: X and what it means (T_f, β, knots, control points per coordinate); with `solved`
+/// The solution file: X, its control points (coordinate x control point), β, T_f, knots and names; with `solved`
 /// (its solve, X = solved->x) also the multipliers and the rows' names, so `--initial` warm-starts
 /// Ipopt as the study's neighbours do.
 inline nlohmann::json solution_json(const ScenarioProblem& sp, const Eigen::VectorXd& x, const mcmotion::nlp::SolveResult* solved = nullptr) {
