@@ -2,8 +2,12 @@
 // degree 5, 10 control points, 3 Gauss nodes per span: 17 samples): values only (f, g) and with
 // derivatives (∇f, sparse Jacobian), beside one double RNEA of the same model in the same run; and the
 // same with the friction and torque-limit terms over whole knot spans (interval mode, issue 8: 5 pieces
-// replace the 15 interior samples of those terms), with Taylor or Chebyshev-interpolated pieces.
+// replace the 15 interior samples of those terms), with Taylor or Chebyshev-interpolated pieces; and the
+// whole-motion certificate of a solution (certify_constraints) beside the fine-grid report (10x samples).
 #include <benchmark/benchmark.h>
+
+#include <mcmotion/nlp/certify.hpp>
+#include <mcmotion/nlp/report.hpp>
 
 #include "../examples/seated_humanoid.hpp"
 
@@ -63,8 +67,21 @@ void BM_EvaluateWithDerivatives(benchmark::State& st) {
   st.counters["nnz"] = f.p.jacobian_nnz();
   st.counters["pieces"] = f.p.has_interval_terms() ? static_cast<double>(f.p.pieces().size()) : 0.0;
 }
+void BM_FineGridReport(benchmark::State& st) {
+  Fixture f(1);
+  for (auto _ : st) benchmark::DoNotOptimize(nlp::check_constraints(f.p, f.x0).max_violation);
+}
+void BM_WholeMotionCertificate(benchmark::State& st) {
+  Fixture f(1);
+  nlp::CertifyOptions o;
+  o.pieces_per_span = static_cast<int>(st.range(0));
+  for (auto _ : st) benchmark::DoNotOptimize(nlp::certify_constraints(f.p, f.x0, o).max_excess);
+  st.counters["pieces"] = static_cast<double>(o.pieces_per_span * f.p.knots().spans().size());
+}
 }  // namespace
 
 BENCHMARK(BM_RneaBaseline);
+BENCHMARK(BM_FineGridReport)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WholeMotionCertificate)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EvaluateValues)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EvaluateWithDerivatives)->Args({1, 0})->Args({2, 0})->Args({1, 1})->Args({1, 2})->Unit(benchmark::kMillisecond);

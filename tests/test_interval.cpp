@@ -1,5 +1,6 @@
 // Constraints over whole pieces of the motion (issue 8): exact derivatives of the Bernstein rows, a
 // solution that holds between the samples where the grid solution does not, truncation and refinement.
+#include <mcmotion/nlp/certify.hpp>
 #include <mcmotion/nlp/ipopt_solver.hpp>
 #include <mcmotion/nlp/report.hpp>
 
@@ -216,6 +217,71 @@ TEST(IntervalMode, SolutionHoldsBetweenSamplesWhereTheGridSolutionDoesNot) {
   EXPECT_LE(cs.max_truncation, 1e-5);
   EXPECT_EQ(cs.interval_gaps, "");
   EXPECT_NEAR(cs.cost, is.cost, 1e-3 * is.cost);
+
+  // The whole-motion certificate (no re-solve) bounds the grid solution's excess from above, tightly, and
+  // certifies the interval solutions (within the solver tolerance and the errors).
+  nlp::CertifyOptions co;
+  co.optimization_bounds = true;  // the limit is the margin's (the model's own limit is far)
+  const nlp::Certificate gc = nlp::certify_constraints(grid, gs.x, co), icert = nlp::certify_constraints(ic, cs.x, co);
+  std::printf("certificate: grid %s\ninterval %s\n", gc.summary().c_str(), icert.summary().c_str());
+  const double ge = gc.excess("torque_limit");
+  EXPECT_GE(ge, gd.worst - 1e-12);
+  // Tight: within twice the interpolation error of the true largest excess, sampled 2000 times on its piece and
+  // 2000 times more finely around the largest sample.
+  const auto& worst = *std::find_if(gc.terms.begin(), gc.terms.end(), [](const nlp::CertifiedTerm& t) { return t.term == "torque_limit"; });
+  auto excess_at = [&](double s) {
+    const auto pv = grid.evaluate_at(gs.x, s);
+    double e = -1e300;
+    for (int r = 0; r < pv.terms[2].size(); ++r) e = std::max({e, pv.terms[2][r] - worst.upper, worst.lower - pv.terms[2][r]});
+    return e;
+  };
+  double sampled = -1e300, best = worst.s0, h = (worst.s1 - worst.s0) / 2000.0;
+  for (int k = 0; k <= 2000; ++k)
+    if (excess_at(worst.s0 + h * k) > sampled) sampled = excess_at(worst.s0 + h * k), best = worst.s0 + h * k;
+  for (int k = -1000; k <= 1000; ++k) sampled = std::max(sampled, excess_at(best + h * k / 1000.0));  // zoom in on the peak
+  ASSERT_EQ(grid.terms()[2]->name(), "torque_limit");
+  std::printf("grid torque excess: certified %.6e, sampled on its piece %.6e, interpolation error %.3e\n", ge, sampled, worst.error);
+  EXPECT_GE(ge, sampled - 1e-12);
+  EXPECT_LE(ge, sampled + 2.0 * worst.error + 1e-9);  // polynomial max ≤ true max + error, plus the added error
+  EXPECT_FALSE(gc.holds(1e-4));
+  EXPECT_LE(icert.excess("torque_limit"), 1e-6 + cs.max_truncation + icert.max_error);
+  EXPECT_LE(icert.excess("friction"), 1e-6 + cs.max_truncation + icert.max_error);
+  EXPECT_GE(icert.excess("contact_placement"), 0.0);  // an equality: its |residual| over the motion
+  EXPECT_LT(icert.max_error, 1e-5);
+  EXPECT_EQ(gc.pieces, 4 * static_cast<int>(grid.knots().spans().size()));
+}
+
+// de Casteljau halves and the branch-and-bound maximum of a polynomial in Bernstein form, against dense
+// sampling of random degree-6 polynomials.
+TEST(Certificate, BernsteinMaximumIsAnUpperBoundWithinTheGap) {
+  std::srand(7);
+  const Eigen::MatrixXd to_bernstein = taylor_to_bernstein_matrix(6);
+  for (int trial = 0; trial < 50; ++trial) {
+    const Eigen::VectorXd mono = Eigen::VectorXd::Random(7);  // coefficients in τ on [−1, 1]
+    const Eigen::VectorXd bern = to_bernstein * mono;
+    auto poly = [&](double tau) {
+      double v = 0.0;
+      for (int m = 6; m >= 0; --m) v = v * tau + mono[m];
+      return v;
+    };
+    Eigen::VectorXd l, r;
+    nlp::detail::de_casteljau_halves(bern, l, r);
+    EXPECT_NEAR(l[0], poly(-1.0), 1e-12);
+    EXPECT_NEAR(l[6], poly(0.0), 1e-12);
+    EXPECT_NEAR(r[6], poly(1.0), 1e-12);
+    double sampled = -1e300;
+    for (int k = 0; k <= 200000; ++k) sampled = std::max(sampled, poly(-1.0 + k / 100000.0));
+    const double bound = nlp::detail::bernstein_maximum(bern, 30, 1e-10);
+    EXPECT_GE(bound, sampled - 1e-12);
+    EXPECT_LE(bound, sampled + 1e-9);
+    EXPECT_GE(bern.maxCoeff(), bound - 1e-15);  // never looser than the hull
+  }
+  // A bad option is refused.
+  Eigen::Vector3d qa, qb;
+  nlp::MotionProblem p = planar::problem(2.0, planar_settings(nlp::Evaluation::Grid), &qa, &qb);
+  nlp::CertifyOptions bad;
+  bad.gap = 0.0;
+  EXPECT_THROW(nlp::certify_constraints(p, planar::initial_guess(p, qa, qb), bad), std::invalid_argument);
 }
 
 // Refinement halves the pieces whose truncation is above the tolerance, and only those.
@@ -288,4 +354,91 @@ TEST(IntervalMode, FocusedPiecesCoverTheNearlyActiveSpans) {
               q.interval_spans().size(), q.knots().spans().size(), q.pieces().size(), d.worst, r.max_truncation, r.refinements, r.cost);
   EXPECT_LE(d.worst, 1e-6 + r.max_truncation) << d.where;
   EXPECT_LE(r.max_truncation, 1e-5);
+}
+
+// The placement band over pieces: the exact placement rows stay at the middle Gauss node of each span, the
+// band |residual| <= tolerance leaves the other nodes and holds over whole pieces. Its Bernstein
+// coefficients enclose the residuals at every instant of a piece (within the truncation), the rows have
+// exact derivatives, and per-term tolerances and margins (m and rad beside N·m) drive refinement and focus.
+TEST(IntervalMode, PlacementBandOverPiecesEnclosesTheResidualsBetweenTheExactRows) {
+  static const human::HumanModel h = seated::model();
+  for (auto poly : kPolynomials) {
+    SCOPED_TRACE(name(poly));
+    nlp::MotionProblemSettings s = humanoid_interval_settings(1, poly);
+    s.nodes_per_span = 3;
+    s.n_ctrl = 7;
+    s.placement_band = 0.01;
+    nlp::MotionProblem grid = seated::problem(h, s);
+    nlp::MotionProblem p = seated::problem(h, s);
+    p.set_evaluation("contact_placement_band", nlp::Evaluation::Interval);
+    int exact = -1, band = -1;
+    for (std::size_t t = 0; t < p.terms().size(); ++t) {
+      if (p.terms()[t]->name() == "contact_placement") exact = static_cast<int>(t);
+      if (p.terms()[t]->name() == "contact_placement_band") band = static_cast<int>(t);
+    }
+    ASSERT_GE(exact, 0);
+    ASSERT_GE(band, 0);
+    auto count = [](nlp::MotionProblem& m, int term, bool on_pieces) {
+      int n = 0;
+      for (const auto& ri : m.row_info()) n += ri.term == term && (ri.piece >= 0) == on_pieces;
+      return n;
+    };
+    const int spans = static_cast<int>(p.knots().spans().size()), dim = p.terms()[band]->dim();
+    ASSERT_EQ(spans, 2);
+    EXPECT_EQ(count(p, exact, false), count(grid, exact, false));
+    EXPECT_EQ(count(p, exact, false), spans * dim);  // the middle node of each span
+    EXPECT_EQ(count(grid, band, false), 2 * spans * dim);
+    EXPECT_EQ(count(p, band, false), 0);
+    EXPECT_EQ(count(p, band, true), dim * (nlp::kIntervalOrder + 1) * static_cast<int>(p.pieces().size()));
+
+    const Eigen::VectorXd x = seated::perturbed_sitting(h, p, 0.05);
+    test::check_derivatives(p, x, 2e-6);
+
+    // Enclosure: on each piece, every residual between its smallest and largest Bernstein coefficient.
+    Eigen::VectorXd g;
+    p.constraints(x, g);
+    const auto tr = p.interval_truncation(x);
+    std::vector<Eigen::VectorXd> lo(p.pieces().size(), Eigen::VectorXd::Constant(dim, 1e300)),
+        hi(p.pieces().size(), Eigen::VectorXd::Constant(dim, -1e300));
+    const auto& rows = p.row_info();
+    for (std::size_t k = 0; k < rows.size(); ++k)
+      if (rows[k].term == band && rows[k].piece >= 0) {
+        lo[rows[k].piece][rows[k].row] = std::min(lo[rows[k].piece][rows[k].row], g[static_cast<Eigen::Index>(k)]);
+        hi[rows[k].piece][rows[k].row] = std::max(hi[rows[k].piece][rows[k].row], g[static_cast<Eigen::Index>(k)]);
+      }
+    double largest = 0.0;
+    for (std::size_t pc = 0; pc < p.pieces().size(); ++pc) {
+      const double e = tr[pc].term_error[band];
+      EXPECT_LE(e, tr[pc].error);
+      for (int k = 0; k <= 50; ++k) {
+        const auto pv = p.evaluate_at(x, p.pieces()[pc].at(-1.0 + k / 25.0));
+        ASSERT_TRUE(pv.ok) << pv.message;
+        for (int r = 0; r < dim; ++r) {
+          EXPECT_GE(pv.terms[band][r], lo[pc][r] - e - 1e-12) << "piece " << pc << " row " << r;
+          EXPECT_LE(pv.terms[band][r], hi[pc][r] + e + 1e-12) << "piece " << pc << " row " << r;
+          largest = std::max(largest, std::abs(pv.terms[band][r]));
+        }
+      }
+    }
+    EXPECT_GT(largest, 1e-3);  // the perturbation moves the contacts: the check is not on zeros
+    std::printf("%s: largest residual %.3e, band truncation %.3e\n", name(poly), largest, tr[0].term_error[band]);
+
+    // Per-term tolerances: only the band's zero tolerance splits every piece; a huge one splits none.
+    nlp::RefineOptions ro;
+    ro.truncation_tolerance = 1e300;
+    ro.term_truncation_tolerance["contact_placement_band"] = 1e300;
+    EXPECT_EQ(p.refine_intervals(x, ro.truncation()), 0);
+    ro.term_truncation_tolerance["contact_placement_band"] = 0.0;
+    EXPECT_EQ(ro.truncation_for("contact_placement_band"), 0.0);
+    EXPECT_EQ(ro.truncation_for("friction"), 1e300);
+    const int before = static_cast<int>(p.pieces().size());
+    EXPECT_EQ(p.refine_intervals(x, ro.truncation()), before);
+    EXPECT_EQ(static_cast<int>(p.pieces().size()), 2 * before);
+    // Focus: a band margin at the band's width puts pieces on every span; negative margins on none.
+    ro.focus_margin = -1.0;
+    ro.term_focus_margin["contact_placement_band"] = 0.01;
+    EXPECT_EQ(p.near_active_spans(x, ro.focus()).size(), static_cast<std::size_t>(spans));
+    ro.term_focus_margin["contact_placement_band"] = -1.0;
+    EXPECT_TRUE(p.near_active_spans(x, ro.focus()).empty());
+  }
 }

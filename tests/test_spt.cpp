@@ -38,6 +38,12 @@ TEST(SptStudy, ThreeScenariosConvergeAndFesReducesHandForces) {
     if (r.knee_torque) {
       EXPECT_LT(r.knee_torque_error, 1e-6);  // eq. 7 holds exactly, between samples too
     }
+    // The whole-motion certificate: accepted, and never below what the fine grid sees (it bounds every instant).
+    EXPECT_LE(r.whole_motion_excess, c.acceptable_violation) << r.certificate;
+    ASSERT_TRUE(r.whole_motion_terms.count("contact_placement") && r.whole_motion_terms.count("friction")) << r.certificate;
+    EXPECT_GE(r.whole_motion_terms.at("contact_placement"), r.placement_violation - 1e-9) << r.certificate;
+    EXPECT_GE(r.whole_motion_terms.at("friction"), r.friction_violation - 1e-9) << r.certificate;
+    EXPECT_LT(r.whole_motion_error, 1e-3) << r.certificate;
   }
   // Sc7 (50 N.m) needs less from the arms than Sc6 (40 N.m).
   EXPECT_LT(results[2].peak_leading, results[1].peak_leading);
@@ -79,6 +85,7 @@ TEST(SptStudy, IntervalTorqueLimitsHoldBetweenSamplesWhereTheGridDoesNot) {
   c.control_points = 10;
   c.torque_limit_margin = 0.0;
   c.hand_grip = "palm";
+  c.interval_terms = {"torque_limit"};  // the torque rows only: what the grid solution gets wrong here
   const spt::Scenario sc{"Sc7", 50.0};
   const mcmotion::nlp::SolverOptions so = spt::solver_options(c);
   auto dense = [](const mcmotion::nlp::MotionProblem& p, const Eigen::VectorXd& x) {
@@ -103,11 +110,7 @@ TEST(SptStudy, IntervalTorqueLimitsHoldBetweenSamplesWhereTheGridDoesNot) {
   auto iv = spt::build_scenario(c, sc);
   mcmotion::nlp::MotionProblem& p = *iv->problem;
   ASSERT_TRUE(p.has_interval_terms());
-  mcmotion::nlp::RefineOptions ro;
-  ro.truncation_tolerance = c.truncation_tolerance;
-  ro.max_rounds = c.max_refinements;
-  ro.focus_margin = c.focus_margin;
-  const mcmotion::nlp::SolveResult is = mcmotion::nlp::solve_refined(p, gs.x, so, ro);
+  const mcmotion::nlp::SolveResult is = mcmotion::nlp::solve_refined(p, gs.x, so, spt::refine_options(c));
   ASSERT_TRUE(is.success) << is.status;
   const auto id = dense(p, is.x);
   const auto it = torque(id);
@@ -125,6 +128,14 @@ TEST(SptStudy, IntervalTorqueLimitsHoldBetweenSamplesWhereTheGridDoesNot) {
   EXPECT_LT(r.knee_torque_error, 1e-6);
   EXPECT_LE(r.max_violation, c.acceptable_violation) << r.report;
   EXPECT_GE(is.cost, gs.cost - 1e-6 * std::abs(gs.cost));  // tighter constraints (by the hull gap)
+  // The whole-motion certificate sees the grid solution's torque excess (at least what the dense check
+  // found) and certifies the interval solution's torques.
+  const mcmotion::nlp::Certificate gc = mcmotion::nlp::certify_constraints(*grid->problem, gs.x);
+  const mcmotion::nlp::Certificate ic = mcmotion::nlp::certify_constraints(p, is.x);
+  std::printf("certificate, torque limits: grid %.4e, interval %.4e (interpolation error %.1e / %.1e)\n", gc.excess("torque_limit"),
+              ic.excess("torque_limit"), gc.max_error, ic.max_error);
+  EXPECT_GE(gc.excess("torque_limit"), gt.violation - 1e-9);
+  EXPECT_LE(ic.excess("torque_limit"), 1e-4 + is.max_truncation + ic.max_error) << ic.summary();
 }
 
 TEST(SptConfig, RejectsBadInput) {
@@ -147,10 +158,17 @@ TEST(SptConfig, RejectsBadInput) {
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"solver": {"stall_relative_change": -1e-6}})")), std::invalid_argument);
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"subject": {"effort_override": {"lumbar_rotation": -1}}})")), std::invalid_argument);
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"scenarios": [{"name": "A"}, {"name": "A"}]})")), std::invalid_argument);
+  EXPECT_THROW(spt::config_from_json(json::parse(R"({"constraints": {"term_truncation_tolerance": {"friction": 0}}})")), std::invalid_argument);
+  EXPECT_THROW(spt::config_from_json(json::parse(R"({"constraints": {"term_focus_margin": {"friction": "wide"}}})")), std::exception);
+  EXPECT_THROW(spt::config_from_json(json::parse(R"({"constraints": {"term_focus_margin": 0.5}})")), std::invalid_argument);
   EXPECT_THROW(spt::load_config("/nonexistent/spt.json"), std::invalid_argument);
   const spt::Config c = spt::config_from_json(json::parse(
       R"({"subject": {"mass": 80}, "solver": {"ipopt_options": {"acceptable_iter": 5, "acceptable_obj_change_tol": 1e-6, "mu_oracle": "loqo"}, "stall_iterations": 12},
+          "constraints": {"term_truncation_tolerance": {"friction": 1e-3}},
           "scenarios": [{"name": "X", "knee_torque": 25}]})"));
+  EXPECT_EQ(spt::refine_options(c).truncation_for("friction"), 1e-3);
+  EXPECT_EQ(spt::refine_options(c).truncation_for("contact_placement_band"), 1e-4);  // merged into the defaults
+  EXPECT_EQ(spt::refine_options(c).truncation_for("torque_limit"), c.truncation_tolerance);
   mcmotion::nlp::SolverOptions so;
   spt::apply_ipopt_options(c, so);
   EXPECT_EQ(so.integer_options.at("acceptable_iter"), 5);

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -101,7 +102,8 @@ struct Config {
   std::string retry_from_guess = "unless_infeasible";
   // Constraints between the samples (issue 8): "grid" or "interval" evaluation of the listed terms.
   std::string evaluation = "grid";
-  std::vector<std::string> interval_terms = {"torque_limit"};
+  /// the placement band over pieces bounds the hands' and feet's drift between the exact rows everywhere
+  std::vector<std::string> interval_terms = {"torque_limit", "contact_placement_band"};
   int interval_pieces = 1;                ///< pieces per knot span to start from
   /// how a piece's rows become polynomials: "taylor" (Taylor<Jet> series) or "chebyshev" (interpolation of
   /// the sample pipeline at Chebyshev nodes; nlp::IntervalPolynomial). Chebyshev: ~50x smaller truncation
@@ -112,6 +114,10 @@ struct Config {
   /// pieces only on the knot spans where an interval row comes within this of its bounds (rows' units, N·m
   /// for torques; re-checked after each solve); < 0: on every span
   double focus_margin = 2.0;
+  /// per-term overrides of the two above for rows in other units (term name -> value): the placement band's
+  /// rows are in m and rad; its focus margin equals the band, so every span gets pieces
+  std::map<std::string, double> term_truncation_tolerance = {{"contact_placement_band", 1e-4}};
+  std::map<std::string, double> term_focus_margin = {{"contact_placement_band", 0.01}};
   /// |residual| bound of an equality term (contact placement: m and rad) in interval mode
   double equality_tolerance = 0.01;
   /// m and rad: at the Gauss nodes without an exact placement row, hands and feet stay within this of their
@@ -157,6 +163,8 @@ struct Config {
     need(placement_band >= 0 && std::isfinite(placement_band), "constraints: placement_band must be >= 0");
     need(truncation_tolerance > 0 && max_refinements >= 0 && equality_tolerance >= 0,
          "constraints: truncation_tolerance > 0, max_refinements >= 0 and equality_tolerance >= 0");
+    for (const auto& [k, v] : term_truncation_tolerance) need(v > 0 && std::isfinite(v), "constraints.term_truncation_tolerance." + k + " must be > 0");
+    for (const auto& [k, v] : term_focus_margin) need(std::isfinite(v), "constraints.term_focus_margin." + k + " must be finite");
     need(!scenarios.empty(), "no scenario");
     std::set<std::string> names;
     for (const auto& s : scenarios) need(names.insert(s.name).second && !s.name.empty(), "scenario names must be unique and non-empty");
@@ -175,6 +183,12 @@ inline void reject_unknown(const json& j, const std::set<std::string>& known, co
 template <typename T>
 void get(const json& j, const char* key, T& value) {
   if (j.contains(key)) value = j.at(key).get<T>();
+}
+/// A name -> value object is merged into the defaults: a file that sets one term keeps the others.
+inline void get(const json& j, const char* key, std::map<std::string, double>& value) {
+  if (!j.contains(key)) return;
+  if (!j.at(key).is_object()) throw std::invalid_argument(std::string("spt config: '") + key + "' must be an object (term: value)");
+  for (const auto& [k, v] : j.at(key).items()) value[k] = v.get<double>();
 }
 
 inline void get_placement(const json& j, const char* key, Placement& p) {
@@ -266,7 +280,8 @@ inline Config config_from_json(const nlohmann::json& j) {
   }
   if (j.contains("constraints")) {
     const auto& s = j["constraints"];
-    detail::reject_unknown(s, {"evaluation", "interval_terms", "interval_pieces", "interval_polynomial", "truncation_tolerance", "max_refinements", "focus_margin", "equality_tolerance", "placement_band"}, "constraints");
+    detail::reject_unknown(s, {"evaluation", "interval_terms", "interval_pieces", "interval_polynomial", "truncation_tolerance", "max_refinements", "focus_margin", "equality_tolerance", "placement_band", "term_truncation_tolerance", "term_focus_margin"}, "constraints");
+    get(s, "term_truncation_tolerance", c.term_truncation_tolerance), get(s, "term_focus_margin", c.term_focus_margin);
     get(s, "focus_margin", c.focus_margin), get(s, "equality_tolerance", c.equality_tolerance), get(s, "placement_band", c.placement_band);
     get(s, "evaluation", c.evaluation), get(s, "interval_terms", c.interval_terms), get(s, "interval_pieces", c.interval_pieces);
     get(s, "interval_polynomial", c.interval_polynomial);
@@ -356,6 +371,8 @@ inline nlohmann::json config_to_json(const Config& c) {
             {"truncation_tolerance", c.truncation_tolerance},
             {"max_refinements", c.max_refinements},
             {"focus_margin", c.focus_margin},
+            {"term_truncation_tolerance", c.term_truncation_tolerance},
+            {"term_focus_margin", c.term_focus_margin},
             {"equality_tolerance", c.equality_tolerance},
             {"placement_band", c.placement_band}}},
           {"scenarios", sc}};

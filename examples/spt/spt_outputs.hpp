@@ -2,9 +2,11 @@
 // Results of SPT scenarios: the per-scenario trajectory CSV, solution JSON (warm starts, re-evaluation)
 // and summary JSON, and the study summary (JSON and CSV). Every file is written atomically.
 #include <iomanip>
+#include <map>
 #include <sstream>
 
 #include <mcmotion/io/atomic_file.hpp>
+#include <mcmotion/nlp/certify.hpp>
 #include <mcmotion/nlp/ipopt_solver.hpp>
 #include <mcmotion/nlp/report.hpp>
 
@@ -31,8 +33,14 @@ struct ScenarioResult {
   Eigen::VectorXd beta;
   std::string report;                  ///< the fine-grid constraint report
   double max_truncation = 0.0;         ///< interval mode: largest Taylor truncation of the interval rows
+  std::map<std::string, double> term_truncation;  ///< the same per interval term, in its rows' units
   int interval_pieces = 0;             ///< interval mode: pieces after refinement (0 in grid mode)
   std::string interval_gaps;           ///< interval mode: what the pieces leave uncovered (nlp::SolveResult)
+  /// whole-motion certificate (nlp::certify_constraints): largest excess over the limits at any instant
+  /// (an equality's |residual|), its row, each term's, the interpolation error included, and the text
+  double whole_motion_excess = 0.0, whole_motion_error = 0.0;
+  std::string whole_motion_worst, certificate;
+  std::map<std::string, double> whole_motion_terms;
 };
 
 inline nlohmann::json optional_json(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
@@ -63,12 +71,15 @@ inline nlohmann::json result_json(const ScenarioResult& r) {
           {"warm_start_from", r.warm_start_from},
           {"interval_pieces", r.interval_pieces},
           {"max_truncation", r.max_truncation},
+          {"term_truncation", r.term_truncation},
           {"interval_gaps", r.interval_gaps},
+          {"whole_motion", {{"max_excess", r.whole_motion_excess}, {"worst", r.whole_motion_worst}, {"terms", r.whole_motion_terms},
+                            {"interpolation_error", r.whole_motion_error}, {"report", r.certificate}}},
           {"beta", std::vector<double>(r.beta.data(), r.beta.data() + r.beta.size())}};
 }
 
 /// Fine-grid quantities of a solution: peak hand forces, knee torque error, placement and friction
-/// violations (the report is the library's check_constraints).
+/// violations (the report is the library's check_constraints); and the whole-motion certificate.
 inline void measure_solution(ScenarioProblem& sp, const Scenario& sc, const Eigen::VectorXd& x, ScenarioResult& r) {
   mcmotion::nlp::MotionProblem& p = *sp.problem;
   const auto& fd = p.distribution();
@@ -90,6 +101,13 @@ inline void measure_solution(ScenarioProblem& sp, const Scenario& sc, const Eige
     if (e.term == "contact_placement") r.placement_violation = std::max(r.placement_violation, e.violation);
     if (e.term == "friction") r.friction_violation = std::max(r.friction_violation, e.violation);
   }
+  const mcmotion::nlp::Certificate cert = mcmotion::nlp::certify_constraints(p, x);
+  r.whole_motion_excess = cert.max_excess;
+  r.whole_motion_worst = cert.worst;
+  r.whole_motion_error = cert.max_error;
+  r.certificate = cert.summary();
+  r.whole_motion_terms.clear();
+  for (const auto& t : cert.terms) r.whole_motion_terms[t.term] = t.excess;
   r.duration = p.duration(x);
   r.beta = p.beta(x);
   r.body_weight = sp.human.model.total_mass() * sp.human.model.gravity().linear.norm();
@@ -252,13 +270,14 @@ inline std::string study_csv(const std::vector<ScenarioResult>& results) {
   os << std::setprecision(8)
      << "name,knee_torque,duration,peak_force_leading_hand,peak_force_trailing_hand,peak_force_leading_hand_percent_bw,"
         "peak_force_trailing_hand_percent_bw,cost,cost_torque,cost_jerk,cost_duration,status,max_violation,placement_violation,"
-        "friction_violation,knee_torque_error,iterations,solve_time\n";
+        "friction_violation,whole_motion_excess,knee_torque_error,iterations,solve_time\n";
   for (const auto& r : results) {
     os << r.name << ',' << (r.knee_torque ? std::to_string(*r.knee_torque) : "") << ',' << r.duration << ',' << r.peak_leading << ','
        << r.peak_trailing << ',' << (r.body_weight > 0 ? 100 * r.peak_leading / r.body_weight : 0) << ','
        << (r.body_weight > 0 ? 100 * r.peak_trailing / r.body_weight : 0) << ',' << r.cost << ',' << r.cost_terms[0] << ','
        << r.cost_terms[1] << ',' << r.cost_terms[2] << ",\"" << r.status << "\"," << r.max_violation << ',' << r.placement_violation
-       << ',' << r.friction_violation << ',' << r.knee_torque_error << ',' << r.iterations << ',' << r.solve_time << '\n';
+       << ',' << r.friction_violation << ',' << r.whole_motion_excess << ',' << r.knee_torque_error << ',' << r.iterations << ','
+       << r.solve_time << '\n';
   }
   return os.str();
 }

@@ -44,6 +44,17 @@ inline mcmotion::nlp::SolverOptions solver_options(const Config& cfg) {
   return so;
 }
 
+/// The study's interval-mode refinement (`constraints` section): tolerances, rounds, focus, per-term overrides.
+inline mcmotion::nlp::RefineOptions refine_options(const Config& cfg) {
+  mcmotion::nlp::RefineOptions ro;
+  ro.truncation_tolerance = cfg.truncation_tolerance;
+  ro.max_rounds = cfg.max_refinements;
+  ro.focus_margin = cfg.focus_margin;
+  ro.term_truncation_tolerance = cfg.term_truncation_tolerance;
+  ro.term_focus_margin = cfg.term_focus_margin;
+  return ro;
+}
+
 /// An accepted scenario, for its neighbours' warm starts: the solution and its rows' names.
 struct Solved {
   mcmotion::nlp::SolveResult result;
@@ -100,19 +111,16 @@ inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const 
       warm = &carried;
     }
     auto attempt = [&](const Eigen::VectorXd& start, ScenarioResult& out, const mcmotion::nlp::SolveResult* with) {
-      mcmotion::nlp::RefineOptions ro;
-      ro.truncation_tolerance = cfg.truncation_tolerance;
-      ro.max_rounds = cfg.max_refinements;
-      ro.focus_margin = cfg.focus_margin;
-      mcmotion::nlp::SolveResult res = mcmotion::nlp::solve_refined(p, start, so, ro, with);
+      mcmotion::nlp::SolveResult res = mcmotion::nlp::solve_refined(p, start, so, refine_options(cfg), with);
       out.max_truncation = res.max_truncation;
+      out.term_truncation = res.term_truncation;
       out.interval_pieces = p.has_interval_terms() ? static_cast<int>(p.pieces().size()) : 0;
       out.interval_gaps = res.interval_gaps;
       out.iterations += res.iterations;
       out.cost = res.cost;
       out.cost_terms = res.cost_terms;
       measure_solution(*sp, sc, res.x, out);
-      out.success = res.success && out.max_violation <= cfg.acceptable_violation;
+      out.success = res.success && out.max_violation <= cfg.acceptable_violation && out.whole_motion_excess <= cfg.acceptable_violation;
       return res;
     };
     mcmotion::nlp::SolveResult sr = attempt(x0, r, warm);
@@ -132,9 +140,12 @@ inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const 
         r.iterations = again.iterations;
       }
     }
+    const bool grid_bad = r.max_violation > cfg.acceptable_violation;
     r.status = r.success ? sr.status
-                         : sr.status + (sr.success ? " but" : ";") + " fine-grid violation " + std::to_string(r.max_violation) + " (" +
-                               r.worst_constraint + ")";
+                         : sr.status + (sr.success ? " but" : ";") +
+                               (grid_bad || r.whole_motion_excess <= cfg.acceptable_violation
+                                    ? " fine-grid violation " + std::to_string(r.max_violation) + " (" + r.worst_constraint + ")"
+                                    : " whole-motion excess " + std::to_string(r.whole_motion_excess) + " (" + r.whole_motion_worst + ")");
     if (!r.interval_gaps.empty()) r.status += "; interval mode: " + r.interval_gaps;
     const std::string base = folder + "/" + sc.name;
     mcmotion::io::write_file_atomically(base + "_trajectory.csv", trajectory_csv(*sp, sr.x));
@@ -154,16 +165,16 @@ inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const 
 }
 
 inline void print_table(const std::vector<ScenarioResult>& rs) {
-  std::printf("\n%-5s %8s %7s %21s %21s %9s %9s %9s %11s %6s %7s  %s\n", "scen", "knee Nm", "T_f s", "leading hand N (%BW)",
-              "trailing hand N (%BW)", "c_torque", "c_jerk", "c_time", "max viol", "iter", "time s", "status");
+  std::printf("\n%-5s %8s %7s %21s %21s %9s %9s %9s %11s %11s %6s %7s  %s\n", "scen", "knee Nm", "T_f s", "leading hand N (%BW)",
+              "trailing hand N (%BW)", "c_torque", "c_jerk", "c_time", "max viol", "whole mot.", "iter", "time s", "status");
   for (const auto& r : rs) {
     const double bw = r.body_weight > 0 ? r.body_weight : 1.0;
     char knee[16];
     if (r.knee_torque) std::snprintf(knee, sizeof knee, "%.1f", *r.knee_torque);
     else std::snprintf(knee, sizeof knee, "healthy");
-    std::printf("%-5s %8s %7.3f %12.1f (%5.1f%%) %12.1f (%5.1f%%) %9.3f %9.3f %9.3f %11.2e %6d %7.1f  %s\n", r.name.c_str(), knee, r.duration,
-                r.peak_leading, 100 * r.peak_leading / bw, r.peak_trailing, 100 * r.peak_trailing / bw, r.cost_terms[0], r.cost_terms[1],
-                r.cost_terms[2], r.max_violation, r.iterations, r.solve_time, r.status.c_str());
+    std::printf("%-5s %8s %7.3f %12.1f (%5.1f%%) %12.1f (%5.1f%%) %9.3f %9.3f %9.3f %11.2e %11.2e %6d %7.1f  %s\n", r.name.c_str(), knee,
+                r.duration, r.peak_leading, 100 * r.peak_leading / bw, r.peak_trailing, 100 * r.peak_trailing / bw, r.cost_terms[0],
+                r.cost_terms[1], r.cost_terms[2], r.max_violation, r.whole_motion_excess, r.iterations, r.solve_time, r.status.c_str());
   }
 }
 

@@ -57,6 +57,7 @@ struct SolveResult {
   Eigen::Vector3d cost_terms = Eigen::Vector3d::Zero();
   double max_violation = 0.0;  ///< at the returned X on the optimization samples
   double max_truncation = 0.0; ///< interval mode: largest truncation of the interval rows at X (solve_refined)
+  std::map<std::string, double> term_truncation;  ///< the same per interval term, in its rows' units
   int refinements = 0;         ///< interval mode: re-solves after splitting pieces (solve_refined)
   /// interval mode (solve_refined): empty when every piece's truncation is within the tolerance and every
   /// knot span where an interval row is nearly active has pieces; otherwise what is left uncovered (the
@@ -298,6 +299,25 @@ struct RefineOptions {
   /// >= 0: pieces only on the knot spans where an interval row comes within this distance of its bounds
   /// (checked at the start and after every solve; the other spans keep grid rows); < 0: every span
   double focus_margin = -1.0;
+  /// Per-term overrides (term name -> value) for terms in other units, e.g. placement rows in m and rad
+  /// beside torques in N·m. A negative focus margin for a term: its rows never call for pieces.
+  std::map<std::string, double> term_truncation_tolerance, term_focus_margin;
+
+  double truncation_for(const std::string& term) const { return lookup(term_truncation_tolerance, term, truncation_tolerance); }
+  double focus_for(const std::string& term) const { return lookup(term_focus_margin, term, focus_margin); }
+  /// The two as callables for MotionProblem (they refer to these options: use them while the options live).
+  MotionProblem::TermValue truncation() const {
+    return [this](const std::string& t) { return truncation_for(t); };
+  }
+  MotionProblem::TermValue focus() const {
+    return [this](const std::string& t) { return focus_for(t); };
+  }
+
+ private:
+  static double lookup(const std::map<std::string, double>& m, const std::string& k, double fallback) {
+    const auto it = m.find(k);
+    return it == m.end() ? fallback : it->second;
+  }
 };
 
 /// \brief Interval mode with a truncation check (issue 8): solves; then adds pieces on the spans where the
@@ -309,7 +329,17 @@ struct RefineOptions {
 /// truncation; a grid-only problem is solved once.
 inline SolveResult solve_refined(MotionProblem& problem, const Eigen::VectorXd& x0, const SolverOptions& options,
                                  const RefineOptions& refine = {}, const SolveResult* warm = nullptr) {
-  if (problem.has_interval_terms() && refine.focus_margin >= 0.0) problem.set_interval_spans(problem.near_active_spans(x0, refine.focus_margin));
+  SolveResult carried;
+  if (problem.has_interval_terms() && refine.focus_margin >= 0.0) {
+    // The warm start's multipliers belong to the rows before the focus: carry them by row key.
+    const bool carry = warm && warm->lambda.size() == problem.n_constraints();
+    const std::vector<std::string> before = carry ? problem.row_keys() : std::vector<std::string>();
+    problem.set_interval_spans(problem.near_active_spans(x0, refine.focus()));
+    if (carry) {
+      carried = carry_multipliers(*warm, before, problem.row_keys());
+      warm = &carried;
+    }
+  }
   SolveResult r = solve(problem, x0, options, warm && warm->lambda.size() == problem.n_constraints() ? warm : nullptr);
   if (!problem.has_interval_terms()) return r;
   while (r.refinements < refine.max_rounds) {
@@ -327,14 +357,14 @@ inline SolveResult solve_refined(MotionProblem& problem, const Eigen::VectorXd& 
     bool changed = false;
     if (refine.focus_margin >= 0.0) {
       std::set<int> spans = problem.interval_spans();
-      for (int sp : problem.near_active_spans(r.x, refine.focus_margin)) spans.insert(sp);
+      for (int sp : problem.near_active_spans(r.x, refine.focus())) spans.insert(sp);
       if (spans != problem.interval_spans()) {
         problem.set_interval_spans(spans, &parent);
         changed = true;
       }
     }
     if (!changed) {
-      changed = problem.refine_intervals(r.x, refine.truncation_tolerance, 16, &halving) > 0;
+      changed = problem.refine_intervals(r.x, refine.truncation(), 16, &halving) > 0;
       parent = halving;
     }
     if (!changed) break;
@@ -360,12 +390,17 @@ inline SolveResult solve_refined(MotionProblem& problem, const Eigen::VectorXd& 
   int above = 0;
   for (const auto& t : problem.interval_truncation(r.x)) {
     r.max_truncation = std::max(r.max_truncation, t.error);
-    above += !(t.error <= refine.truncation_tolerance);
+    for (std::size_t k = 0; k < t.term_error.size(); ++k)
+      if (problem.evaluation(static_cast<int>(k)) == Evaluation::Interval) {
+        double& m = r.term_truncation[problem.terms()[k]->name()];
+        m = std::max(m, t.term_error[k]);
+      }
+    above += !problem.within(t, refine.truncation());
   }
-  if (above) r.interval_gaps = std::to_string(above) + " piece(s) with truncation above " + std::to_string(refine.truncation_tolerance);
+  if (above) r.interval_gaps = std::to_string(above) + " piece(s) with truncation above its tolerance";
   if (refine.focus_margin >= 0.0) {
     int missing = 0;
-    for (int sp : problem.near_active_spans(r.x, refine.focus_margin)) missing += !problem.interval_spans().count(sp);
+    for (int sp : problem.near_active_spans(r.x, refine.focus())) missing += !problem.interval_spans().count(sp);
     if (missing) r.interval_gaps += (above ? "; " : "") + std::to_string(missing) + " nearly active knot span(s) without pieces";
   }
   return r;

@@ -28,6 +28,7 @@
 /// refine_intervals() halves the pieces where that is too large.
 
 #include <chrono>
+#include <functional>
 #include <map>
 #include <set>
 #include <thread>
@@ -342,8 +343,11 @@ class MotionProblem {
   struct PieceTruncation {
     int piece;
     double s0, s1, error;
-    std::string where;  ///< term and row of the largest error
+    std::string where;                ///< term and row of the largest error
+    std::vector<double> term_error;   ///< largest error of each term's rows (as terms(); 0 for grid terms)
   };
+  /// A value for each constraint term, by name: tolerances and margins in the term's own units.
+  using TermValue = std::function<double(const std::string& term)>;
   std::vector<PieceTruncation> interval_truncation(const VectorX& x, int points = 9) {
     build_layout();
     std::vector<PieceTruncation> out;
@@ -353,10 +357,11 @@ class MotionProblem {
     const Eigen::MatrixXd P = control_points(x);
     const VectorX bt = beta(x);
     for (int p = 0; p < static_cast<int>(pieces_.size()); ++p) {
-      PieceTruncation tr{p, pieces_[p].s0, pieces_[p].s1, 0.0, ""};
+      PieceTruncation tr{p, pieces_[p].s0, pieces_[p].s1, 0.0, "", std::vector<double>(terms_.size(), 0.0)};
       Eigen::MatrixXd C;
       if (!piece_monomials(p, P, duration(x), bt, ws, C, tr.where)) {
         tr.error = std::numeric_limits<double>::infinity();
+        for (int t : interval_terms_) tr.term_error[t] = tr.error;
         out.push_back(tr);
         continue;
       }
@@ -369,6 +374,7 @@ class MotionProblem {
             double poly = 0.0;
             for (int m = kIntervalOrder; m >= 0; --m) poly = poly * tau + C(r, m);
             const double e = pv.ok ? std::abs(poly - pv.terms[t][i]) : std::numeric_limits<double>::infinity();
+            if (e > tr.term_error[t] || !(e == e)) tr.term_error[t] = e;
             if (e > tr.error || !(e == e)) {
               tr.error = e;
               tr.where = terms_[t]->name() + " " + terms_[t]->row_label(i);
@@ -411,10 +417,22 @@ class MotionProblem {
     layout_valid_ = false;
   }
   const std::set<int>& interval_spans() const { return piece_spans_; }
+  /// \brief Whether every term's truncation on a piece is within that term's tolerance.
+  bool within(const PieceTruncation& tr, const TermValue& tolerance) const {
+    for (int t : interval_terms_)
+      if (!(tr.term_error[t] <= tolerance(terms_[t]->name()))) return false;
+    return true;
+  }
 
   /// \brief Knot spans where some interval-mode row comes within `margin` of its bounds (or beyond), on
   /// `points` times per span: where whole-interval rows matter. Bounds are the optimization bounds.
   std::set<int> near_active_spans(const VectorX& x, double margin, int points = 20) const {
+    return near_active_spans(x, [margin](const std::string&) { return margin; }, points);
+  }
+  /// \brief The same with a margin per term (in its rows' units); a negative margin leaves the term out.
+  std::set<int> near_active_spans(const VectorX& x, const TermValue& margin, int points = 20) const {
+    std::vector<double> m(terms_.size());
+    for (std::size_t t = 0; t < terms_.size(); ++t) m[t] = margin(terms_[t]->name());
     std::set<int> out;
     for (int sp : knots_.spans()) {
       for (int k = 0; k <= points && !out.count(sp); ++k) {
@@ -425,11 +443,11 @@ class MotionProblem {
           break;
         }
         for (std::size_t t = 0; t < terms_.size() && !out.count(sp); ++t) {
-          if (modes_[t] != Evaluation::Interval || pv.terms[t].size() == 0) continue;
+          if (modes_[t] != Evaluation::Interval || pv.terms[t].size() == 0 || m[t] < 0.0) continue;
           VectorX lo, hi;
           terms_[t]->bounds(lo, hi);
           for (int r = 0; r < lo.size(); ++r)
-            if (pv.terms[t][r] < lo[r] + margin || pv.terms[t][r] > hi[r] - margin) {
+            if (pv.terms[t][r] < lo[r] + m[t] || pv.terms[t][r] > hi[r] - m[t]) {
               out.insert(sp);
               break;
             }
@@ -443,6 +461,11 @@ class MotionProblem {
   /// span); returns how many were split. The constraint layout changes: re-solve from x afterwards.
   /// `parent`, if given, receives the old index of every new piece.
   int refine_intervals(const VectorX& x, double tolerance, int max_per_span = 16, std::vector<int>* parent = nullptr) {
+    return refine_intervals(x, [tolerance](const std::string&) { return tolerance; }, max_per_span, parent);
+  }
+  /// \brief The same with a tolerance per term (in its rows' units): a piece is halved when any term's
+  /// truncation on it exceeds that term's tolerance.
+  int refine_intervals(const VectorX& x, const TermValue& tolerance, int max_per_span = 16, std::vector<int>* parent = nullptr) {
     const auto tr = interval_truncation(x);
     std::map<int, int> per_span;
     for (const auto& pc : pieces_) ++per_span[pc.span];
@@ -451,7 +474,7 @@ class MotionProblem {
     int split = 0;
     for (std::size_t p = 0; p < pieces_.size(); ++p) {
       const IntervalPiece& pc = pieces_[p];
-      if (p < tr.size() && !(tr[p].error <= tolerance) && per_span[pc.span] < max_per_span) {
+      if (p < tr.size() && !within(tr[p], tolerance) && per_span[pc.span] < max_per_span) {
         refined.push_back(make_piece(knots_, pc.span, pc.s0, pc.center(), kIntervalOrder));
         refined.push_back(make_piece(knots_, pc.span, pc.center(), pc.s1, kIntervalOrder));
         ++per_span[pc.span];
@@ -571,7 +594,7 @@ class MotionProblem {
       if (modes_[t] != Evaluation::Interval) continue;
       bool everywhere = true;  // active at every interior sample, or meant to hold everywhere
       for (int k = 1; k + 1 < n_samples(); ++k) everywhere = everywhere && terms_[t]->active(info(k));
-      everywhere = everywhere || terms_[t]->check_everywhere();
+      everywhere = everywhere || terms_[t]->holds_everywhere();
       if (!everywhere)
         throw std::invalid_argument("motion problem: term '" + terms_[t]->name() +
                                     "' is imposed at some samples only (e.g. an end posture); it has no interval evaluation");

@@ -85,6 +85,9 @@ class ConstraintTerm {
   /// Whether the fine-grid report checks the term at a time between the samples (default: where it is
   /// active; terms imposed at a subset of the samples but meant to hold everywhere return true).
   virtual bool check_everywhere() const { return false; }
+  /// Whether the bounds are meant to hold at every instant, so an interval evaluation may impose them over
+  /// whole pieces (default: check_everywhere()).
+  virtual bool holds_everywhere() const { return check_everywhere(); }
   virtual std::string row_label(int row) const { return std::to_string(row); }
   virtual void calc(const SampleView<double>& view, Eigen::Ref<Eigen::VectorXd> out) const = 0;
   virtual void calc(const SampleView<Jet>& view, Eigen::Ref<Eigen::Matrix<Jet, Eigen::Dynamic, 1>> out) const = 0;
@@ -227,6 +230,9 @@ class ContactPlacementBand : public ContactPlacementConstraint {
   }
   std::string name() const override { return "contact_placement_band"; }
   bool check_everywhere() const override { return false; }  // contact_placement reports the residuals everywhere
+  /// |residual| <= tolerance holds everywhere when the contact does: over pieces it bounds the placement
+  /// between the exact rows (issue 8), which stay on the grid.
+  bool holds_everywhere() const override { return true; }
   bool active(const SampleInfo& i) const override { return !i.first && !i.last && i.node != i.nodes_per_span / 2; }
   void bounds(Eigen::VectorXd& lo, Eigen::VectorXd& hi) const override {
     lo.setConstant(dim(), -tolerance_);

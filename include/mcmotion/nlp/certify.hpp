@@ -1,0 +1,192 @@
+#pragma once
+/// \file
+/// \brief Whole-motion certificate of a solution (issue 8), without re-solving: every constraint that holds
+/// over the motion is bounded at every instant, not only at grid points. Each knot span is cut into pieces;
+/// on a piece each row is interpolated at the Chebyshev nodes (double pipeline), the interpolant's Bernstein
+/// coefficients are subdivided (de Casteljau, branch and bound) until its maximum and minimum are known to
+/// `gap`, and the interpolation error, measured between the nodes, is added. The result bounds each row's
+/// excess over its limits (its |residual| for an equality) over the whole motion; where a grid solution
+/// fails it, the interval mode (solve_refined) repairs it. The error term is measured, not proven.
+
+#include <limits>
+#include <sstream>
+
+#include "mcmotion/nlp/motion_problem.hpp"
+
+namespace mcmotion {
+namespace nlp {
+
+struct CertifyOptions {
+  int pieces_per_span = 4;  ///< interpolation pieces per knot span
+  int check_points = 9;     ///< times per piece (none a node) where the interpolation error is measured
+  int max_depth = 24;       ///< Bernstein halvings of a piece (the hull gap falls 4x per halving)
+  double gap = 1e-9;        ///< the row maximum and minimum are bounded to within this (rows' units)
+  bool optimization_bounds = false;  ///< against the optimization bounds (with margins), not the true limits
+};
+
+/// One term's worst row over the whole motion.
+struct CertifiedTerm {
+  std::string term, row;
+  double s0 = 0.0, s1 = 0.0;      ///< piece where the bound is reached
+  double lower = 0.0, upper = 0.0;  ///< limits (check_bounds)
+  double low = 0.0, high = 0.0;   ///< certified enclosure of the row on that piece (error included)
+  double excess = 0.0;            ///< max(lower − low, high − upper, 0): no instant of the motion violates more
+  double margin = 0.0;            ///< min(low − lower, upper − high) for an inequality (< 0: −excess); 0 for an equality
+  double error = 0.0;             ///< interpolation error of the term on its worst piece (included above)
+};
+
+struct Certificate {
+  std::vector<CertifiedTerm> terms;  ///< one per term checked over the motion, in the problem's order
+  double max_excess = 0.0;
+  std::string worst;                 ///< term and row of max_excess
+  double max_error = 0.0;            ///< largest interpolation error of any row
+  int pieces = 0;
+  std::vector<std::string> failures;  ///< times where the force distribution failed (no certificate)
+
+  bool holds(double tolerance) const { return failures.empty() && max_excess <= tolerance; }
+  /// Certified excess of the term called `name` (−1 if it is not checked).
+  double excess(const std::string& name) const {
+    for (const auto& t : terms)
+      if (t.term == name) return t.excess;
+    return -1.0;
+  }
+  std::string summary() const {
+    std::ostringstream os;
+    os << "whole motion (" << pieces << " pieces): max excess " << max_excess;
+    if (!worst.empty()) os << " (" << worst << ")";
+    os << ", interpolation error <= " << max_error;
+    for (const auto& t : terms)
+      os << "\n  " << t.term << ": " << t.row << " in [" << t.low << ", " << t.high << "] on s in [" << t.s0 << ", " << t.s1
+         << "], limits [" << t.lower << ", " << t.upper << "], excess " << t.excess;
+    for (const auto& f : failures) os << "\n  failure: " << f;
+    return os.str();
+  }
+};
+
+namespace detail {
+/// Bernstein coefficients of the two halves of a polynomial given by its Bernstein coefficients.
+inline void de_casteljau_halves(const Eigen::VectorXd& b, Eigen::VectorXd& left, Eigen::VectorXd& right) {
+  const int n = static_cast<int>(b.size());
+  Eigen::VectorXd w = b;
+  left.resize(n);
+  right.resize(n);
+  for (int k = 0; k < n; ++k) {
+    left[k] = w[0];
+    right[n - 1 - k] = w[n - 1 - k];
+    for (int i = 0; i + 1 < n - k; ++i) w[i] = 0.5 * (w[i] + w[i + 1]);
+  }
+}
+
+/// Upper bound of the maximum over [0, 1] of the polynomial with Bernstein coefficients b, within `gap` of the
+/// true maximum unless `depth` halvings (or 4096 boxes) come first: branch and bound on the hull property
+/// (the largest coefficient bounds a box; the end coefficients are attained values).
+inline double bernstein_maximum(const Eigen::VectorXd& b, int depth, double gap) {
+  struct Box {
+    Eigen::VectorXd b;
+    int depth;
+  };
+  const Eigen::Index n = b.size();
+  double attained = std::max(b[0], b[n - 1]), upper = attained;
+  std::vector<Box> stack{{b, 0}};
+  for (int boxes = 0; !stack.empty(); ++boxes) {
+    Box box = std::move(stack.back());
+    stack.pop_back();
+    const double hull = box.b.maxCoeff();
+    if (hull <= attained + gap || box.depth >= depth || boxes >= 4096) {
+      upper = std::max(upper, hull);
+      continue;
+    }
+    Eigen::VectorXd l, r;
+    de_casteljau_halves(box.b, l, r);
+    attained = std::max(attained, l[n - 1]);
+    stack.push_back({std::move(l), box.depth + 1});
+    stack.push_back({std::move(r), box.depth + 1});
+  }
+  return upper;
+}
+}  // namespace detail
+
+/// \brief Bounds every row of every term that holds over the motion (the terms the fine-grid report checks
+/// between samples, end conditions excluded) at every instant of the motion at x.
+inline Certificate certify_constraints(const MotionProblem& p, const Eigen::VectorXd& x, const CertifyOptions& o = {}) {
+  if (o.pieces_per_span < 1 || o.check_points < 2 || o.max_depth < 0 || !(o.gap > 0.0))
+    throw std::invalid_argument("certify_constraints: need pieces_per_span >= 1, check_points >= 2, max_depth >= 0, gap > 0");
+  constexpr int K = kIntervalOrder;
+  const Eigen::VectorXd nodes = chebyshev_nodes(K);
+  const Eigen::MatrixXd to_bernstein = taylor_to_bernstein_matrix(K) * interpolation_to_monomial_matrix(nodes);
+  const Eigen::MatrixXd to_monomial = interpolation_to_monomial_matrix(nodes);
+  Certificate out;
+  const std::size_t nt = p.terms().size();
+  std::vector<bool> seen(nt, false);
+  std::vector<CertifiedTerm> worst(nt);
+  std::vector<double> key(nt, 0.0);  // signed excess of the worst row so far
+  std::vector<Eigen::VectorXd> lo(nt), hi(nt);
+  for (std::size_t t = 0; t < nt; ++t) {
+    if (o.optimization_bounds) p.terms()[t]->bounds(lo[t], hi[t]);
+    else p.terms()[t]->check_bounds(lo[t], hi[t]);
+  }
+  for (int span : p.knots().spans()) {
+    const double a = p.knots()[span], w = (p.knots()[span + 1] - a) / o.pieces_per_span;
+    for (int k = 0; k < o.pieces_per_span; ++k, ++out.pieces) {
+      const double s0 = a + k * w, s1 = s0 + w, c = 0.5 * (s0 + s1), r = 0.5 * w;
+      std::vector<MotionProblem::PointValues> at_nodes;
+      bool ok = true;
+      for (int n = 0; n <= K && ok; ++n) {
+        at_nodes.push_back(p.evaluate_at(x, c + r * nodes[n]));
+        if (!at_nodes.back().ok) {
+          out.failures.push_back("s = " + std::to_string(c + r * nodes[n]) + ": " + at_nodes.back().message);
+          ok = false;
+        }
+      }
+      std::vector<MotionProblem::PointValues> between;
+      for (int m = 0; m < o.check_points && ok; ++m) {
+        const double tau = -1.0 + 2.0 * (m + 0.5) / o.check_points;  // midpoints: never ±1 (end terms), never a node
+        between.push_back(p.evaluate_at(x, c + r * tau));
+        if (!between.back().ok) {
+          out.failures.push_back("s = " + std::to_string(c + r * tau) + ": " + between.back().message);
+          ok = false;
+        }
+      }
+      if (!ok) continue;
+      for (std::size_t t = 0; t < nt; ++t) {
+        if (at_nodes[0].terms[t].size() == 0) continue;  // not imposed between samples (an end condition)
+        for (int row = 0; row < p.terms()[t]->dim(); ++row) {
+          Eigen::VectorXd y(K + 1);
+          for (int n = 0; n <= K; ++n) y[n] = at_nodes[n].terms[t][row];
+          const Eigen::VectorXd mono = to_monomial * y, bern = to_bernstein * y;
+          double error = 0.0;
+          for (int m = 0; m < o.check_points; ++m) {
+            const double tau = -1.0 + 2.0 * (m + 0.5) / o.check_points;
+            double poly = 0.0;
+            for (int i = K; i >= 0; --i) poly = poly * tau + mono[i];
+            error = std::max(error, std::abs(poly - between[m].terms[t][row]));
+          }
+          const double high = detail::bernstein_maximum(bern, o.max_depth, o.gap) + error;
+          const double low = -detail::bernstein_maximum(-bern, o.max_depth, o.gap) - error;
+          // Signed: > 0 violates; an equality row's is its |residual| bound, an inequality's the closest approach.
+          const double signed_excess = std::max(high - hi[t][row], lo[t][row] - low);
+          out.max_error = std::max(out.max_error, error);
+          if (!seen[t] || signed_excess > key[t] || !(signed_excess == signed_excess)) {
+            worst[t] = CertifiedTerm{p.terms()[t]->name(), p.terms()[t]->row_label(row), s0, s1, lo[t][row], hi[t][row], low, high,
+                                     std::max(signed_excess, 0.0), lo[t][row] == hi[t][row] ? 0.0 : -signed_excess, error};
+            key[t] = signed_excess;
+            seen[t] = true;
+          }
+        }
+      }
+    }
+  }
+  for (std::size_t t = 0; t < nt; ++t) {
+    if (!seen[t]) continue;
+    out.terms.push_back(worst[t]);
+    if (worst[t].excess > out.max_excess || !(worst[t].excess == worst[t].excess)) {
+      out.max_excess = worst[t].excess;
+      out.worst = worst[t].term + " " + worst[t].row;
+    }
+  }
+  if (!out.failures.empty()) out.max_excess = std::numeric_limits<double>::infinity();
+  return out;
+}
+
+}  // namespace nlp
+}  // namespace mcmotion
