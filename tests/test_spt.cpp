@@ -161,6 +161,8 @@ TEST(SptConfig, RejectsBadInput) {
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"constraints": {"term_truncation_tolerance": {"friction": 0}}})")), std::invalid_argument);
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"constraints": {"term_focus_margin": {"friction": "wide"}}})")), std::exception);
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"constraints": {"term_focus_margin": 0.5}})")), std::invalid_argument);
+  EXPECT_THROW(spt::config_from_json(json::parse(R"({"constraints": {"evaluation": "interval", "placement_band": 0}})")), std::invalid_argument);
+  EXPECT_NO_THROW(spt::config_from_json(json::parse(R"({"constraints": {"placement_band": 0}})")));  // grid mode: no band needed
   EXPECT_THROW(spt::load_config("/nonexistent/spt.json"), std::invalid_argument);
   const spt::Config c = spt::config_from_json(json::parse(
       R"({"subject": {"mass": 80}, "solver": {"ipopt_options": {"acceptable_iter": 5, "acceptable_obj_change_tol": 1e-6, "mu_oracle": "loqo"}, "stall_iterations": 12},

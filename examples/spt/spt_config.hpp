@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <fstream>
 #include <map>
 #include <optional>
@@ -158,6 +159,9 @@ struct Config {
     for (const auto& [k, v] : ipopt_options.items())
       need(v.is_string() || v.is_number(), "solver.ipopt_options." + k + " must be a string or a number");
     need(evaluation == "grid" || evaluation == "interval", "constraints.evaluation must be \"grid\" or \"interval\"");
+    need(evaluation == "grid" || placement_band > 0 ||
+             std::find(interval_terms.begin(), interval_terms.end(), "contact_placement_band") == interval_terms.end(),
+         "constraints.interval_terms lists contact_placement_band but placement_band is 0 (no band to put over pieces)");
     need(interval_pieces >= 1 && interval_pieces <= 16, "constraints.interval_pieces must be in 1..16");
     need(interval_polynomial == "taylor" || interval_polynomial == "chebyshev", "constraints.interval_polynomial must be \"taylor\" or \"chebyshev\"");
     need(placement_band >= 0 && std::isfinite(placement_band), "constraints: placement_band must be >= 0");
