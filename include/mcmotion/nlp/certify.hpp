@@ -8,6 +8,7 @@
 /// excess over its limits (its |residual| for an equality) over the whole motion; where a grid solution
 /// fails it, the interval mode (solve_refined) repairs it. The error term is measured, not proven.
 
+#include <algorithm>
 #include <limits>
 #include <sstream>
 
@@ -149,7 +150,9 @@ inline Certificate certify_constraints(const MotionProblem& p, const Eigen::Vect
       }
       if (!ok) continue;
       for (std::size_t t = 0; t < nt; ++t) {
-        if (at_nodes[0].terms[t].size() == 0) continue;  // not imposed between samples (an end condition)
+        // Only terms imposed at every point of the piece (not an end condition, not a term tied to some times).
+        const auto present = [t](const MotionProblem::PointValues& v) { return v.terms[t].size() != 0; };
+        if (!std::all_of(at_nodes.begin(), at_nodes.end(), present) || !std::all_of(between.begin(), between.end(), present)) continue;
         for (int row = 0; row < p.terms()[t]->dim(); ++row) {
           Eigen::VectorXd y(K + 1);
           for (int n = 0; n <= K; ++n) y[n] = at_nodes[n].terms[t][row];
