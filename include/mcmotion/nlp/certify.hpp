@@ -4,9 +4,10 @@
 /// over the motion is bounded at every instant, not only at grid points. Each knot span is cut into pieces;
 /// on a piece each row is interpolated at the Chebyshev nodes (double pipeline), the interpolant's Bernstein
 /// coefficients are subdivided (de Casteljau, branch and bound) until its maximum and minimum are known to
-/// `gap`, and the interpolation error, measured between the nodes, is added. The result bounds each row's
-/// excess over its limits (its |residual| for an equality) over the whole motion; where a grid solution
-/// fails it, the interval mode (solve_refined) repairs it. The error term is measured, not proven.
+/// `gap`, and the interpolation error, measured at the piece ends and between the nodes, is added. The
+/// result bounds each row's excess over its limits (its |residual| for an equality) over the whole motion;
+/// where a grid solution fails it, the interval mode (solve_refined) repairs it. The error term is
+/// measured, not proven.
 
 #include <algorithm>
 #include <limits>
@@ -19,7 +20,6 @@ namespace nlp {
 
 struct CertifyOptions {
   int pieces_per_span = 4;  ///< interpolation pieces per knot span
-  int check_points = 9;     ///< times per piece (none a node) where the interpolation error is measured
   int max_depth = 24;       ///< Bernstein halvings of a piece (the hull gap falls 4x per halving)
   double gap = 1e-9;        ///< the row maximum and minimum are bounded to within this (rows' units)
   bool optimization_bounds = false;  ///< against the optimization bounds (with margins), not the true limits
@@ -110,10 +110,14 @@ inline double bernstein_maximum(const Eigen::VectorXd& b, int depth, double gap)
 /// \brief Bounds every row of every term that holds over the motion (the terms the fine-grid report checks
 /// between samples, end conditions excluded) at every instant of the motion at x.
 inline Certificate certify_constraints(const MotionProblem& p, const Eigen::VectorXd& x, const CertifyOptions& o = {}) {
-  if (o.pieces_per_span < 1 || o.check_points < 2 || o.max_depth < 0 || !(o.gap > 0.0))
-    throw std::invalid_argument("certify_constraints: need pieces_per_span >= 1, check_points >= 2, max_depth >= 0, gap > 0");
+  if (o.pieces_per_span < 1 || o.max_depth < 0 || !(o.gap > 0.0))
+    throw std::invalid_argument("certify_constraints: need pieces_per_span >= 1, max_depth >= 0, gap > 0");
   constexpr int K = kIntervalOrder;
   const Eigen::VectorXd nodes = chebyshev_nodes(K);
+  // Where the interpolation error is measured: the piece ends (where it peaks for Chebyshev nodes) and
+  // midway between consecutive nodes; none is a node.
+  std::vector<double> checks{-1.0, 1.0};
+  for (int n = 0; n < K; ++n) checks.push_back(0.5 * (nodes[n] + nodes[n + 1]));
   const Eigen::MatrixXd to_bernstein = taylor_to_bernstein_matrix(K) * interpolation_to_monomial_matrix(nodes);
   const Eigen::MatrixXd to_monomial = interpolation_to_monomial_matrix(nodes);
   Certificate out;
@@ -140,11 +144,10 @@ inline Certificate certify_constraints(const MotionProblem& p, const Eigen::Vect
         }
       }
       std::vector<MotionProblem::PointValues> between;
-      for (int m = 0; m < o.check_points && ok; ++m) {
-        const double tau = -1.0 + 2.0 * (m + 0.5) / o.check_points;  // midpoints: never ±1 (end terms), never a node
-        between.push_back(p.evaluate_at(x, c + r * tau));
+      for (std::size_t m = 0; m < checks.size() && ok; ++m) {
+        between.push_back(p.evaluate_at(x, c + r * checks[m]));
         if (!between.back().ok) {
-          out.failures.push_back("s = " + std::to_string(c + r * tau) + ": " + between.back().message);
+          out.failures.push_back("s = " + std::to_string(c + r * checks[m]) + ": " + between.back().message);
           ok = false;
         }
       }
@@ -158,10 +161,9 @@ inline Certificate certify_constraints(const MotionProblem& p, const Eigen::Vect
           for (int n = 0; n <= K; ++n) y[n] = at_nodes[n].terms[t][row];
           const Eigen::VectorXd mono = to_monomial * y, bern = to_bernstein * y;
           double error = 0.0;
-          for (int m = 0; m < o.check_points; ++m) {
-            const double tau = -1.0 + 2.0 * (m + 0.5) / o.check_points;
+          for (std::size_t m = 0; m < checks.size(); ++m) {
             double poly = 0.0;
-            for (int i = K; i >= 0; --i) poly = poly * tau + mono[i];
+            for (int i = K; i >= 0; --i) poly = poly * checks[m] + mono[i];
             error = std::max(error, std::abs(poly - between[m].terms[t][row]));
           }
           const double high = detail::bernstein_maximum(bern, o.max_depth, o.gap) + error;
