@@ -118,8 +118,8 @@ inline Certificate certify_constraints(const MotionProblem& p, const Eigen::Vect
   // midway between consecutive nodes; none is a node.
   std::vector<double> checks{-1.0, 1.0};
   for (int n = 0; n < K; ++n) checks.push_back(0.5 * (nodes[n] + nodes[n + 1]));
-  const Eigen::MatrixXd to_bernstein = taylor_to_bernstein_matrix(K) * interpolation_to_monomial_matrix(nodes);
   const Eigen::MatrixXd to_monomial = interpolation_to_monomial_matrix(nodes);
+  const Eigen::MatrixXd to_bernstein = taylor_to_bernstein_matrix(K) * to_monomial;
   Certificate out;
   const std::size_t nt = p.terms().size();
   std::vector<bool> seen(nt, false);
@@ -134,24 +134,19 @@ inline Certificate certify_constraints(const MotionProblem& p, const Eigen::Vect
     const double a = p.knots()[span], w = (p.knots()[span + 1] - a) / o.pieces_per_span;
     for (int k = 0; k < o.pieces_per_span; ++k, ++out.pieces) {
       const double s0 = a + k * w, s1 = s0 + w, c = 0.5 * (s0 + s1), r = 0.5 * w;
-      std::vector<MotionProblem::PointValues> at_nodes;
-      bool ok = true;
-      for (int n = 0; n <= K && ok; ++n) {
-        at_nodes.push_back(p.evaluate_at(x, c + r * nodes[n]));
-        if (!at_nodes.back().ok) {
-          out.failures.push_back("s = " + std::to_string(c + r * nodes[n]) + ": " + at_nodes.back().message);
-          ok = false;
+      // The pipeline at s = c + r τ for each τ; false (and the failure recorded) where it fails.
+      const auto evaluate = [&](const auto& taus, std::vector<MotionProblem::PointValues>& values) {
+        for (const double tau : taus) {
+          values.push_back(p.evaluate_at(x, c + r * tau));
+          if (!values.back().ok) {
+            out.failures.push_back("s = " + std::to_string(c + r * tau) + ": " + values.back().message);
+            return false;
+          }
         }
-      }
-      std::vector<MotionProblem::PointValues> between;
-      for (std::size_t m = 0; m < checks.size() && ok; ++m) {
-        between.push_back(p.evaluate_at(x, c + r * checks[m]));
-        if (!between.back().ok) {
-          out.failures.push_back("s = " + std::to_string(c + r * checks[m]) + ": " + between.back().message);
-          ok = false;
-        }
-      }
-      if (!ok) continue;
+        return true;
+      };
+      std::vector<MotionProblem::PointValues> at_nodes, between;
+      if (!evaluate(nodes, at_nodes) || !evaluate(checks, between)) continue;
       for (std::size_t t = 0; t < nt; ++t) {
         // Only terms imposed at every point of the piece (not an end condition, not a term tied to some times).
         const auto present = [t](const MotionProblem::PointValues& v) { return v.terms[t].size() != 0; };
