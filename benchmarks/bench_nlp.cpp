@@ -24,8 +24,8 @@ struct Fixture {
     x1 = x0;
     x1[0] += 1e-9;  // alternate two points so that the evaluation cache never hits
   }
-  static nlp::MotionProblemSettings settings(int threads, int mode) {
-    nlp::MotionProblemSettings s;
+  static nlp::PaperProblemSettings settings(int threads, int mode) {
+    nlp::PaperProblemSettings s;
     s.evaluation = mode ? nlp::Evaluation::Interval : nlp::Evaluation::Grid;
     s.interval_polynomial = mode == 2 ? nlp::IntervalPolynomial::Chebyshev : nlp::IntervalPolynomial::Taylor;
     s.degree = 5;

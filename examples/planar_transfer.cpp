@@ -7,7 +7,7 @@
 
 int main() {
   using namespace mcmotion;
-  nlp::MotionProblemSettings settings;
+  nlp::PaperProblemSettings settings;
   settings.degree = 5;
   settings.n_ctrl = 9;
   Eigen::Vector3d qa, qb;
@@ -19,8 +19,8 @@ int main() {
   };
   const nlp::SolveResult r = nlp::solve(p, planar::initial_guess(p, qa, qb), opt);
   std::printf("status: %s after %d iterations, %.2f s\n", r.status.c_str(), r.iterations, r.seconds);
-  std::printf("cost %.6f = torque %.6f + jerk %.6f + duration %.6f; T = %.3f s; max violation %.2e\n", r.cost, r.cost_terms[0],
-              r.cost_terms[1], r.cost_terms[2], p.duration(r.x), r.max_violation);
+  std::printf("cost %.6f = torque %.6f + jerk %.6f + duration %.6f; T = %.3f s; max violation %.2e\n", r.cost, nlp::cost_term(r.cost_terms, "torque_squared"),
+              nlp::cost_term(r.cost_terms, "jerk"), nlp::cost_term(r.cost_terms, "duration"), p.duration(r.x), r.max_violation);
   for (double s : {0.0, 0.25, 0.5, 0.75, 1.0}) {
     const auto v = p.evaluate_at(r.x, s);
     std::printf("s = %.2f  q = (%+.3f %+.3f %+.3f)  tau = (%+8.3f %+8.3f %+8.3f)  F = (%+8.3f %+8.3f %+8.3f)\n", s, v.q[0], v.q[1], v.q[2],

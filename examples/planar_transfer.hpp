@@ -3,7 +3,7 @@
 // its tip held on a wall point (the other contact), the middle joint passive at a constant torque,
 // moving between two postures of its self-motion. Shared by the example and the tests.
 #include <mcmotion/mcmotion.hpp>
-#include <mcmotion/nlp/motion_problem.hpp>
+#include <mcmotion/nlp/paper_terms.hpp>
 
 namespace planar {
 
@@ -45,7 +45,7 @@ inline Eigen::Vector3d inverse_kinematics(double q1, double px, double pz, doubl
 inline const Eigen::Vector3d kTipTarget(0.75, 0.0, 0.95);
 
 /// The problem: tip contact (x, z rows), middle joint at `passive_torque`, from posture A to posture B.
-inline mcmotion::nlp::MotionProblem problem(double passive_torque, mcmotion::nlp::MotionProblemSettings settings,
+inline mcmotion::nlp::MotionProblem problem(double passive_torque, mcmotion::nlp::PaperProblemSettings settings,
                                             Eigen::Vector3d* qa = nullptr, Eigen::Vector3d* qb = nullptr) {
   using namespace mcmotion;
   const Model m = model();
@@ -62,7 +62,7 @@ inline mcmotion::nlp::MotionProblem problem(double passive_torque, mcmotion::nlp
     bc[j].end = {b[j], true, true};
   }
   settings.optimize_beta = false;  // one contact: beta has no effect
-  return nlp::MotionProblem(m, {tip}, {"joint2"}, Eigen::VectorXd::Constant(1, passive_torque), settings, bc);
+  return nlp::make_paper_problem(m, {tip}, {"joint2"}, Eigen::VectorXd::Constant(1, passive_torque), settings, bc);
 }
 
 /// Initial guess: straight-line interpolation of the joints (tip roughly on the wall), T = 1.5 s.

@@ -3,7 +3,7 @@
 // knees at a constant torque: an SPT-sized motion problem (35 dof, 10 point forces, N_e = 2). Shared by
 // the tests and the benchmarks.
 #include <mcmotion/mcmotion.hpp>
-#include <mcmotion/nlp/motion_problem.hpp>
+#include <mcmotion/nlp/paper_terms.hpp>
 
 namespace seated {
 
@@ -21,8 +21,8 @@ inline std::vector<mcmotion::Contact> contacts(const mcmotion::human::HumanModel
   return c;
 }
 
-inline mcmotion::nlp::MotionProblem problem(const mcmotion::human::HumanModel& h, const mcmotion::nlp::MotionProblemSettings& s) {
-  return mcmotion::nlp::MotionProblem(h.model, contacts(h), {"l_knee", "r_knee"}, Eigen::Vector2d(-10.0, -10.0), s);
+inline mcmotion::nlp::MotionProblem problem(const mcmotion::human::HumanModel& h, const mcmotion::nlp::PaperProblemSettings& s) {
+  return mcmotion::nlp::make_paper_problem(h.model, contacts(h), {"l_knee", "r_knee"}, Eigen::Vector2d(-10.0, -10.0), s);
 }
 
 /// Control points near the sitting posture (a fixed pseudo-random perturbation), beta, T = 1.4 s.

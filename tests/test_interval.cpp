@@ -1,7 +1,7 @@
 // Constraints over whole pieces of the motion (issue 8): exact derivatives of the Bernstein rows, a
 // solution that holds between the samples where the grid solution does not, truncation and refinement.
 #include <mcmotion/nlp/certify.hpp>
-#include <mcmotion/nlp/ipopt_solver.hpp>
+#include <mcmotion/nlp/solve_refined.hpp>
 #include <mcmotion/nlp/report.hpp>
 
 #include "../examples/planar_transfer.hpp"
@@ -11,9 +11,9 @@
 using namespace mcmotion;
 
 namespace {
-nlp::MotionProblemSettings planar_settings(nlp::Evaluation e, int pieces = 1,
+nlp::PaperProblemSettings planar_settings(nlp::Evaluation e, int pieces = 1,
                                            nlp::IntervalPolynomial poly = nlp::IntervalPolynomial::Taylor) {
-  nlp::MotionProblemSettings s;
+  nlp::PaperProblemSettings s;
   s.interval_polynomial = poly;
   s.degree = 5;
   s.n_ctrl = 9;
@@ -59,9 +59,9 @@ double torque_peak(const nlp::MotionProblem& p, const Eigen::VectorXd& x) {
 }
 
 // The seated humanoid (four contacts) on one knot span, its friction and torque limits in interval mode.
-nlp::MotionProblemSettings humanoid_interval_settings(int beta_control_points = 1,
+nlp::PaperProblemSettings humanoid_interval_settings(int beta_control_points = 1,
                                                       nlp::IntervalPolynomial poly = nlp::IntervalPolynomial::Taylor) {
-  nlp::MotionProblemSettings s;
+  nlp::PaperProblemSettings s;
   s.interval_polynomial = poly;
   s.degree = 5;
   s.n_ctrl = 6;
@@ -265,13 +265,13 @@ TEST(Certificate, BernsteinMaximumIsAnUpperBoundWithinTheGap) {
       return v;
     };
     Eigen::VectorXd l, r;
-    nlp::detail::de_casteljau_halves(bern, l, r);
+    de_casteljau_halves(bern, l, r);
     EXPECT_NEAR(l[0], poly(-1.0), 1e-12);
     EXPECT_NEAR(l[6], poly(0.0), 1e-12);
     EXPECT_NEAR(r[6], poly(1.0), 1e-12);
     double sampled = -1e300;
     for (int k = 0; k <= 200000; ++k) sampled = std::max(sampled, poly(-1.0 + k / 100000.0));
-    const double bound = nlp::detail::bernstein_maximum(bern, 30, 1e-10);
+    const double bound = bernstein_maximum(bern, 30, 1e-10);
     EXPECT_GE(bound, sampled - 1e-12);
     EXPECT_LE(bound, sampled + 1e-9);
     EXPECT_GE(bern.maxCoeff(), bound - 1e-15);  // never looser than the hull
@@ -364,7 +364,7 @@ TEST(IntervalMode, PlacementBandOverPiecesEnclosesTheResidualsBetweenTheExactRow
   static const human::HumanModel h = seated::model();
   for (auto poly : kPolynomials) {
     SCOPED_TRACE(name(poly));
-    nlp::MotionProblemSettings s = humanoid_interval_settings(1, poly);
+    nlp::PaperProblemSettings s = humanoid_interval_settings(1, poly);
     s.nodes_per_span = 3;
     s.n_ctrl = 7;
     s.placement_band = 0.01;

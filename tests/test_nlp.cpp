@@ -2,7 +2,7 @@
 // convergence of the small example, thread independence, reports and error paths.
 #include <cstdio>
 #include <fstream>
-#include <mcmotion/nlp/ipopt_solver.hpp>
+#include <mcmotion/nlp/solve_refined.hpp>
 #include <mcmotion/nlp/report.hpp>
 #include <set>
 #include <sstream>
@@ -14,8 +14,8 @@
 using namespace mcmotion;
 
 namespace {
-nlp::MotionProblemSettings small_settings() {
-  nlp::MotionProblemSettings s;
+nlp::PaperProblemSettings small_settings() {
+  nlp::PaperProblemSettings s;
   s.degree = 5;
   s.n_ctrl = 9;
   return s;
@@ -27,8 +27,8 @@ const human::HumanModel& humanoid() {
 }
 
 // The seated humanoid with four contacts (examples/seated_humanoid.hpp), small spline.
-nlp::MotionProblemSettings humanoid_settings(int threads = 1) {
-  nlp::MotionProblemSettings s;
+nlp::PaperProblemSettings humanoid_settings(int threads = 1) {
+  nlp::PaperProblemSettings s;
   s.degree = 5;
   s.n_ctrl = 7;
   s.nodes_per_span = 2;
@@ -81,7 +81,7 @@ TEST(MotionProblem, DerivativesMatchFiniteDifferencesOnTheHumanoidWithFourContac
 
 TEST(MotionProblem, TimeVaryingBetaValuesAndDerivatives) {
   const human::HumanModel& h = humanoid();
-  nlp::MotionProblemSettings s = humanoid_settings();
+  nlp::PaperProblemSettings s = humanoid_settings();
   s.beta_control_points = 4;  // cubic β(s) per contact
   nlp::MotionProblem p = seated::problem(h, s);
   ASSERT_EQ(p.n_beta_control_points(), 4);
@@ -102,7 +102,7 @@ TEST(MotionProblem, TimeVaryingBetaValuesAndDerivatives) {
   // Interval pieces expand β(s) as a polynomial too: exact derivatives of the Bernstein rows.
   p.set_evaluation("friction", nlp::Evaluation::Interval);
   test::check_derivatives(p, x, 2e-6);
-  nlp::MotionProblemSettings bad = s;
+  nlp::PaperProblemSettings bad = s;
   bad.beta_control_points = 0;
   EXPECT_THROW(seated::problem(h, bad), std::invalid_argument);
   EXPECT_THROW(p.pack(p.control_points(x), Eigen::VectorXd::Ones(3), 1.0), std::invalid_argument);
@@ -280,7 +280,7 @@ TEST(MotionProblem, BadProblemsAreRejected) {
   std::vector<CoordinateConditions> bc(3);
   bc[0].start = {0.0, true, true};
   bc[0].end = {1.0, true, true};
-  nlp::MotionProblemSettings tiny = small_settings();
+  nlp::PaperProblemSettings tiny = small_settings();
   tiny.n_ctrl = 4;
   tiny.degree = 3;  // start ties p0..p2, end ties p1..p3: one group, two positions
   EXPECT_THROW(nlp::MotionProblem(m, {tip}, {"joint2"}, Eigen::VectorXd::Zero(1), tiny, bc), std::invalid_argument);
@@ -324,7 +324,7 @@ TEST(ConstraintTerms, BoundsMarginsAndFineGridChecks) {
   EXPECT_EQ(lo.minCoeff(), -0.01);
   EXPECT_FALSE(band.check_everywhere());
   EXPECT_THROW(nlp::ContactPlacementBand({c}, 0.0), std::invalid_argument);
-  nlp::MotionProblemSettings bad = small_settings();
+  nlp::PaperProblemSettings bad = small_settings();
   bad.placement_band = -1.0;
   EXPECT_THROW(planar::problem(2.0, bad), std::invalid_argument);
 }

@@ -15,7 +15,7 @@ namespace {
 
 spt::Config ci_config() {
   spt::Config c;
-  c.threads = 2;
+  c.problem.threads = 2;
   c.scenarios = {{"Sc1", std::nullopt}, {"Sc6", 40.0}, {"Sc7", 50.0}};
   return c;
 }
@@ -33,7 +33,7 @@ TEST(SptStudy, ThreeScenariosConvergeAndFesReducesHandForces) {
     SCOPED_TRACE(r.name + ": " + r.status + "\n" + r.report);
     EXPECT_TRUE(r.success);
     EXPECT_LE(r.max_violation, c.acceptable_violation);
-    EXPECT_GT(r.duration, c.duration_min);
+    EXPECT_GT(r.duration, c.problem.duration_min);
     EXPECT_GT(r.peak_leading, 0.1 * r.body_weight);
     if (r.knee_torque) {
       EXPECT_LT(r.knee_torque_error, 1e-6);  // eq. 7 holds exactly, between samples too
@@ -81,9 +81,9 @@ TEST(SptStudy, ThreeScenariosConvergeAndFesReducesHandForces) {
 // constraint tolerance plus the reported truncation, and the scenario stays accepted.
 TEST(SptStudy, IntervalTorqueLimitsHoldBetweenSamplesWhereTheGridDoesNot) {
   spt::Config c;
-  c.threads = 2;
-  c.control_points = 10;
-  c.torque_limit_margin = 0.0;
+  c.problem.threads = 2;
+  c.problem.n_ctrl = 10;
+  c.problem.torque_limit_margin = 0.0;
   c.hand_grip = "palm";
   c.interval_terms = {"torque_limit"};  // the torque rows only: what the grid solution gets wrong here
   const spt::Scenario sc{"Sc7", 50.0};
@@ -122,7 +122,7 @@ TEST(SptStudy, IntervalTorqueLimitsHoldBetweenSamplesWhereTheGridDoesNot) {
               gd.grid_points, gt.row.c_str(), gt.value, gt.upper, gt.violation, gs.iterations, it.row.c_str(), it.value, it.violation,
               is.max_truncation, p.pieces().size(), is.refinements, is.iterations, rg.peak_leading, r.peak_leading);
   EXPECT_GT(gt.violation, 1e-3) << "the grid solution should exceed a torque limit between its samples";
-  EXPECT_LE(is.max_truncation, c.truncation_tolerance);
+  EXPECT_LE(is.max_truncation, c.refine.truncation_tolerance);
   EXPECT_EQ(is.interval_gaps, "");
   EXPECT_LE(it.violation, 1e-4 + is.max_truncation) << it.row << " at s = " << it.s;
   EXPECT_LT(r.knee_torque_error, 1e-6);
@@ -170,14 +170,13 @@ TEST(SptConfig, RejectsBadInput) {
           "scenarios": [{"name": "X", "knee_torque": 25}]})"));
   EXPECT_EQ(spt::refine_options(c).truncation_for("friction"), 1e-3);
   EXPECT_EQ(spt::refine_options(c).truncation_for("contact_placement_band"), 1e-4);  // merged into the defaults
-  EXPECT_EQ(spt::refine_options(c).truncation_for("torque_limit"), c.truncation_tolerance);
-  mcmotion::nlp::SolverOptions so;
-  spt::apply_ipopt_options(c, so);
+  EXPECT_EQ(spt::refine_options(c).truncation_for("torque_limit"), c.refine.truncation_tolerance);
+  const mcmotion::nlp::SolverOptions& so = spt::solver_options(c);
   EXPECT_EQ(so.integer_options.at("acceptable_iter"), 5);
   EXPECT_EQ(so.numeric_options.at("acceptable_obj_change_tol"), 1e-6);
   EXPECT_EQ(so.string_options.at("mu_oracle"), "loqo");
   EXPECT_EQ(c.mass, 80.0);
-  EXPECT_EQ(c.stall_iterations, 12);
+  EXPECT_EQ(c.solver.stall_iterations, 12);
   ASSERT_EQ(c.scenarios.size(), 1u);
   EXPECT_EQ(*c.scenarios[0].knee_torque, 25.0);
   // The written configuration reads back to the same values.

@@ -1,4 +1,5 @@
 // The truncated Taylor-series scalar: known expansions, truncation order, Eigen solves, nested Jets.
+#include <mcmotion/math/polynomial.hpp>
 #include <mcmotion/math/taylor.hpp>
 
 #include "test_utils.hpp"

@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
   app.add_option("--control-points", opt.control_points, "override: control points per coordinate");
   app.add_option("--beta-control-points", opt.beta_control_points, "override: beta control points per contact (1: constant beta)");
   app.add_option("--max-iterations", opt.max_iterations, "override: Ipopt iteration limit");
-  app.add_option("--evaluation", opt.evaluation, "override: constraints between samples, \"grid\" or \"interval\" (issue 8)");
+  app.add_option("--evaluation", opt.evaluation, "override: constraints between samples, \"grid\" or \"interval\" (docs/interval.md)");
   app.add_option("--interval-polynomial", opt.interval_polynomial, "override: interval pieces as \"taylor\" series or \"chebyshev\" interpolation");
   app.add_option("--torque-margin", opt.torque_margin, "override: torque-limit margin at the samples (fraction)");
   app.add_option("--initial", run.initial, "start from this solution file (a *_solution.json of the same settings)");
@@ -43,14 +43,14 @@ int main(int argc, char** argv) {
     if (!opt.config.empty()) cfg = spt::load_config(opt.config);
     if (opt.mass) cfg.mass = *opt.mass;
     if (opt.height) cfg.height = *opt.height;
-    if (opt.threads) cfg.threads = *opt.threads;
-    if (opt.control_points) cfg.control_points = *opt.control_points;
-    if (opt.beta_control_points) cfg.beta_control_points = *opt.beta_control_points;
-    if (opt.max_iterations) cfg.max_iterations = *opt.max_iterations;
+    if (opt.threads) cfg.problem.threads = *opt.threads;
+    if (opt.control_points) cfg.problem.n_ctrl = *opt.control_points;
+    if (opt.beta_control_points) cfg.problem.beta_control_points = *opt.beta_control_points;
+    if (opt.max_iterations) cfg.solver.max_iterations = *opt.max_iterations;
     if (opt.no_warm_start) cfg.warm_start = false;
     if (opt.evaluation) cfg.evaluation = *opt.evaluation;
-    if (opt.torque_margin) cfg.torque_limit_margin = *opt.torque_margin;
-    if (opt.interval_polynomial) cfg.interval_polynomial = *opt.interval_polynomial;
+    if (opt.torque_margin) cfg.problem.torque_limit_margin = *opt.torque_margin;
+    if (opt.interval_polynomial) cfg.problem.interval_polynomial = spt::interval_polynomial_from(*opt.interval_polynomial);
     if (opt.knee_torque)
       for (auto& s : cfg.scenarios)
         if (s.knee_torque) s.knee_torque = *opt.knee_torque;

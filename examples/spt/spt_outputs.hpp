@@ -7,7 +7,7 @@
 
 #include <mcmotion/io/atomic_file.hpp>
 #include <mcmotion/nlp/certify.hpp>
-#include <mcmotion/nlp/ipopt_solver.hpp>
+#include <mcmotion/nlp/solve_result.hpp>
 #include <mcmotion/nlp/report.hpp>
 
 #include "spt_problem.hpp"
@@ -21,7 +21,7 @@ struct ScenarioResult {
   bool success = false;
   int iterations = 0;
   double solve_time = 0.0, duration = 0.0, cost = 0.0;
-  Eigen::Vector3d cost_terms = Eigen::Vector3d::Zero();
+  std::vector<mcmotion::nlp::NamedValue> cost_terms;  ///< (name, weighted value), nlp::MotionProblem::cost_terms
   double max_violation = 0.0;          ///< worst constraint violation on the fine grid
   std::string worst_constraint;        ///< where it is
   double placement_violation = 0.0, friction_violation = 0.0;  ///< fine grid, m and body-weight units
@@ -45,6 +45,18 @@ struct ScenarioResult {
 
 inline nlohmann::json optional_json(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
 
+/// The eq. 14 terms of a result (paper_terms.hpp names them).
+inline double cost_torque(const ScenarioResult& r) { return mcmotion::nlp::cost_term(r.cost_terms, "torque_squared"); }
+inline double cost_jerk(const ScenarioResult& r) { return mcmotion::nlp::cost_term(r.cost_terms, "jerk"); }
+inline double cost_duration(const ScenarioResult& r) { return mcmotion::nlp::cost_term(r.cost_terms, "duration"); }
+
+/// Every cost term by name (the paper's three, and any other term a formulation adds).
+inline nlohmann::json cost_terms_json(const ScenarioResult& r) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [name, value] : r.cost_terms) j[name] = value;
+  return j;
+}
+
 inline nlohmann::json result_json(const ScenarioResult& r) {
   return {{"name", r.name},
           {"knee_torque", optional_json(r.knee_torque)},
@@ -54,9 +66,10 @@ inline nlohmann::json result_json(const ScenarioResult& r) {
           {"solve_time", r.solve_time},
           {"duration", r.duration},
           {"cost", r.cost},
-          {"cost_torque", r.cost_terms[0]},
-          {"cost_jerk", r.cost_terms[1]},
-          {"cost_duration", r.cost_terms[2]},
+          {"cost_torque", cost_torque(r)},
+          {"cost_jerk", cost_jerk(r)},
+          {"cost_duration", cost_duration(r)},
+          {"cost_terms", cost_terms_json(r)},
           {"max_violation", r.max_violation},
           {"worst_constraint", r.worst_constraint},
           {"placement_violation", r.placement_violation},
@@ -78,15 +91,23 @@ inline nlohmann::json result_json(const ScenarioResult& r) {
           {"beta", std::vector<double>(r.beta.data(), r.beta.data() + r.beta.size())}};
 }
 
+/// Index of the contact called `name` (build_contacts names them); throws if there is none.
+inline int contact_index(const mcmotion::nlp::MotionProblem& p, const std::string& name) {
+  const auto& cs = p.distribution().contacts();
+  for (std::size_t c = 0; c < cs.size(); ++c)
+    if (cs[c].name == name) return static_cast<int>(c);
+  throw std::invalid_argument("SPT: no contact called '" + name + "'");
+}
+
 /// Fine-grid quantities of a solution: peak hand forces, knee torque error, placement and friction
 /// violations (the report is the library's check_constraints); and the whole-motion certificate.
 inline void measure_solution(ScenarioProblem& sp, const Scenario& sc, const Eigen::VectorXd& x, ScenarioResult& r) {
   mcmotion::nlp::MotionProblem& p = *sp.problem;
   const auto& fd = p.distribution();
-  const int lh = 3, rh = 2;  // contact_names(): the left hand leads, the right one trails
+  const int lh = contact_index(p, "left_hand"), rh = contact_index(p, "right_hand");  // the left hand leads, the right one trails
   const int lk = sp.human.model.idx_v("l_knee"), rk = sp.human.model.idx_v("r_knee");
   // One pass over the fine grid: the report and, at the same points, the peaks and the knee torque error.
-  auto visit = [&](double, const mcmotion::nlp::MotionProblem::PointValues& v) {
+  auto visit = [&](double, const mcmotion::nlp::PointValues& v) {
     if (!v.ok) return;
     r.peak_leading = std::max(r.peak_leading, fd.resultant(v.world_forces, lh).norm());
     r.peak_trailing = std::max(r.peak_trailing, fd.resultant(v.world_forces, rh).norm());
@@ -274,8 +295,8 @@ inline std::string study_csv(const std::vector<ScenarioResult>& results) {
   for (const auto& r : results) {
     os << r.name << ',' << (r.knee_torque ? std::to_string(*r.knee_torque) : "") << ',' << r.duration << ',' << r.peak_leading << ','
        << r.peak_trailing << ',' << (r.body_weight > 0 ? 100 * r.peak_leading / r.body_weight : 0) << ','
-       << (r.body_weight > 0 ? 100 * r.peak_trailing / r.body_weight : 0) << ',' << r.cost << ',' << r.cost_terms[0] << ','
-       << r.cost_terms[1] << ',' << r.cost_terms[2] << ",\"" << r.status << "\"," << r.max_violation << ',' << r.placement_violation
+       << (r.body_weight > 0 ? 100 * r.peak_trailing / r.body_weight : 0) << ',' << r.cost << ',' << cost_torque(r) << ','
+       << cost_jerk(r) << ',' << cost_duration(r) << ",\"" << r.status << "\"," << r.max_violation << ',' << r.placement_violation
        << ',' << r.friction_violation << ',' << r.whole_motion_excess << ',' << r.knee_torque_error << ',' << r.iterations << ','
        << r.solve_time << '\n';
   }

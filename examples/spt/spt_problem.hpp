@@ -8,7 +8,7 @@
 #include <tuple>
 
 #include <mcmotion/mcmotion.hpp>
-#include <mcmotion/nlp/motion_problem.hpp>
+#include <mcmotion/nlp/paper_terms.hpp>
 #include <mcmotion/nlp/posture.hpp>
 #include <mcmotion/trajectory/fit.hpp>
 
@@ -131,26 +131,6 @@ inline EndPostures solve_end_postures(const mcmotion::human::HumanModel& h, cons
                            " m behind the configured seat point (" + last + ")");
 }
 
-inline mcmotion::nlp::MotionProblemSettings problem_settings(const Config& c) {
-  mcmotion::nlp::MotionProblemSettings s;
-  s.degree = c.degree;
-  s.n_ctrl = c.control_points;
-  s.nodes_per_span = c.nodes_per_span;
-  s.a = c.a, s.b = c.b, s.c = c.c;
-  s.duration_min = c.duration_min, s.duration_max = c.duration_max;
-  s.optimize_beta = c.optimize_beta;
-  s.beta_min = c.beta_min, s.beta_max = c.beta_max;
-  s.beta_control_points = c.beta_control_points;
-  s.unilateral_epsilon = c.unilateral_epsilon;
-  s.torque_limit_margin = c.torque_limit_margin;
-  s.threads = c.threads;
-  s.interval_pieces = c.interval_pieces;
-  s.interval_equality_tolerance = c.equality_tolerance;
-  s.interval_polynomial = c.interval_polynomial == "chebyshev" ? mcmotion::nlp::IntervalPolynomial::Chebyshev : mcmotion::nlp::IntervalPolynomial::Taylor;
-  s.placement_band = c.placement_band;
-  return s;
-}
-
 /// Everything one scenario needs; the problem refers to `human.model`, so this is not copyable.
 struct ScenarioProblem {
   mcmotion::human::HumanModel human;
@@ -185,9 +165,8 @@ inline std::unique_ptr<ScenarioProblem> build_scenario(const Config& c, const Sc
     passive = {"l_knee", "r_knee"};
     targets = Eigen::Vector2d::Constant(-*sc.knee_torque);  // extension positive -> flexion-positive coordinate
   }
-  mcmotion::nlp::MotionProblemSettings settings = problem_settings(c);
-  settings.placement_at_ends = true;
-  out->problem = std::make_unique<mcmotion::nlp::MotionProblem>(m, out->contacts, passive, targets, settings, bc);
+  out->problem = std::make_unique<mcmotion::nlp::MotionProblem>(m, out->contacts, passive, targets, c.problem, bc);
+  mcmotion::nlp::add_paper_terms(*out->problem, c.problem);
   using FP = mcmotion::nlp::FramePlacementConstraint;
   for (const auto& [name, where, when] : {std::tuple<const char*, Placement, FP::When>{"initial_back", c.initial_back, FP::When::Start},
                                           {"final_back", c.final_back, FP::When::End}}) {
@@ -234,7 +213,7 @@ inline Eigen::VectorXd initial_guess(const ScenarioProblem& sp, const Config& c)
   }
   Eigen::VectorXd x(p.n_variables());
   x.head(p.parameterization().n_free()) = fit_free_control_points(p.parameterization(), p.knots(), s, Y);
-  for (int k = 0; k < p.distribution().n_contacts() && c.optimize_beta; ++k)
+  for (int k = 0; k < p.distribution().n_contacts() && c.problem.optimize_beta; ++k)
     for (int i = 0; i < p.n_beta_control_points(); ++i) x[p.beta_index(k, i)] = c.beta_initial;
   x[p.duration_index()] = c.duration_initial;
   return x;

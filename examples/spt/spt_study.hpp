@@ -5,7 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <mcmotion/nlp/ipopt_solver.hpp>
+#include <mcmotion/nlp/solve_refined.hpp>
 
 #include "spt_outputs.hpp"
 
@@ -22,38 +22,9 @@ inline double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-/// `solver.ipopt_options` into the solver's typed option maps (JSON strings, integers, reals).
-inline void apply_ipopt_options(const Config& cfg, mcmotion::nlp::SolverOptions& so) {
-  for (const auto& [k, v] : cfg.ipopt_options.items()) {
-    if (v.is_string()) so.string_options[k] = v.get<std::string>();
-    else if (v.is_number_integer()) so.integer_options[k] = v.get<int>();
-    else so.numeric_options[k] = v.get<double>();
-  }
-}
-
-/// The study's Ipopt settings (`solver` section): limits, tolerances, stall acceptance, further options.
-inline mcmotion::nlp::SolverOptions solver_options(const Config& cfg) {
-  mcmotion::nlp::SolverOptions so;
-  so.max_iterations = cfg.max_iterations;
-  so.tolerance = cfg.tolerance;
-  so.acceptable_tolerance = cfg.acceptable_tolerance;
-  so.stall_iterations = cfg.stall_iterations;
-  so.stall_relative_change = cfg.stall_relative_change;
-  so.stall_violation = cfg.stall_violation;
-  apply_ipopt_options(cfg, so);
-  return so;
-}
-
-/// The study's interval-mode refinement (`constraints` section): tolerances, rounds, focus, per-term overrides.
-inline mcmotion::nlp::RefineOptions refine_options(const Config& cfg) {
-  mcmotion::nlp::RefineOptions ro;
-  ro.truncation_tolerance = cfg.truncation_tolerance;
-  ro.max_rounds = cfg.max_refinements;
-  ro.focus_margin = cfg.focus_margin;
-  ro.term_truncation_tolerance = cfg.term_truncation_tolerance;
-  ro.term_focus_margin = cfg.term_focus_margin;
-  return ro;
-}
+/// The study's Ipopt settings (`solver` section) and interval-mode refinement (`constraints` section).
+inline const mcmotion::nlp::SolverOptions& solver_options(const Config& cfg) { return cfg.solver; }
+inline const mcmotion::nlp::RefineOptions& refine_options(const Config& cfg) { return cfg.refine; }
 
 /// An accepted scenario, for its neighbours' warm starts: the solution and its rows' names.
 struct Solved {
@@ -61,10 +32,112 @@ struct Solved {
   std::vector<std::string> row_keys;
 };
 
+/// Where a scenario starts: X and, for a warm start, the solution whose multipliers come along.
+struct StartPoint {
+  Eigen::VectorXd x;
+  std::string from;                                   ///< a solution file or a scenario name; empty: the initial guess
+  std::optional<mcmotion::nlp::SolveResult> warm;     ///< multipliers carried to this problem's rows
+};
+
+/// The start: a given solution file (with its multipliers, if it has them), else the solved scenario with
+/// the nearest knee torque (healthy with healthy), else the initial guess. With `warm_start_multipliers`,
+/// the source's multipliers are carried row by row (the healthy case has knee torque-limit rows the
+/// passive cases do not).
+inline StartPoint choose_start(const Config& cfg, const Scenario& sc, const RunOptions& opt, ScenarioProblem& sp,
+                               const std::map<std::string, Solved>& solved, const std::vector<Scenario>& all) {
+  mcmotion::nlp::MotionProblem& p = *sp.problem;
+  StartPoint start;
+  const Solved* source = nullptr;
+  Solved from_file;
+  if (!opt.initial.empty()) {
+    start.x = read_solution(opt.initial, p);
+    start.from = opt.initial;
+    if (read_multipliers(opt.initial, start.x, from_file.result, from_file.row_keys)) source = &from_file;
+  } else if (cfg.warm_start) {
+    double best = 1e300;
+    for (const auto& other : all) {
+      const auto it = solved.find(other.name);
+      if (it == solved.end() || it->second.result.x.size() != p.n_variables()) continue;
+      const double d = (sc.knee_torque && other.knee_torque) ? std::abs(*sc.knee_torque - *other.knee_torque)
+                                                             : (!sc.knee_torque && !other.knee_torque ? 0.0 : 1e6);
+      if (d < best) best = d, start.x = it->second.result.x, source = &it->second, start.from = other.name;
+    }
+  }
+  if (start.x.size() == 0) start.x = initial_guess(sp, cfg);
+  if (cfg.warm_start_multipliers && source) start.warm = mcmotion::nlp::carry_multipliers(source->result, source->row_keys, p.row_keys());
+  return start;
+}
+
+/// Solves from the start; accepted when Ipopt succeeds (or the stall rule accepts) and the fine grid and
+/// the whole-motion certificate confirm it. A failed warm start is solved again from the initial guess
+/// (`retry_from_guess`) and the better outcome kept. Fills r (measurements, status) and returns the solve.
+inline mcmotion::nlp::SolveResult solve_with_retries(const Config& cfg, const Scenario& sc, const RunOptions& opt, ScenarioProblem& sp,
+                                                     const StartPoint& start, ScenarioResult& r) {
+  mcmotion::nlp::MotionProblem& p = *sp.problem;
+  mcmotion::nlp::SolverOptions so = solver_options(cfg);
+  const std::string tag = sc.name;
+  so.callback = [&](const mcmotion::nlp::IterationInfo& it) {
+    if (!opt.quiet && it.iteration % opt.progress_every == 0)
+      std::printf("  %s  iter %5d  cost %11.4f  infeasibility %9.2e  dual %9.2e  %7.1f s\n", tag.c_str(), it.iteration, it.cost,
+                  it.infeasibility, it.dual_infeasibility, it.seconds);
+    std::fflush(stdout);
+    return true;
+  };
+  auto attempt = [&](const Eigen::VectorXd& x0, ScenarioResult& out, const mcmotion::nlp::SolveResult* with) {
+    mcmotion::nlp::SolveResult res = mcmotion::nlp::solve_refined(p, x0, so, refine_options(cfg), with);
+    out.max_truncation = res.max_truncation;
+    out.term_truncation = res.term_truncation;
+    out.interval_pieces = p.has_interval_terms() ? static_cast<int>(p.pieces().size()) : 0;
+    out.interval_gaps = res.interval_gaps;
+    out.iterations += res.iterations;
+    out.cost = res.cost;
+    out.cost_terms = res.cost_terms;
+    measure_solution(sp, sc, res.x, out);
+    out.success = res.success && out.max_violation <= cfg.acceptable_violation && out.whole_motion_excess <= cfg.acceptable_violation;
+    return res;
+  };
+  r.warm_start_from = start.from;
+  mcmotion::nlp::SolveResult sr = attempt(start.x, r, start.warm ? &*start.warm : nullptr);
+  const bool infeasible = sr.status.find("infeasible") != std::string::npos;
+  const bool retry = cfg.retry_from_guess == "always" || (cfg.retry_from_guess == "unless_infeasible" && !infeasible);
+  if (!r.success && retry && !r.warm_start_from.empty() && opt.initial.empty()) {
+    if (!opt.quiet) std::printf("  %s: %s from %s; again from the initial guess\n", tag.c_str(), sr.status.c_str(), r.warm_start_from.c_str());
+    ScenarioResult again = r;
+    again.warm_start_from.clear();
+    again.placement_violation = again.friction_violation = again.knee_torque_error = again.peak_leading = again.peak_trailing = 0.0;
+    mcmotion::nlp::SolveResult sr2 = attempt(initial_guess(sp, cfg), again, nullptr);
+    if (again.success || (!sr.success && sr2.success) || (sr.success == sr2.success && again.max_violation < r.max_violation)) {
+      r = again;
+      sr = sr2;
+    } else {
+      r.iterations = again.iterations;
+    }
+  }
+  const bool grid_bad = r.max_violation > cfg.acceptable_violation;
+  r.status = r.success ? sr.status
+                       : sr.status + (sr.success ? " but" : ";") +
+                             (grid_bad || r.whole_motion_excess <= cfg.acceptable_violation
+                                  ? " fine-grid violation " + std::to_string(r.max_violation) + " (" + r.worst_constraint + ")"
+                                  : " whole-motion excess " + std::to_string(r.whole_motion_excess) + " (" + r.whole_motion_worst + ")");
+  if (!r.interval_gaps.empty()) r.status += "; interval mode: " + r.interval_gaps;
+  return sr;
+}
+
+/// The scenario's files in `folder`: trajectory and skeleton CSV, solution (with its multipliers) and summary.
+inline void write_scenario_files(const std::string& folder, const Scenario& sc, const ScenarioProblem& sp,
+                                 const mcmotion::nlp::SolveResult& sr, const ScenarioResult& r) {
+  const std::string base = folder + "/" + sc.name;
+  mcmotion::io::write_file_atomically(base + "_trajectory.csv", trajectory_csv(sp, sr.x));
+  mcmotion::io::write_file_atomically(base + "_skeleton.csv", skeleton_csv(sp, sr.x));
+  write_json(base + "_solution.json", solution_json(sp, sr.x, &sr));
+  nlohmann::json summary = result_json(r);
+  summary["constraint_report"] = r.report;
+  write_json(base + "_summary.json", summary);
+}
+
 /// Solves one scenario; every failure ends up in the result (status), never as an exception.
 inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const RunOptions& opt, const EndPostures* ends,
-                                 std::map<std::string, Solved>& solved, const std::vector<Scenario>& all) {
-  const std::string& folder = opt.output;
+                                   std::map<std::string, Solved>& solved, const std::vector<Scenario>& all) {
   ScenarioResult r;
   r.name = sc.name;
   r.knee_torque = sc.knee_torque;
@@ -72,90 +145,11 @@ inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const 
   try {
     auto sp = build_scenario(cfg, sc, ends);
     r.back_shift = sp->ends.back_shift;
-    mcmotion::nlp::MotionProblem& p = *sp->problem;
-    // Start: a given solution file, else the solved scenario with the nearest knee torque (warm start), else the guess.
-    Eigen::VectorXd x0;
-    const Solved* neighbour = nullptr;
-    Solved from_file;
-    if (!opt.initial.empty()) {
-      x0 = read_solution(opt.initial, p);
-      r.warm_start_from = opt.initial;
-      if (read_multipliers(opt.initial, x0, from_file.result, from_file.row_keys)) neighbour = &from_file;
-    } else if (cfg.warm_start) {
-      double best = 1e300;
-      for (const auto& other : all) {
-        auto it = solved.find(other.name);
-        if (it == solved.end() || it->second.result.x.size() != p.n_variables()) continue;
-        const double d = (sc.knee_torque && other.knee_torque) ? std::abs(*sc.knee_torque - *other.knee_torque)
-                                                               : (!sc.knee_torque && !other.knee_torque ? 0.0 : 1e6);
-        if (d < best) best = d, x0 = it->second.result.x, neighbour = &it->second, r.warm_start_from = other.name;
-      }
-    }
-    if (x0.size() == 0) x0 = initial_guess(*sp, cfg);
-    mcmotion::nlp::SolverOptions so = solver_options(cfg);
-    const std::string tag = sc.name;
-    so.callback = [&](const mcmotion::nlp::IterationInfo& it) {
-      if (!opt.quiet && it.iteration % opt.progress_every == 0)
-        std::printf("  %s  iter %5d  cost %11.4f  infeasibility %9.2e  dual %9.2e  %7.1f s\n", tag.c_str(), it.iteration, it.cost,
-                    it.infeasibility, it.dual_infeasibility, it.seconds);
-      std::fflush(stdout);
-      return true;
-    };
-    // Accepted: Ipopt converged (or stopped at its acceptable level) and the fine grid confirms it.
-    // With `warm_start_multipliers`, a neighbour's multipliers start Ipopt too (small barrier parameter),
-    // row by row (the healthy case has knee torque-limit rows the passive cases do not).
-    mcmotion::nlp::SolveResult carried;
-    const mcmotion::nlp::SolveResult* warm = nullptr;
-    if (cfg.warm_start_multipliers && neighbour) {
-      carried = mcmotion::nlp::carry_multipliers(neighbour->result, neighbour->row_keys, p.row_keys());
-      warm = &carried;
-    }
-    auto attempt = [&](const Eigen::VectorXd& start, ScenarioResult& out, const mcmotion::nlp::SolveResult* with) {
-      mcmotion::nlp::SolveResult res = mcmotion::nlp::solve_refined(p, start, so, refine_options(cfg), with);
-      out.max_truncation = res.max_truncation;
-      out.term_truncation = res.term_truncation;
-      out.interval_pieces = p.has_interval_terms() ? static_cast<int>(p.pieces().size()) : 0;
-      out.interval_gaps = res.interval_gaps;
-      out.iterations += res.iterations;
-      out.cost = res.cost;
-      out.cost_terms = res.cost_terms;
-      measure_solution(*sp, sc, res.x, out);
-      out.success = res.success && out.max_violation <= cfg.acceptable_violation && out.whole_motion_excess <= cfg.acceptable_violation;
-      return res;
-    };
-    mcmotion::nlp::SolveResult sr = attempt(x0, r, warm);
-    const bool infeasible = sr.status.find("infeasible") != std::string::npos;
-    const bool retry = cfg.retry_from_guess == "always" || (cfg.retry_from_guess == "unless_infeasible" && !infeasible);
-    if (!r.success && retry && !r.warm_start_from.empty() && opt.initial.empty()) {
-      // The warm start did not help: start again from the initial guess and keep the better outcome.
-      if (!opt.quiet) std::printf("  %s: %s from %s; again from the initial guess\n", tag.c_str(), sr.status.c_str(), r.warm_start_from.c_str());
-      ScenarioResult again = r;
-      again.warm_start_from.clear();
-      again.placement_violation = again.friction_violation = again.knee_torque_error = again.peak_leading = again.peak_trailing = 0.0;
-      mcmotion::nlp::SolveResult sr2 = attempt(initial_guess(*sp, cfg), again, nullptr);
-      if (again.success || (!sr.success && sr2.success) || (sr.success == sr2.success && again.max_violation < r.max_violation)) {
-        r = again;
-        sr = sr2;
-      } else {
-        r.iterations = again.iterations;
-      }
-    }
-    const bool grid_bad = r.max_violation > cfg.acceptable_violation;
-    r.status = r.success ? sr.status
-                         : sr.status + (sr.success ? " but" : ";") +
-                               (grid_bad || r.whole_motion_excess <= cfg.acceptable_violation
-                                    ? " fine-grid violation " + std::to_string(r.max_violation) + " (" + r.worst_constraint + ")"
-                                    : " whole-motion excess " + std::to_string(r.whole_motion_excess) + " (" + r.whole_motion_worst + ")");
-    if (!r.interval_gaps.empty()) r.status += "; interval mode: " + r.interval_gaps;
-    const std::string base = folder + "/" + sc.name;
-    mcmotion::io::write_file_atomically(base + "_trajectory.csv", trajectory_csv(*sp, sr.x));
-    mcmotion::io::write_file_atomically(base + "_skeleton.csv", skeleton_csv(*sp, sr.x));
-    write_json(base + "_solution.json", solution_json(*sp, sr.x, &sr));
+    const StartPoint start = choose_start(cfg, sc, opt, *sp, solved, all);
+    const mcmotion::nlp::SolveResult sr = solve_with_retries(cfg, sc, opt, *sp, start, r);
     r.solve_time = seconds_since(t0);
-    nlohmann::json summary = result_json(r);
-    summary["constraint_report"] = r.report;
-    write_json(base + "_summary.json", summary);
-    if (r.success) solved[sc.name] = Solved{sr, p.row_keys()};  // only accepted solutions seed the neighbours
+    write_scenario_files(opt.output, sc, *sp, sr, r);
+    if (r.success) solved[sc.name] = Solved{sr, sp->problem->row_keys()};  // only accepted solutions seed the neighbours
   } catch (const std::exception& e) {
     r.status = std::string("error: ") + e.what();
     r.success = false;
@@ -173,8 +167,8 @@ inline void print_table(const std::vector<ScenarioResult>& rs) {
     if (r.knee_torque) std::snprintf(knee, sizeof knee, "%.1f", *r.knee_torque);
     else std::snprintf(knee, sizeof knee, "healthy");
     std::printf("%-5s %8s %7.3f %12.1f (%5.1f%%) %12.1f (%5.1f%%) %9.3f %9.3f %9.3f %11.2e %11.2e %6d %7.1f  %s\n", r.name.c_str(), knee,
-                r.duration, r.peak_leading, 100 * r.peak_leading / bw, r.peak_trailing, 100 * r.peak_trailing / bw, r.cost_terms[0],
-                r.cost_terms[1], r.cost_terms[2], r.max_violation, r.whole_motion_excess, r.iterations, r.solve_time, r.status.c_str());
+                r.duration, r.peak_leading, 100 * r.peak_leading / bw, r.peak_trailing, 100 * r.peak_trailing / bw, cost_torque(r),
+                cost_jerk(r), cost_duration(r), r.max_violation, r.whole_motion_excess, r.iterations, r.solve_time, r.status.c_str());
   }
 }
 

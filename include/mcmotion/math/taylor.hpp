@@ -291,25 +291,6 @@ struct ScalarTraits<Taylor<T, K>> {
   static double value(const Taylor<T, K>& x) { return ScalarTraits<T>::value(x.c[0]); }
 };
 
-/// \brief Bounds of a polynomial on τ ∈ [−1, 1] from its Bernstein coefficients: row i of the returned
-/// (K+1) x (K+1) matrix M gives b_i = Σ_m M(i, m) c_m, and min_i b_i <= f(τ) <= max_i b_i on [−1, 1]
-/// (convex-hull property). τ = 2w − 1 maps w ∈ [0, 1] onto the interval.
-inline Eigen::MatrixXd taylor_to_bernstein_matrix(int K) {
-  auto binom = [](int n, int k) {
-    double r = 1.0;
-    for (int i = 1; i <= k; ++i) r = r * (n - k + i) / i;
-    return r;
-  };
-  // τ^m = (2w − 1)^m = Σ_j binom(m, j) 2^j (−1)^{m−j} w^j; then w^j = Σ_{i≥j} binom(i, j)/binom(K, j) B_i(w).
-  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(K + 1, K + 1);  // W(j, m): coefficient of w^j in τ^m
-  for (int m = 0; m <= K; ++m)
-    for (int j = 0; j <= m; ++j) W(j, m) = binom(m, j) * std::pow(2.0, j) * ((m - j) % 2 ? -1.0 : 1.0);
-  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(K + 1, K + 1);  // B(i, j): Bernstein coefficient i of w^j
-  for (int j = 0; j <= K; ++j)
-    for (int i = j; i <= K; ++i) B(i, j) = binom(i, j) / binom(K, j);
-  return B * W;
-}
-
 }  // namespace mcmotion
 
 namespace Eigen {

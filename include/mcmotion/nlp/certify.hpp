@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// \brief Whole-motion certificate of a solution (issue 8), without re-solving: every constraint that holds
+/// \brief Whole-motion certificate of a solution (docs/interval.md), without re-solving: every constraint that holds
 /// over the motion is bounded at every instant, not only at grid points. Each knot span is cut into pieces;
 /// on a piece each row is interpolated at the Chebyshev nodes (double pipeline), the interpolant's Bernstein
 /// coefficients are subdivided (de Casteljau, branch and bound) until its maximum and minimum are known to
@@ -13,6 +13,7 @@
 #include <limits>
 #include <sstream>
 
+#include "mcmotion/math/polynomial.hpp"
 #include "mcmotion/nlp/motion_problem.hpp"
 
 namespace mcmotion {
@@ -64,48 +65,6 @@ struct Certificate {
   }
 };
 
-namespace detail {
-/// Bernstein coefficients of the two halves of a polynomial given by its Bernstein coefficients.
-inline void de_casteljau_halves(const Eigen::VectorXd& b, Eigen::VectorXd& left, Eigen::VectorXd& right) {
-  const int n = static_cast<int>(b.size());
-  Eigen::VectorXd w = b;
-  left.resize(n);
-  right.resize(n);
-  for (int k = 0; k < n; ++k) {
-    left[k] = w[0];
-    right[n - 1 - k] = w[n - 1 - k];
-    for (int i = 0; i + 1 < n - k; ++i) w[i] = 0.5 * (w[i] + w[i + 1]);
-  }
-}
-
-/// Upper bound of the maximum over [0, 1] of the polynomial with Bernstein coefficients b, within `gap` of the
-/// true maximum unless `depth` halvings (or 4096 boxes) come first: branch and bound on the hull property
-/// (the largest coefficient bounds a box; the end coefficients are attained values).
-inline double bernstein_maximum(const Eigen::VectorXd& b, int depth, double gap) {
-  struct Box {
-    Eigen::VectorXd b;
-    int depth;
-  };
-  const Eigen::Index n = b.size();
-  double attained = std::max(b[0], b[n - 1]), upper = attained;
-  std::vector<Box> stack{{b, 0}};
-  for (int boxes = 0; !stack.empty(); ++boxes) {
-    Box box = std::move(stack.back());
-    stack.pop_back();
-    const double hull = box.b.maxCoeff();
-    if (hull <= attained + gap || box.depth >= depth || boxes >= 4096) {
-      upper = std::max(upper, hull);
-      continue;
-    }
-    Eigen::VectorXd l, r;
-    de_casteljau_halves(box.b, l, r);
-    attained = std::max(attained, l[n - 1]);
-    stack.push_back({std::move(l), box.depth + 1});
-    stack.push_back({std::move(r), box.depth + 1});
-  }
-  return upper;
-}
-}  // namespace detail
 
 /// \brief Bounds every row of every term that holds over the motion (the terms the fine-grid report checks
 /// between samples, end conditions excluded) at every instant of the motion at x.
@@ -135,7 +94,7 @@ inline Certificate certify_constraints(const MotionProblem& p, const Eigen::Vect
     for (int k = 0; k < o.pieces_per_span; ++k, ++out.pieces) {
       const double s0 = a + k * w, s1 = s0 + w, c = 0.5 * (s0 + s1), r = 0.5 * w;
       // The pipeline at s = c + r τ for each τ; false (and the failure recorded) where it fails.
-      const auto evaluate = [&](const auto& taus, std::vector<MotionProblem::PointValues>& values) {
+      const auto evaluate = [&](const auto& taus, std::vector<PointValues>& values) {
         for (const double tau : taus) {
           values.push_back(p.evaluate_at(x, c + r * tau));
           if (!values.back().ok) {
@@ -145,24 +104,20 @@ inline Certificate certify_constraints(const MotionProblem& p, const Eigen::Vect
         }
         return true;
       };
-      std::vector<MotionProblem::PointValues> at_nodes, between;
+      std::vector<PointValues> at_nodes, between;
       if (!evaluate(nodes, at_nodes) || !evaluate(checks, between)) continue;
       for (std::size_t t = 0; t < nt; ++t) {
         // Only terms imposed at every point of the piece (not an end condition, not a term tied to some times).
-        const auto present = [t](const MotionProblem::PointValues& v) { return v.terms[t].size() != 0; };
+        const auto present = [t](const PointValues& v) { return v.terms[t].size() != 0; };
         if (!std::all_of(at_nodes.begin(), at_nodes.end(), present) || !std::all_of(between.begin(), between.end(), present)) continue;
         for (int row = 0; row < p.terms()[t]->dim(); ++row) {
           Eigen::VectorXd y(K + 1);
           for (int n = 0; n <= K; ++n) y[n] = at_nodes[n].terms[t][row];
           const Eigen::VectorXd mono = to_monomial * y, bern = to_bernstein * y;
           double error = 0.0;
-          for (std::size_t m = 0; m < checks.size(); ++m) {
-            double poly = 0.0;
-            for (int i = K; i >= 0; --i) poly = poly * checks[m] + mono[i];
-            error = std::max(error, std::abs(poly - between[m].terms[t][row]));
-          }
-          const double high = detail::bernstein_maximum(bern, o.max_depth, o.gap) + error;
-          const double low = -detail::bernstein_maximum(-bern, o.max_depth, o.gap) - error;
+          for (std::size_t m = 0; m < checks.size(); ++m) error = std::max(error, std::abs(horner(mono, checks[m]) - between[m].terms[t][row]));
+          const double high = bernstein_maximum(bern, o.max_depth, o.gap) + error;
+          const double low = -bernstein_maximum(-bern, o.max_depth, o.gap) - error;
           // Signed: > 0 violates; an equality row's is its |residual| bound, an inequality's the closest approach.
           const double signed_excess = std::max(high - hi[t][row], lo[t][row] - low);
           out.max_error = std::max(out.max_error, error);

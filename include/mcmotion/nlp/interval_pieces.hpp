@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// \brief Whole-interval constraints (issue 8): the motion is cut into pieces (each knot span, or a part of
+/// \brief Pieces of the motion for the whole-interval constraints (docs/interval.md): the motion is cut into pieces (each knot span, or a part of
 /// it); on a piece [s0, s1] with centre s_c and radius r, s = s_c + r τ with τ ∈ [−1, 1], and the spline
 /// gives q, q̇ = q'(s)/T and q̈ = q''(s)/T² as polynomials in τ. Their Taylor coefficients
 ///   q_m = Σ_i b_i^{(m)}(s_c) P_i r^m / m!,  (q̇)_m = Σ_i b_i^{(m+1)}(s_c) P_i r^m / (m! T),
@@ -12,6 +12,7 @@
 #include <cmath>
 #include <vector>
 
+#include "mcmotion/math/polynomial.hpp"
 #include "mcmotion/math/taylor.hpp"
 #include "mcmotion/trajectory/basis.hpp"
 
@@ -84,23 +85,6 @@ enum class IntervalPolynomial {
   /// order + 1 samples instead of a Taylor<Jet> pass per chunk of 8 variables
   Chebyshev,
 };
-
-/// Chebyshev nodes τ_n = cos((2n + 1)π / (2(order + 1))) on [−1, 1].
-inline Eigen::VectorXd chebyshev_nodes(int order) {
-  Eigen::VectorXd t(order + 1);
-  const double pi = std::acos(-1.0);
-  for (int n = 0; n <= order; ++n) t[n] = std::cos((2.0 * n + 1.0) * pi / (2.0 * (order + 1)));
-  return t;
-}
-
-/// (order + 1)² matrix taking values at `nodes` to the monomial coefficients of their interpolant.
-inline Eigen::MatrixXd interpolation_to_monomial_matrix(const Eigen::VectorXd& nodes) {
-  const int n = static_cast<int>(nodes.size());
-  Eigen::MatrixXd V(n, n);
-  for (int i = 0; i < n; ++i)
-    for (int m = 0; m < n; ++m) V(i, m) = std::pow(nodes[i], m);
-  return V.fullPivLu().inverse();
-}
 
 /// \brief Taylor coefficients (values) of q, q̇, q̈ on a piece from the control points P (nv x n) and T.
 template <typename TS>

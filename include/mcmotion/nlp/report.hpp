@@ -42,7 +42,7 @@ struct ConstraintReport {
 /// `visit`, if given, sees every fine-grid point's values (e.g. to measure peaks in the same pass).
 inline ConstraintReport check_constraints(const MotionProblem& p, const Eigen::VectorXd& x, int factor = 10,
                                           double active_tolerance = 1e-6,
-                                          const std::function<void(double, const MotionProblem::PointValues&)>& visit = {}) {
+                                          const std::function<void(double, const PointValues&)>& visit = {}) {
   ConstraintReport rep;
   const int n = factor * p.n_samples();
   rep.grid_points = n + 1;

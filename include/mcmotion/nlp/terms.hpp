@@ -5,6 +5,7 @@
 /// once as a template `compute<Scalar>` (Crocoddyl-style extension point) and instantiated for double
 /// (values) and for the Jet used for the derivatives.
 
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -25,7 +26,7 @@ constexpr int kIntervalOrder = 6;
 using TaylorJet = Taylor<Jet, kIntervalOrder>;
 
 /// How a constraint term is imposed: at the time samples (Grid) or over every piece of the motion through
-/// the Bernstein coefficients of its Taylor polynomial (Interval, issue 8).
+/// the Bernstein coefficients of its polynomial on the piece (Interval, docs/interval.md).
 enum class Evaluation { Grid, Interval };
 
 /// The contacts of a term for each scalar it is evaluated with.
@@ -231,7 +232,7 @@ class ContactPlacementBand : public ContactPlacementConstraint {
   std::string name() const override { return "contact_placement_band"; }
   bool check_everywhere() const override { return false; }  // contact_placement reports the residuals everywhere
   /// |residual| <= tolerance holds everywhere when the contact does: over pieces it bounds the placement
-  /// between the exact rows (issue 8), which stay on the grid.
+  /// between the exact rows (docs/interval.md), which stay on the grid.
   bool holds_everywhere() const override { return true; }
   bool active(const SampleInfo& i) const override { return !i.first && !i.last && i.node != i.nodes_per_span / 2; }
   void bounds(Eigen::VectorXd& lo, Eigen::VectorXd& hi) const override {
@@ -265,7 +266,7 @@ class FrictionConstraint : public ConstraintTermT<FrictionConstraint> {
   int dim() const override { return 2 * static_cast<int>(mu_.size()); }
   void bounds(Eigen::VectorXd& lo, Eigen::VectorXd& hi) const override {
     lo.setZero(dim());
-    hi.setConstant(dim(), 2e19);
+    hi.setConstant(dim(), std::numeric_limits<double>::infinity());
   }
   std::string row_label(int row) const override { return labels_[row / 2] + (row % 2 ? " unilaterality" : " cone"); }
   template <typename S, typename Out>
@@ -371,8 +372,8 @@ class CenterOfMassConstraint : public ConstraintTermT<CenterOfMassConstraint> {
   std::string name() const override { return "center_of_mass"; }
   int dim() const override { return 3; }
   void bounds(Eigen::VectorXd& lo, Eigen::VectorXd& hi) const override {
-    lo = lo_.cwiseMax(-2e19);
-    hi = hi_.cwiseMin(2e19);
+    lo = lo_;
+    hi = hi_;
   }
   std::string row_label(int row) const override { return std::string(1, "xyz"[row]); }
   template <typename S, typename Out>

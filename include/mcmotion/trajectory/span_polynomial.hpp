@@ -4,6 +4,7 @@
 /// the local variable u = s - t_i, and its Bernstein coefficients in w = u / h (h = span length), whose
 /// minimum and maximum bound the polynomial on the span (used for whole-interval constraints).
 
+#include "mcmotion/math/polynomial.hpp"
 #include "mcmotion/trajectory/basis.hpp"
 
 namespace mcmotion {
@@ -32,15 +33,10 @@ template <typename Scalar>
 inline Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> power_to_bernstein(
     const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& C, double h) {
   const int K = static_cast<int>(C.cols()) - 1;
-  auto binom = [](int a, int b) {
-    double r = 1;
-    for (int i = 1; i <= b; ++i) r = r * (a - b + i) / i;
-    return r;
-  };
   Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> B = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>::Zero(C.rows(), K + 1);
   double hk = 1.0;
   for (int k = 0; k <= K; ++k, hk *= h)
-    for (int j = k; j <= K; ++j) B.col(j) += C.col(k) * Scalar(hk * binom(j, k) / binom(K, k));
+    for (int j = k; j <= K; ++j) B.col(j) += C.col(k) * Scalar(hk * binomial(j, k) / binomial(K, k));
   return B;
 }
 

@@ -1,0 +1,66 @@
+#pragma once
+/// \file
+/// \brief What a solve is asked (SolverOptions) and what it returns (SolveResult), without Ipopt.
+
+#include <Eigen/Core>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "mcmotion/nlp/term_set.hpp"
+
+namespace mcmotion {
+namespace nlp {
+
+struct IterationInfo {
+  int iteration;
+  double cost, infeasibility, dual_infeasibility, seconds;
+};
+
+struct SolverOptions {
+  int max_iterations = 500;
+  double tolerance = 1e-6;
+  double acceptable_tolerance = 1e-4;
+  int print_level = 0;
+  std::map<std::string, std::string> string_options;  ///< passed to Ipopt as is
+  std::map<std::string, double> numeric_options;
+  std::map<std::string, int> integer_options;
+  /// Called every iteration; return false to stop the solve.
+  std::function<bool(const IterationInfo&)> callback;
+  /// Stalled-objective acceptance (stall_rule.hpp), off when 0: the solve stops, accepted, at a feasible
+  /// iterate (infeasibility <= stall_violation) once `stall_iterations` iterations have not lowered the
+  /// best feasible cost by more than stall_relative_change (relative).
+  int stall_iterations = 0;
+  double stall_relative_change = 1e-6;
+  double stall_violation = 1e-6;
+};
+
+struct SolveResult {
+  std::string status;    ///< "converged", "acceptable", "stalled objective", or Ipopt's reason
+  bool success = false;  ///< converged, acceptable or stalled objective
+  int iterations = 0;
+  double seconds = 0.0;
+  double cost = 0.0;
+  std::vector<NamedValue> cost_terms;  ///< MotionProblem::cost_terms at x
+  double max_violation = 0.0;  ///< at the returned X on the optimization samples
+  double max_truncation = 0.0; ///< interval mode: largest truncation of the interval rows at X (solve_refined)
+  std::map<std::string, double> term_truncation;  ///< the same per interval term, in its rows' units
+  int refinements = 0;         ///< interval mode: re-solves after splitting pieces (solve_refined)
+  /// interval mode (solve_refined): empty when every piece's truncation is within the tolerance and every
+  /// knot span where an interval row is nearly active has pieces; otherwise what is left uncovered (the
+  /// refinement rounds ran out)
+  std::string interval_gaps;
+  Eigen::VectorXd x;
+  Eigen::VectorXd z_lower, z_upper, lambda;  ///< multipliers (bounds, constraints), for warm starts
+};
+
+/// The value of the cost term called `name` (0 when there is none).
+inline double cost_term(const std::vector<NamedValue>& terms, const std::string& name) {
+  for (const auto& [n, v] : terms)
+    if (n == name) return v;
+  return 0.0;
+}
+
+}  // namespace nlp
+}  // namespace mcmotion
