@@ -1,7 +1,7 @@
 // One full evaluation of the SPT-sized motion problem (35 dof, 4 contacts / 10 point forces, N_e = 2,
 // degree 5, 10 control points, 3 Gauss nodes per span: 17 samples): values only (f, g) and with
 // derivatives (∇f, sparse Jacobian), beside one double RNEA of the same model in the same run; and the
-// same with the friction and torque-limit terms over whole knot spans (interval mode, issue 8: 5 pieces
+// same with the friction and torque-limit terms over whole knot spans (interval mode, docs/interval.md: 5 pieces
 // replace the 15 interior samples of those terms), with Taylor or Chebyshev-interpolated pieces; and the
 // whole-motion certificate of a solution (certify_constraints) beside the fine-grid report (10x samples).
 #include <benchmark/benchmark.h>

@@ -1,4 +1,4 @@
-// Constraints over whole pieces of the motion (issue 8): exact derivatives of the Bernstein rows, a
+// Constraints over whole pieces of the motion (docs/interval.md): exact derivatives of the Bernstein rows, a
 // solution that holds between the samples where the grid solution does not, truncation and refinement.
 #include <mcmotion/nlp/certify.hpp>
 #include <mcmotion/nlp/solve_refined.hpp>

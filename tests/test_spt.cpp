@@ -1,7 +1,7 @@
 // The SPT study end to end (the study's settings) on a short scenario list: the healthy case, then knees passive at 50 and
 // 40 N.m (warm-started in that order, as the study does). Checks convergence, the fine-grid constraint
 // check, the prescribed knee torques and the direction of the trend (more FES torque, less hand force);
-// one scenario with its torque limits over whole pieces (interval mode, issue 8); and the configuration's
+// one scenario with its torque limits over whole pieces (interval mode, docs/interval.md); and the configuration's
 // bad-input paths.
 #include <gtest/gtest.h>
 
@@ -73,7 +73,7 @@ TEST(SptStudy, ThreeScenariosConvergeAndFesReducesHandForces) {
   if (!HasFailure()) std::filesystem::remove_all(run.output);  // kept for inspection when something failed
 }
 
-// Issue 8 on the SPT: Sc7 (coarser, 10 control points) with no torque margin and flat palms (with the
+// Interval mode on the SPT: Sc7 (coarser, 10 control points) with no torque margin and flat palms (with the
 // study's handle grip this grid solution keeps every torque within its limits between samples too:
 // r_shoulder_rotation 49.77 of 50, measured, so it could not show the difference). The grid solution exceeds a
 // torque limit between its samples; with the torque limits over whole pieces (interval mode, warm-started

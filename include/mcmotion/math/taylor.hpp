@@ -4,7 +4,7 @@
 /// variable τ about τ = 0, f(τ) = Σ c_m τ^m + O(τ^{K+1}). Arithmetic and the elementary functions use the
 /// standard coefficient recurrences (Griewank & Walther, "Evaluating Derivatives", ch. 13), truncated at
 /// order K. Running a templated pipeline on Taylor scalars whose inputs are polynomials in τ gives every
-/// output as its Taylor polynomial (issue 8: constraints over a whole knot span). T may itself be a
+/// output as its Taylor polynomial (docs/interval.md: constraints over a whole knot span). T may itself be a
 /// ceres::Jet, so the coefficients carry exact derivatives. Branches and comparisons use the constant term
 /// (the value at τ = 0), like Jets use their value part.
 
