@@ -101,12 +101,12 @@ using J8 = ceres::Jet<double, 8>;
 using J16 = ceres::Jet<double, 16>;
 }  // namespace
 
-#define MCMOTION_BENCH_ALL(fn)                  \
-  BENCHMARK_TEMPLATE(fn, double, kChains);      \
-  BENCHMARK_TEMPLATE(fn, double, kNative);      \
-  BENCHMARK_TEMPLATE(fn, J8, kChains);          \
-  BENCHMARK_TEMPLATE(fn, J8, kNative);          \
-  BENCHMARK_TEMPLATE(fn, J16, kChains);         \
+#define MCMOTION_BENCH_ALL(fn)             \
+  BENCHMARK_TEMPLATE(fn, double, kChains); \
+  BENCHMARK_TEMPLATE(fn, double, kNative); \
+  BENCHMARK_TEMPLATE(fn, J8, kChains);     \
+  BENCHMARK_TEMPLATE(fn, J8, kNative);     \
+  BENCHMARK_TEMPLATE(fn, J16, kChains);    \
   BENCHMARK_TEMPLATE(fn, J16, kNative)
 
 MCMOTION_BENCH_ALL(BM_Rnea);
@@ -138,7 +138,8 @@ void BM_RneaDerivativesJet8(benchmark::State& st) {
   Eigen::MatrixXd J(nv, 3 * nv);
   for (auto _ : st) {
     for (int z0 = 0; z0 < 3 * nv; z0 += 8) {
-      Eigen::Matrix<J8, Eigen::Dynamic, 1> x[3] = {f.q.template cast<J8>(), f.v.template cast<J8>(), f.a.template cast<J8>()};
+      Eigen::Matrix<J8, Eigen::Dynamic, 1> x[3] = {f.q.template cast<J8>(), f.v.template cast<J8>(),
+                                                   f.a.template cast<J8>()};
       for (int d = 0; d < 8 && z0 + d < 3 * nv; ++d) x[(z0 + d) / nv][(z0 + d) % nv].v[d] = 1.0;
       const auto& tau = rnea(mj, dj, x[0], x[1], x[2]);
       for (int d = 0; d < 8 && z0 + d < 3 * nv; ++d)

@@ -84,4 +84,9 @@ BENCHMARK(BM_RneaBaseline);
 BENCHMARK(BM_FineGridReport)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WholeMotionCertificate)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EvaluateValues)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_EvaluateWithDerivatives)->Args({1, 0})->Args({2, 0})->Args({1, 1})->Args({1, 2})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EvaluateWithDerivatives)
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({1, 1})
+    ->Args({1, 2})
+    ->Unit(benchmark::kMillisecond);

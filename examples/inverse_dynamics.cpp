@@ -25,8 +25,9 @@ int main(int argc, char** argv) {
     std::cout << "model '" << model.name << "': nv = " << model.nv() << ", bodies = " << model.nbodies() - 1
               << ", mass = " << model.total_mass() << " kg\n"
               << "inverse dynamics tau = M(q) a + C(q, v) + G(q) for a random state (seed " << seed << "):\n";
-    std::cout << std::left << std::setw(16) << "coordinate" << std::right << std::setw(12) << "q" << std::setw(12) << "v"
-              << std::setw(12) << "a" << std::setw(14) << "tau" << "\n";
+    std::cout << std::left << std::setw(16) << "coordinate" << std::right << std::setw(12) << "q" << std::setw(12)
+              << "v" << std::setw(12) << "a" << std::setw(14) << "tau"
+              << "\n";
     std::cout << std::fixed << std::setprecision(4);
     for (int k = 0; k < model.nv(); ++k)
       std::cout << std::left << std::setw(16) << model.coordinate_name(k) << std::right << std::setw(12) << q[k]

@@ -14,13 +14,15 @@ inline mcmotion::Model model() {
   ModelBuilder b("planar_three_link");
   const Eigen::Vector3d y = Eigen::Vector3d::UnitY();
   const double masses[3] = {3.0, 2.0, 1.0};
-  JointLimits lim{Eigen::VectorXd::Constant(1, -3.0), Eigen::VectorXd::Constant(1, 3.0), Eigen::VectorXd::Constant(1, 8.0),
-                  Eigen::VectorXd::Constant(1, 150.0)};
+  JointLimits lim{Eigen::VectorXd::Constant(1, -3.0), Eigen::VectorXd::Constant(1, 3.0),
+                  Eigen::VectorXd::Constant(1, 8.0), Eigen::VectorXd::Constant(1, 150.0)};
   int parent = 0;
   for (int k = 0; k < 3; ++k) {
     const double m = masses[k];
-    const Inertia I(m, Eigen::Vector3d(0, 0, kLink / 2), Eigen::Vector3d(m * kLink * kLink / 12, m * kLink * kLink / 12, 1e-3).asDiagonal());
-    parent = b.add_joint(parent, JointModel::revolute(y), SE3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, k == 0 ? 0.0 : kLink)),
+    const Inertia I(m, Eigen::Vector3d(0, 0, kLink / 2),
+                    Eigen::Vector3d(m * kLink * kLink / 12, m * kLink * kLink / 12, 1e-3).asDiagonal());
+    parent = b.add_joint(parent, JointModel::revolute(y),
+                         SE3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, k == 0 ? 0.0 : kLink)),
                          "joint" + std::to_string(k + 1), "link" + std::to_string(k + 1), I, lim);
   }
   // Tip frame: contact normal (z) along -x of the link when it points up, i.e. into the arm from a wall at +x.
@@ -49,8 +51,9 @@ inline mcmotion::nlp::MotionProblem problem(double passive_torque, mcmotion::nlp
                                             Eigen::Vector3d* qa = nullptr, Eigen::Vector3d* qb = nullptr) {
   using namespace mcmotion;
   const Model m = model();
-  Contact tip = make_contact(m, "tip", "tip", {ContactPoint{Eigen::Vector3d::Zero(), 2.0, 1.0}},  // a gripping tip: mu = 2
-                             SE3(Eigen::Matrix3d::Identity(), kTipTarget), OrientationMatch::None);
+  Contact tip =
+      make_contact(m, "tip", "tip", {ContactPoint{Eigen::Vector3d::Zero(), 2.0, 1.0}},  // a gripping tip: mu = 2
+                   SE3(Eigen::Matrix3d::Identity(), kTipTarget), OrientationMatch::None);
   tip.position_mask << true, false, true;  // planar: the y row is identically zero
   const Eigen::Vector3d a = inverse_kinematics(0.15, kTipTarget.x(), kTipTarget.z(), 1.0);
   const Eigen::Vector3d b = inverse_kinematics(0.55, kTipTarget.x(), kTipTarget.z(), 1.0);
@@ -66,7 +69,8 @@ inline mcmotion::nlp::MotionProblem problem(double passive_torque, mcmotion::nlp
 }
 
 /// Initial guess: straight-line interpolation of the joints (tip roughly on the wall), T = 1.5 s.
-inline Eigen::VectorXd initial_guess(const mcmotion::nlp::MotionProblem& p, const Eigen::Vector3d& qa, const Eigen::Vector3d& qb) {
+inline Eigen::VectorXd initial_guess(const mcmotion::nlp::MotionProblem& p, const Eigen::Vector3d& qa,
+                                     const Eigen::Vector3d& qb) {
   const int m = p.knots().n_ctrl();
   Eigen::MatrixXd P(3, m);
   for (int i = 0; i < m; ++i) {

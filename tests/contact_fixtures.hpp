@@ -17,7 +17,8 @@ inline std::vector<Contact> humanoid_contacts(const Model& m) {
 }
 
 /// Contact Jacobian of every point (3 x nv, contact-frame rows) from frame_jacobian: an independent path.
-inline Eigen::MatrixXd contact_jacobian(const Model& m, Data& d, const std::vector<Contact>& contacts, const Eigen::VectorXd& q) {
+inline Eigen::MatrixXd contact_jacobian(const Model& m, Data& d, const std::vector<Contact>& contacts,
+                                        const Eigen::VectorXd& q) {
   int np = 0;
   for (const auto& c : contacts) np += static_cast<int>(c.points.size());
   Eigen::MatrixXd Jc(3 * np, m.nv());

@@ -26,7 +26,8 @@ TEST(ClosedForms, DoublePendulum) {
   Data data(model);
   std::mt19937 rng(3);
   for (int k = 0; k < 10; ++k) {
-    const Eigen::VectorXd q = test::random_vector(2, rng, 3.0), v = test::random_vector(2, rng), a = test::random_vector(2, rng);
+    const Eigen::VectorXd q = test::random_vector(2, rng, 3.0), v = test::random_vector(2, rng),
+                          a = test::random_vector(2, rng);
     // Lagrange's equations for point masses; angles measured from the downward vertical, about +y.
     const double c2 = std::cos(q[1]), s2 = std::sin(q[1]);
     Eigen::Matrix2d M;

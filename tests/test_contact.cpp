@@ -26,7 +26,8 @@ TEST(ForceDistribution, ClosedFormEqualsTheKktSolutionAndBalances) {
   std::mt19937 rng(1);
   for (int trial = 0; trial < 10; ++trial) {
     const int nv = s.model.nv();
-    const Eigen::VectorXd q = test::random_vector(nv, rng, 1.0), v = test::random_vector(nv, rng), a = test::random_vector(nv, rng);
+    const Eigen::VectorXd q = test::random_vector(nv, rng, 1.0), v = test::random_vector(nv, rng),
+                          a = test::random_vector(nv, rng);
     const Eigen::VectorXd beta = (test::random_vector(4, rng).array() + 1.5).matrix();
     const Eigen::Vector2d targets(12.0, -7.5);
     ASSERT_TRUE(s.fd.compute(s.model, data, q, v, a, beta, targets, out)) << out.message;
@@ -79,7 +80,8 @@ TEST(ForceDistribution, UnitWeightsGiveTheMinimumNormSolution) {
   ForceDistributionData out(fd);
   std::mt19937 rng(2);
   const int nv = s.model.nv();
-  const Eigen::VectorXd q = test::random_vector(nv, rng), v = test::random_vector(nv, rng), a = test::random_vector(nv, rng);
+  const Eigen::VectorXd q = test::random_vector(nv, rng), v = test::random_vector(nv, rng),
+                        a = test::random_vector(nv, rng);
   ASSERT_TRUE(fd.compute(s.model, data, q, v, a, Eigen::VectorXd::Ones(4), Eigen::Vector2d(3.0, 4.0), out));
   const Eigen::VectorXd F = out.C.completeOrthogonalDecomposition().pseudoInverse() * out.b;
   EXPECT_LT((stack(out.forces) - F).norm(), 1e-9 * (1 + F.norm()));
@@ -91,7 +93,8 @@ TEST(ForceDistribution, BetaMovesInternalForcesButNotTheBalance) {
   ForceDistributionData o1(s.fd), o2(s.fd);
   std::mt19937 rng(3);
   const int nv = s.model.nv();
-  const Eigen::VectorXd q = test::random_vector(nv, rng), v = test::random_vector(nv, rng), a = test::random_vector(nv, rng);
+  const Eigen::VectorXd q = test::random_vector(nv, rng), v = test::random_vector(nv, rng),
+                        a = test::random_vector(nv, rng);
   ASSERT_TRUE(s.fd.compute(s.model, data, q, v, a, Eigen::Vector4d(1, 1, 1, 1), Eigen::Vector2d(20, 20), o1));
   ASSERT_TRUE(s.fd.compute(s.model, data, q, v, a, Eigen::Vector4d(1, 5, 0.2, 3), Eigen::Vector2d(20, 20), o2));
   EXPECT_GT((stack(o1.forces) - stack(o2.forces)).norm(), 1.0);
@@ -113,7 +116,8 @@ TEST(ForceDistribution, HealthyCaseWithoutConstantTorqueJoints) {
   ForceDistributionData out(fd);
   std::mt19937 rng(4);
   const int nv = s.model.nv();
-  const Eigen::VectorXd q = test::random_vector(nv, rng), v = test::random_vector(nv, rng), a = test::random_vector(nv, rng);
+  const Eigen::VectorXd q = test::random_vector(nv, rng), v = test::random_vector(nv, rng),
+                        a = test::random_vector(nv, rng);
   ASSERT_TRUE(fd.compute(s.model, data, q, v, a, Eigen::Vector4d::Ones(), Eigen::VectorXd(0), out));
   EXPECT_EQ(fd.n_rows(), 6);
   EXPECT_LT(out.residual_base, 1e-10);
@@ -131,7 +135,8 @@ TEST(ForceDistribution, StandingSymmetricallyOnTwoFeetCarriesHalfTheWeightEach) 
   std::vector<ContactPoint> sole;
   for (double x : {-0.1, 0.1})
     for (double y : {-0.05, 0.05}) sole.push_back(ContactPoint{Eigen::Vector3d(x, y, 0), 0.7, 1.0});
-  const ForceDistribution fd(biped, {make_contact(biped, "left", "l_sole", sole), make_contact(biped, "right", "r_sole", sole)});
+  const ForceDistribution fd(
+      biped, {make_contact(biped, "left", "l_sole", sole), make_contact(biped, "right", "r_sole", sole)});
   Data data(biped);
   ForceDistributionData out(fd);
   Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
@@ -148,7 +153,8 @@ TEST(ForceDistribution, StandingSymmetricallyOnTwoFeetCarriesHalfTheWeightEach) 
   EXPECT_NEAR(left, m * 9.81 / 2, 1e-9);
   EXPECT_NEAR(right, m * 9.81 / 2, 1e-9);
   // Each foot's resultant sums its four points (world axes): half the weight, vertical.
-  for (int c = 0; c < 2; ++c) EXPECT_LT((fd.resultant(out.world_forces, c) - Eigen::Vector3d(0, 0, m * 9.81 / 2)).norm(), 1e-9) << c;
+  for (int c = 0; c < 2; ++c)
+    EXPECT_LT((fd.resultant(out.world_forces, c) - Eigen::Vector3d(0, 0, m * 9.81 / 2)).norm(), 1e-9) << c;
   EXPECT_THROW(fd.resultant(out.world_forces, 2), std::out_of_range);
   // Friction cone values of a purely normal force.
   EXPECT_NEAR(friction_cone<double>(out.forces[0], 0.7), std::pow(0.7 * m * 9.81 / 8, 2), 1e-6);
@@ -193,15 +199,20 @@ TEST(ForceDistribution, BadInputIsReported) {
   EXPECT_THROW(ForceDistribution(s.model, s.contacts, {"no_such_joint"}), std::invalid_argument);
   EXPECT_THROW(ForceDistribution(s.model, s.contacts, {"root_joint_tx"}), std::invalid_argument);
   EXPECT_THROW(make_contact(s.model, "c", "no_frame", {ContactPoint{}}), std::invalid_argument);
-  EXPECT_THROW(make_contact(s.model, "c", "l_hand", {ContactPoint{Eigen::Vector3d::Zero(), -0.1, 1.0}}), std::invalid_argument);
-  EXPECT_THROW(make_contact(s.model, "c", "l_hand", {ContactPoint{Eigen::Vector3d::Zero(), 0.5, 0.0}}), std::invalid_argument);
+  EXPECT_THROW(make_contact(s.model, "c", "l_hand", {ContactPoint{Eigen::Vector3d::Zero(), -0.1, 1.0}}),
+               std::invalid_argument);
+  EXPECT_THROW(make_contact(s.model, "c", "l_hand", {ContactPoint{Eigen::Vector3d::Zero(), 0.5, 0.0}}),
+               std::invalid_argument);
   EXPECT_THROW(make_contact(s.model, "c", "l_hand", {}), std::invalid_argument);
   Data data(s.model);
   ForceDistributionData out(s.fd);
   const Eigen::VectorXd z = Eigen::VectorXd::Zero(s.model.nv());
-  EXPECT_THROW(s.fd.compute(s.model, data, z, z, z, Eigen::Vector4d(1, -1, 1, 1), Eigen::Vector2d(0, 0), out), std::invalid_argument);
-  EXPECT_THROW(s.fd.compute(s.model, data, z, z, z, Eigen::Vector3d(1, 1, 1), Eigen::Vector2d(0, 0), out), std::invalid_argument);
-  EXPECT_THROW(s.fd.compute(s.model, data, z, z, z, Eigen::Vector4d(1, 1, 1, 1), Eigen::Vector3d(0, 0, 0), out), std::invalid_argument);
+  EXPECT_THROW(s.fd.compute(s.model, data, z, z, z, Eigen::Vector4d(1, -1, 1, 1), Eigen::Vector2d(0, 0), out),
+               std::invalid_argument);
+  EXPECT_THROW(s.fd.compute(s.model, data, z, z, z, Eigen::Vector3d(1, 1, 1), Eigen::Vector2d(0, 0), out),
+               std::invalid_argument);
+  EXPECT_THROW(s.fd.compute(s.model, data, z, z, z, Eigen::Vector4d(1, 1, 1, 1), Eigen::Vector3d(0, 0, 0), out),
+               std::invalid_argument);
   // A single point contact cannot balance a floating body (Omega has rank 3): reported, no NaN.
   const std::vector<Contact> one = {make_contact(s.model, "hand", "l_hand", {ContactPoint{}})};
   const ForceDistribution fd1(s.model, one);
@@ -214,10 +225,11 @@ TEST(ForceDistribution, BadInputIsReported) {
 
 TEST(Friction, SmoothConeIsTheSecondOrderConeShiftedByDelta) {
   const double mu = 0.8, delta = 1e-3;
-  for (const Eigen::Vector3d F : {Eigen::Vector3d(3, 4, 10), Eigen::Vector3d(6, 8, 10), Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(1, 0, -1)}) {
+  for (const Eigen::Vector3d F :
+       {Eigen::Vector3d(3, 4, 10), Eigen::Vector3d(6, 8, 10), Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(1, 0, -1)}) {
     const double exact = mu * F.z() - F.head<2>().norm();
     const double smooth = friction_cone_smooth<double>(F, mu, delta);
-    EXPECT_LE(smooth, exact);              // conservative
+    EXPECT_LE(smooth, exact);  // conservative
     EXPECT_NEAR(smooth, exact, delta + 1e-15);
     if (std::abs(exact) > delta) EXPECT_EQ(smooth > 0, friction_cone<double>(F, mu) > 0 && F.z() > 0);
   }

@@ -23,7 +23,8 @@ TEST(ForceDistributionJet, DerivativesMatchCentralDifferences) {
       (test::random_vector(4, rng).array() + 2.0).matrix();
   const Eigen::Vector2d targets(15.0, 25.0);
   auto eval = [&](const Eigen::VectorXd& y) {
-    EXPECT_TRUE(fd.compute(model, data, y.segment(0, nv), y.segment(nv, nv), y.segment(2 * nv, nv), y.tail(4), targets, out));
+    EXPECT_TRUE(
+        fd.compute(model, data, y.segment(0, nv), y.segment(nv, nv), y.segment(2 * nv, nv), y.tail(4), targets, out));
     Eigen::VectorXd r(3 * fd.n_points() + nv);
     for (int i = 0; i < fd.n_points(); ++i) r.segment<3>(3 * i) = out.forces[i];
     r.tail(nv) = out.tau;
@@ -40,7 +41,8 @@ TEST(ForceDistributionJet, DerivativesMatchCentralDifferences) {
     Eigen::Matrix<Jet8, Eigen::Dynamic, 1> xj = x.cast<Jet8>();
     for (std::size_t k = 0; k < 8 && c0 + k < dirs.size(); ++k) xj[dirs[c0 + k]].v[k] = 1.0;
     const Eigen::Matrix<Jet8, Eigen::Dynamic, 1> Tj = targets.cast<Jet8>();
-    ASSERT_TRUE(fdj.compute(mj, dj, xj.segment(0, nv), xj.segment(nv, nv), xj.segment(2 * nv, nv), xj.tail(4), Tj, outj));
+    ASSERT_TRUE(
+        fdj.compute(mj, dj, xj.segment(0, nv), xj.segment(nv, nv), xj.segment(2 * nv, nv), xj.tail(4), Tj, outj));
     for (std::size_t k = 0; k < 8 && c0 + k < dirs.size(); ++k) {
       const double h = 1e-6;
       Eigen::VectorXd xp = x, xm = x;
@@ -48,7 +50,8 @@ TEST(ForceDistributionJet, DerivativesMatchCentralDifferences) {
       xm[dirs[c0 + k]] -= h;
       const Eigen::VectorXd fdiff = (eval(xp) - eval(xm)) / (2 * h);
       for (int i = 0; i < m; ++i) {
-        const double jet = i < 3 * fd.n_points() ? outj.forces[i / 3][i % 3].v[k] : outj.tau[i - 3 * fd.n_points()].v[k];
+        const double jet =
+            i < 3 * fd.n_points() ? outj.forces[i / 3][i % 3].v[k] : outj.tau[i - 3 * fd.n_points()].v[k];
         worst = std::max(worst, std::abs(jet - fdiff[i]));
         scale = std::max(scale, std::abs(fdiff[i]));
       }
@@ -69,7 +72,8 @@ TEST(ForceDistributionJet, SolveAlongDynamicsEqualsTheFullJetSolve) {
   const ForceDistributionTpl<Jet8> fdj(mj, cast_contacts<Jet8>(contacts), {"l_knee", "r_knee"});
   const int nv = model.nv();
   std::mt19937 rng(2);
-  const Eigen::VectorXd q = test::random_vector(nv, rng), v = test::random_vector(nv, rng), a = test::random_vector(nv, rng);
+  const Eigen::VectorXd q = test::random_vector(nv, rng), v = test::random_vector(nv, rng),
+                        a = test::random_vector(nv, rng);
   const Eigen::VectorXd beta = (test::random_vector(4, rng).array() + 2.0).matrix();
   const Eigen::Vector2d targets(15.0, 25.0);
   Data data(model);
@@ -94,7 +98,8 @@ TEST(ForceDistributionJet, SolveAlongDynamicsEqualsTheFullJetSolve) {
   };
   for (const auto* out : {&along, &reuse}) {
     for (int i = 0; i < fd.n_points(); ++i)
-      for (int c = 0; c < 3; ++c) compare(full.forces[i][c], out->forces[i][c]), compare(full.world_forces[i][c], out->world_forces[i][c]);
+      for (int c = 0; c < 3; ++c)
+        compare(full.forces[i][c], out->forces[i][c]), compare(full.world_forces[i][c], out->world_forces[i][c]);
     for (int k = 0; k < nv; ++k) compare(full.tau[k], out->tau[k]);
   }
   EXPECT_LT(worst, 1e-10 * scale);
@@ -129,13 +134,18 @@ TEST(ContactPlacementResidual, OrientationModesOnTargetOffTargetAndDerivatives) 
     contact_placement_residual(model, data, c, r);
     return r;
   };
-  for (OrientationMatch o : {OrientationMatch::None, OrientationMatch::Normal, OrientationMatch::Yaw, OrientationMatch::Hinge}) {
+  for (OrientationMatch o :
+       {OrientationMatch::None, OrientationMatch::Normal, OrientationMatch::Yaw, OrientationMatch::Hinge}) {
     SCOPED_TRACE(static_cast<int>(o));
     const Contact on = make_contact(model, "hand", "l_hand", {ContactPoint{}}, oMc, o);
     EXPECT_EQ(contact_placement_dim(on), o == OrientationMatch::None ? 3 : (o == OrientationMatch::Yaw ? 6 : 5));
     EXPECT_LT(residual(on, q).norm(), 1e-12);
-    const double about_y = residual(make_contact(model, "hand", "l_hand", {ContactPoint{}}, turned(Eigen::Vector3d::UnitY(), 0.3), o), q).norm();
-    const double about_x = residual(make_contact(model, "hand", "l_hand", {ContactPoint{}}, turned(Eigen::Vector3d::UnitX(), 0.3), o), q).norm();
+    const double about_y =
+        residual(make_contact(model, "hand", "l_hand", {ContactPoint{}}, turned(Eigen::Vector3d::UnitY(), 0.3), o), q)
+            .norm();
+    const double about_x =
+        residual(make_contact(model, "hand", "l_hand", {ContactPoint{}}, turned(Eigen::Vector3d::UnitX(), 0.3), o), q)
+            .norm();
     if (o == OrientationMatch::None || o == OrientationMatch::Hinge) {
       EXPECT_LT(about_y, 1e-12);
     } else {
@@ -147,7 +157,8 @@ TEST(ContactPlacementResidual, OrientationModesOnTargetOffTargetAndDerivatives) 
       EXPECT_NEAR(about_x, std::sin(0.3), 1e-12);
     }
     // Derivatives off target (a generic placement) against central differences.
-    const Contact c = make_contact(model, "hand", "l_hand", {ContactPoint{}}, turned(Eigen::Vector3d(1, 2, 3).normalized(), 0.4), o);
+    const Contact c =
+        make_contact(model, "hand", "l_hand", {ContactPoint{}}, turned(Eigen::Vector3d(1, 2, 3).normalized(), 0.4), o);
     const ContactTpl<Jet8> cj = c.cast<Jet8>();
     double worst = 0;
     for (int c0 = 0; c0 < nv; c0 += 8) {

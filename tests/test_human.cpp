@@ -10,8 +10,10 @@ TEST(Anthropometry, MassFractionsSumToOneHundredPercent) {
   // Trunk subsegments add up to de Leva's whole trunk (mass and suprasternale -> mid-hip length).
   for (Sex s : {Sex::Male, Sex::Female}) {
     const auto& t = de_leva_table(s);
-    EXPECT_NEAR(t[kUpperTrunk].mass_percent + t[kMidTrunk].mass_percent + t[kLowerTrunk].mass_percent, s == Sex::Male ? 43.46 : 42.57, 1e-9);
-    EXPECT_NEAR(t[kUpperTrunk].length_mm + t[kMidTrunk].length_mm + t[kLowerTrunk].length_mm, s == Sex::Male ? 531.9 : 529.3, 1e-9);
+    EXPECT_NEAR(t[kUpperTrunk].mass_percent + t[kMidTrunk].mass_percent + t[kLowerTrunk].mass_percent,
+                s == Sex::Male ? 43.46 : 42.57, 1e-9);
+    EXPECT_NEAR(t[kUpperTrunk].length_mm + t[kMidTrunk].length_mm + t[kLowerTrunk].length_mm,
+                s == Sex::Male ? 531.9 : 529.3, 1e-9);
   }
 }
 
@@ -32,10 +34,12 @@ TEST(HumanModel, DegreesOfFreedomOfTableIIA) {
   EXPECT_FALSE(locked.model.has_joint("neck"));
   EXPECT_TRUE(locked.model.has_frame("head_top"));
   EXPECT_NEAR(locked.model.total_mass(), 75.0, 1e-9);
-  for (const char* n : {"l_palm", "r_palm", "l_sole", "r_sole", "seat", "l_sole_heel_lateral", "r_sole_toe_medial", "l_shoulder_center",
-                        "r_elbow_center", "l_wrist_center", "r_hip_center", "l_knee_center", "r_ankle_center"})
+  for (const char* n :
+       {"l_palm", "r_palm", "l_sole", "r_sole", "seat", "l_sole_heel_lateral", "r_sole_toe_medial", "l_shoulder_center",
+        "r_elbow_center", "l_wrist_center", "r_hip_center", "l_knee_center", "r_ankle_center"})
     EXPECT_TRUE(h.model.has_frame(n)) << n;
-  for (const char* n : {"l_knee", "r_shoulder_flexion", "l_hip_abduction", "r_ankle_dorsiflexion", "lumbar_rotation", "l_pronation", "r_wrist"})
+  for (const char* n : {"l_knee", "r_shoulder_flexion", "l_hip_abduction", "r_ankle_dorsiflexion", "lumbar_rotation",
+                        "l_pronation", "r_wrist"})
     EXPECT_NO_THROW(h.model.idx_v(n)) << n;
 }
 
@@ -49,7 +53,8 @@ TEST(HumanModel, SegmentMassesAndLengthsFollowTheTable) {
     EXPECT_NEAR(m.inertia(m.body_id("l_thigh")).mass, t[kThigh].mass_percent / 100 * s.mass, 1e-12);
     EXPECT_NEAR(m.inertia(m.body_id("r_shank")).mass, t[kShank].mass_percent / 100 * s.mass, 1e-12);
     EXPECT_NEAR(m.inertia(m.body_id("head")).mass, t[kHead].mass_percent / 100 * s.mass, 1e-12);
-    EXPECT_NEAR(m.inertia(m.body_id("torso")).mass, (t[kUpperTrunk].mass_percent + t[kMidTrunk].mass_percent) / 100 * s.mass, 1e-12);
+    EXPECT_NEAR(m.inertia(m.body_id("torso")).mass,
+                (t[kUpperTrunk].mass_percent + t[kMidTrunk].mass_percent) / 100 * s.mass, 1e-12);
     EXPECT_NEAR(m.inertia(m.body_id("pelvis")).mass, t[kLowerTrunk].mass_percent / 100 * s.mass, 1e-12);
     // Lengths: joint-to-joint distances scale with height.
     EXPECT_NEAR(m.joint_placement(m.joint_id("l_knee")).translation.norm(), t[kThigh].length_mm / 1000 * k, 1e-12);
@@ -90,7 +95,8 @@ TEST(HumanModel, StandingCentreOfMassAndPostures) {
     EXPECT_NEAR(seat.translation.z(), h.seat_height, 1e-12);
     EXPECT_GT(h.seat_height, 0.3);
     EXPECT_LT(h.seat_height, 0.5);
-    const Eigen::Vector3d knee = d.oMf[h.model.frame_id("l_knee_center")].translation, hip = d.oMf[h.model.frame_id("l_hip_center")].translation;
+    const Eigen::Vector3d knee = d.oMf[h.model.frame_id("l_knee_center")].translation,
+                          hip = d.oMf[h.model.frame_id("l_hip_center")].translation;
     EXPECT_NEAR(knee.z(), hip.z(), 1e-12);
     EXPECT_GT(knee.x(), hip.x() + 0.3);
   }
@@ -104,7 +110,8 @@ TEST(HumanModel, LeftRightSymmetry) {
     const Eigen::VectorXd q = test::random_vector(h.model.nv(), rng, 0.8), v = test::random_vector(h.model.nv(), rng),
                           a = test::random_vector(h.model.nv(), rng);
     const Eigen::VectorXd tau = rnea(h.model, d, q, v, a);
-    const Eigen::VectorXd tau_m = rnea(h.model, d, mirror_configuration(h.model, q), mirror_configuration(h.model, v), mirror_configuration(h.model, a));
+    const Eigen::VectorXd tau_m = rnea(h.model, d, mirror_configuration(h.model, q), mirror_configuration(h.model, v),
+                                       mirror_configuration(h.model, a));
     EXPECT_LT((tau_m - mirror_configuration(h.model, tau)).norm(), 1e-9);
     // The mirrored posture puts the left palm where the right one was, reflected.
     forward_kinematics(h.model, d, q);
@@ -122,7 +129,8 @@ TEST(HumanModel, UrdfExportLoadsBackWithTheSameDynamics) {
   for (int k = 0; k < back.nv(); ++k) EXPECT_EQ(back.coordinate_name(k), h.model.coordinate_name(k));
   Data d1(h.model), d2(back);
   std::mt19937 rng(2);
-  const Eigen::VectorXd q = test::random_vector(back.nv(), rng), v = test::random_vector(back.nv(), rng), a = test::random_vector(back.nv(), rng);
+  const Eigen::VectorXd q = test::random_vector(back.nv(), rng), v = test::random_vector(back.nv(), rng),
+                        a = test::random_vector(back.nv(), rng);
   EXPECT_LT((rnea(h.model, d1, q, v, a) - rnea(back, d2, q, v, a)).norm(), 1e-9);
   EXPECT_EQ(back.upper_position_limit()[back.idx_v("l_knee")], h.model.upper_position_limit()[h.model.idx_v("l_knee")]);
 }
@@ -189,7 +197,8 @@ TEST(HumanModel, EffortOverridesReplaceTheTableStrength) {
   EXPECT_THROW(build_model(whole_joint), std::invalid_argument);
 }
 
-static void expect_mirrored_corners(const std::vector<ContactPoint>& l, const std::vector<ContactPoint>& r, double mu, double alpha) {
+static void expect_mirrored_corners(const std::vector<ContactPoint>& l, const std::vector<ContactPoint>& r, double mu,
+                                    double alpha) {
   ASSERT_EQ(l.size(), 4u);
   ASSERT_EQ(r.size(), 4u);
   for (int k = 0; k < 4; ++k) {
@@ -205,7 +214,7 @@ TEST(HumanModel, SoleCornersLieOnTheSoleMirroredLeftRight) {
   const HumanModel h = build_model(Subject{});
   const auto l = sole_corners(h, "l_", 0.8, 1.5), r = sole_corners(h, "r_", 0.8, 1.5);
   expect_mirrored_corners(l, r, 0.8, 1.5);
-  EXPECT_LT(l[0].offset.x(), l[2].offset.x());  // heel behind toe
+  EXPECT_LT(l[0].offset.x(), l[2].offset.x());                   // heel behind toe
   EXPECT_GT(std::abs(l[0].offset.y() - l[1].offset.y()), 0.03);  // lateral and medial apart
   EXPECT_THROW(sole_corners(h, "x_", 0.8, 1.0), std::invalid_argument);
 }

@@ -1,8 +1,8 @@
 // Constraints over whole pieces of the motion (docs/interval.md): exact derivatives of the Bernstein rows, a
 // solution that holds between the samples where the grid solution does not, truncation and refinement.
 #include <mcmotion/nlp/certify.hpp>
-#include <mcmotion/nlp/solve_refined.hpp>
 #include <mcmotion/nlp/report.hpp>
+#include <mcmotion/nlp/solve_refined.hpp>
 
 #include "../examples/planar_transfer.hpp"
 #include "../examples/seated_humanoid.hpp"
@@ -12,7 +12,7 @@ using namespace mcmotion;
 
 namespace {
 nlp::PaperProblemSettings planar_settings(nlp::Evaluation e, int pieces = 1,
-                                           nlp::IntervalPolynomial poly = nlp::IntervalPolynomial::Taylor) {
+                                          nlp::IntervalPolynomial poly = nlp::IntervalPolynomial::Taylor) {
   nlp::PaperProblemSettings s;
   s.interval_polynomial = poly;
   s.degree = 5;
@@ -40,7 +40,8 @@ DenseCheck dense_check(const nlp::MotionProblem& p, const Eigen::VectorXd& x) {
       p.terms()[t]->bounds(lo, hi);
       for (int r = 0; r < lo.size(); ++r) {
         const double v = std::max(lo[r] - pv.terms[t][r], pv.terms[t][r] - hi[r]);
-        if (v > out.worst) out = {v, p.terms()[t]->name() + " " + p.terms()[t]->row_label(r) + " at s = " + std::to_string(s)};
+        if (v > out.worst)
+          out = {v, p.terms()[t]->name() + " " + p.terms()[t]->row_label(r) + " at s = " + std::to_string(s)};
       }
     }
   }
@@ -60,7 +61,7 @@ double torque_peak(const nlp::MotionProblem& p, const Eigen::VectorXd& x) {
 
 // The seated humanoid (four contacts) on one knot span, its friction and torque limits in interval mode.
 nlp::PaperProblemSettings humanoid_interval_settings(int beta_control_points = 1,
-                                                      nlp::IntervalPolynomial poly = nlp::IntervalPolynomial::Taylor) {
+                                                     nlp::IntervalPolynomial poly = nlp::IntervalPolynomial::Taylor) {
   nlp::PaperProblemSettings s;
   s.interval_polynomial = poly;
   s.degree = 5;
@@ -72,7 +73,9 @@ nlp::PaperProblemSettings humanoid_interval_settings(int beta_control_points = 1
 }
 
 const nlp::IntervalPolynomial kPolynomials[] = {nlp::IntervalPolynomial::Taylor, nlp::IntervalPolynomial::Chebyshev};
-const char* name(nlp::IntervalPolynomial poly) { return poly == nlp::IntervalPolynomial::Taylor ? "Taylor" : "Chebyshev"; }
+const char* name(nlp::IntervalPolynomial poly) {
+  return poly == nlp::IntervalPolynomial::Taylor ? "Taylor" : "Chebyshev";
+}
 }  // namespace
 
 TEST(IntervalMode, LayoutHasOneBernsteinRowPerCoefficient) {
@@ -87,7 +90,8 @@ TEST(IntervalMode, LayoutHasOneBernsteinRowPerCoefficient) {
   EXPECT_THROW(iv.set_evaluation("no_such_term", nlp::Evaluation::Interval), std::invalid_argument);
   // A term imposed at the ends only has no interval evaluation.
   iv.add_constraint(std::make_shared<nlp::FramePlacementConstraint>(iv.model(), "tip_start", "tip", SE3::Identity(),
-                                                                    OrientationMatch::None, nlp::FramePlacementConstraint::When::Start),
+                                                                    OrientationMatch::None,
+                                                                    nlp::FramePlacementConstraint::When::Start),
                     nlp::Evaluation::Interval);
   EXPECT_THROW(iv.n_constraints(), std::invalid_argument);
 }
@@ -137,8 +141,8 @@ TEST(IntervalMode, TimeVaryingBetaIsExpandedOnThePieces) {
     ASSERT_EQ(p.refine_intervals(x, 0.0), static_cast<int>(before.size()));
     const auto after = p.interval_truncation(x);
     for (std::size_t k = 0; k < before.size(); ++k) {
-      std::printf("piece [%.3f, %.3f]: truncation %.3e -> %.3e, %.3e (%s)\n", before[k].s0, before[k].s1, before[k].error, after[2 * k].error,
-                  after[2 * k + 1].error, before[k].where.c_str());
+      std::printf("piece [%.3f, %.3f]: truncation %.3e -> %.3e, %.3e (%s)\n", before[k].s0, before[k].s1,
+                  before[k].error, after[2 * k].error, after[2 * k + 1].error, before[k].where.c_str());
       EXPECT_LT(std::max(after[2 * k].error, after[2 * k + 1].error), before[k].error / 30.0) << "piece " << k;
     }
   }
@@ -187,10 +191,11 @@ TEST(IntervalMode, SolutionHoldsBetweenSamplesWhereTheGridSolutionDoesNot) {
   ASSERT_TRUE(is.success) << is.status;
   const DenseCheck id = dense_check(iv, is.x);
   const double truncation = is.max_truncation;
-  std::printf("torque limit %.3f N m: grid worst %.3e (%s); interval worst %.3e (%s), truncation %.3e, %zu pieces after %d "
-              "refinements; cost grid %.6f interval %.6f\n",
-              0.7 * peak, gd.worst, gd.where.c_str(), id.worst, id.where.c_str(), truncation, iv.pieces().size(), is.refinements, gs.cost,
-              is.cost);
+  std::printf(
+      "torque limit %.3f N m: grid worst %.3e (%s); interval worst %.3e (%s), truncation %.3e, %zu pieces after %d "
+      "refinements; cost grid %.6f interval %.6f\n",
+      0.7 * peak, gd.worst, gd.where.c_str(), id.worst, id.where.c_str(), truncation, iv.pieces().size(),
+      is.refinements, gs.cost, is.cost);
   EXPECT_GT(gd.worst, 1e-4) << "the grid solution should exceed the active limit between samples";
   EXPECT_LE(id.worst, 1e-6 + truncation) << id.where;
   EXPECT_LE(truncation, 1e-5);
@@ -211,8 +216,8 @@ TEST(IntervalMode, SolutionHoldsBetweenSamplesWhereTheGridSolutionDoesNot) {
   const nlp::SolveResult cs = nlp::solve_refined(ic, free_solution.x, {}, ro);
   ASSERT_TRUE(cs.success) << cs.status;
   const DenseCheck cd = dense_check(ic, cs.x);
-  std::printf("Chebyshev: worst %.3e (%s), truncation %.3e, %zu pieces after %d refinements; cost %.6f\n", cd.worst, cd.where.c_str(),
-              cs.max_truncation, ic.pieces().size(), cs.refinements, cs.cost);
+  std::printf("Chebyshev: worst %.3e (%s), truncation %.3e, %zu pieces after %d refinements; cost %.6f\n", cd.worst,
+              cd.where.c_str(), cs.max_truncation, ic.pieces().size(), cs.refinements, cs.cost);
   EXPECT_LE(cd.worst, 1e-6 + cs.max_truncation) << cd.where;
   EXPECT_LE(cs.max_truncation, 1e-5);
   EXPECT_EQ(cs.interval_gaps, "");
@@ -228,19 +233,23 @@ TEST(IntervalMode, SolutionHoldsBetweenSamplesWhereTheGridSolutionDoesNot) {
   EXPECT_GE(ge, gd.worst - 1e-12);
   // Tight: within twice the interpolation error of the true largest excess, sampled 2000 times on its piece and
   // 2000 times more finely around the largest sample.
-  const auto& worst = *std::find_if(gc.terms.begin(), gc.terms.end(), [](const nlp::CertifiedTerm& t) { return t.term == "torque_limit"; });
+  const auto& worst = *std::find_if(gc.terms.begin(), gc.terms.end(),
+                                    [](const nlp::CertifiedTerm& t) { return t.term == "torque_limit"; });
   auto excess_at = [&](double s) {
     const auto pv = grid.evaluate_at(gs.x, s);
     double e = -1e300;
-    for (int r = 0; r < pv.terms[2].size(); ++r) e = std::max({e, pv.terms[2][r] - worst.upper, worst.lower - pv.terms[2][r]});
+    for (int r = 0; r < pv.terms[2].size(); ++r)
+      e = std::max({e, pv.terms[2][r] - worst.upper, worst.lower - pv.terms[2][r]});
     return e;
   };
   double sampled = -1e300, best = worst.s0, h = (worst.s1 - worst.s0) / 2000.0;
   for (int k = 0; k <= 2000; ++k)
     if (excess_at(worst.s0 + h * k) > sampled) sampled = excess_at(worst.s0 + h * k), best = worst.s0 + h * k;
-  for (int k = -1000; k <= 1000; ++k) sampled = std::max(sampled, excess_at(best + h * k / 1000.0));  // zoom in on the peak
+  for (int k = -1000; k <= 1000; ++k)
+    sampled = std::max(sampled, excess_at(best + h * k / 1000.0));  // zoom in on the peak
   ASSERT_EQ(grid.terms()[2]->name(), "torque_limit");
-  std::printf("grid torque excess: certified %.6e, sampled on its piece %.6e, interpolation error %.3e\n", ge, sampled, worst.error);
+  std::printf("grid torque excess: certified %.6e, sampled on its piece %.6e, interpolation error %.3e\n", ge, sampled,
+              worst.error);
   EXPECT_GE(ge, sampled - 1e-12);
   EXPECT_LE(ge, sampled + 2.0 * worst.error + 1e-9);  // polynomial max ≤ true max + error, plus the added error
   EXPECT_FALSE(gc.holds(1e-4));
@@ -325,7 +334,8 @@ TEST(IntervalMode, FocusedPiecesCoverTheNearlyActiveSpans) {
   const nlp::SolveResult free_solution = nlp::solve(free_problem, planar::initial_guess(free_problem, qa, qb));
   ASSERT_TRUE(free_solution.success);
   auto s = planar_settings(nlp::Evaluation::Interval);
-  s.torque_limit_margin = 1.0 - 0.7 * torque_peak(free_problem, free_solution.x) / free_problem.model().effort_limit()[0];
+  s.torque_limit_margin =
+      1.0 - 0.7 * torque_peak(free_problem, free_solution.x) / free_problem.model().effort_limit()[0];
   auto sg = s;
   sg.evaluation = nlp::Evaluation::Grid;
   nlp::MotionProblem grid = planar::problem(2.0, sg, &qa, &qb);
@@ -351,7 +361,8 @@ TEST(IntervalMode, FocusedPiecesCoverTheNearlyActiveSpans) {
   ASSERT_TRUE(r.success) << r.status;
   const DenseCheck d = dense_check(q, r.x);
   std::printf("focused: %zu of %zu spans with pieces, %zu pieces, worst %.3e, truncation %.3e, %d rounds, cost %.6f\n",
-              q.interval_spans().size(), q.knots().spans().size(), q.pieces().size(), d.worst, r.max_truncation, r.refinements, r.cost);
+              q.interval_spans().size(), q.knots().spans().size(), q.pieces().size(), d.worst, r.max_truncation,
+              r.refinements, r.cost);
   EXPECT_LE(d.worst, 1e-6 + r.max_truncation) << d.where;
   EXPECT_LE(r.max_truncation, 1e-5);
 }

@@ -43,9 +43,14 @@ TEST(JetDerivatives, RneaWithRespectToQVA) {
     Eigen::VectorXd x(3 * nv);
     x << test::random_vector(nv, rng, 1.5), test::random_vector(nv, rng), test::random_vector(nv, rng);
     const Eigen::MatrixXd Jj = jet_jacobian(
-        [&](const VectorJ& y) { return VectorJ(rnea(mj, dj, y.segment(0, nv), y.segment(nv, nv), y.segment(2 * nv, nv))); }, x, nv);
+        [&](const VectorJ& y) {
+          return VectorJ(rnea(mj, dj, y.segment(0, nv), y.segment(nv, nv), y.segment(2 * nv, nv)));
+        },
+        x, nv);
     const Eigen::MatrixXd Jf = fd_jacobian(
-        [&](const Eigen::VectorXd& y) { return Eigen::VectorXd(rnea(model, data, y.segment(0, nv), y.segment(nv, nv), y.segment(2 * nv, nv))); },
+        [&](const Eigen::VectorXd& y) {
+          return Eigen::VectorXd(rnea(model, data, y.segment(0, nv), y.segment(nv, nv), y.segment(2 * nv, nv)));
+        },
         x, nv);
     EXPECT_LT((Jj - Jf).cwiseAbs().maxCoeff(), 1e-6 * (1.0 + Jf.cwiseAbs().maxCoeff())) << model.name;
     // The a-block is the mass matrix.
@@ -72,7 +77,8 @@ TEST(JetDerivatives, FramePlacementAndComWithRespectToQ) {
       forward_kinematics(model, data, q);
       const SE3& M = frame_placement(model, data, f);
       Eigen::VectorXd out(15);
-      out << M.translation, Eigen::Map<const Eigen::Matrix<double, 9, 1>>(M.rotation.data()), center_of_mass(model, data, q);
+      out << M.translation, Eigen::Map<const Eigen::Matrix<double, 9, 1>>(M.rotation.data()),
+          center_of_mass(model, data, q);
       return out;
     };
     const Eigen::VectorXd q = test::random_vector(nv, rng, 1.5);

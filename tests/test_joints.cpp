@@ -32,7 +32,8 @@ TEST(Joints, NativeJointsEqualTheirChains) {
     for (const char* f : {"tool0", "tool1", "tip0", "body1_3"}) {
       const int fn = native.frame_id(f), fc = chain.frame_id(f);
       EXPECT_TRUE(frame_placement(native, dn, fn).isApprox(frame_placement(chain, dc, fc), 1e-10)) << f;
-      EXPECT_TRUE(frame_velocity(native, dn, fn, ReferenceFrame::World).isApprox(frame_velocity(chain, dc, fc, ReferenceFrame::World), 1e-10));
+      EXPECT_TRUE(frame_velocity(native, dn, fn, ReferenceFrame::World)
+                      .isApprox(frame_velocity(chain, dc, fc, ReferenceFrame::World), 1e-10));
       EXPECT_TRUE(frame_acceleration(native, dn, fn).isApprox(frame_acceleration(chain, dc, fc), 1e-10));
     }
   }
@@ -41,9 +42,9 @@ TEST(Joints, NativeJointsEqualTheirChains) {
 TEST(Joints, BiasEqualsDerivativeOfJointVelocity) {
   std::mt19937 rng(6);
   const Eigen::Matrix3d general = rpy_to_matrix(0.3, -0.7, 1.1);
-  for (const JointModel& jm : {JointModel::revolute(Eigen::Vector3d(1, 2, 3)), JointModel::prismatic(Eigen::Vector3d(0, 1, 1)),
-                               JointModel::spherical(), JointModel::spherical(general), JointModel::floating(),
-                               JointModel::floating(general)}) {
+  for (const JointModel& jm : {JointModel::revolute(Eigen::Vector3d(1, 2, 3)),
+                               JointModel::prismatic(Eigen::Vector3d(0, 1, 1)), JointModel::spherical(),
+                               JointModel::spherical(general), JointModel::floating(), JointModel::floating(general)}) {
     const Eigen::VectorXd q = test::random_vector(jm.nv, rng, 1.5), qd = test::random_vector(jm.nv, rng);
     JointStateTpl<double> js;
     joint_calc(jm, q.data(), qd.data(), js);

@@ -22,15 +22,18 @@ TEST(Model, NameLookupsAndErrors) {
 TEST(Model, BuilderRejectsBadInput) {
   ModelBuilder b;
   const Inertia I(1.0, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity() * 0.1);
-  EXPECT_THROW(b.add_joint(3, JointModel::revolute(Eigen::Vector3d::UnitZ()), SE3::Identity(), "j", "b", I), std::invalid_argument);
-  EXPECT_THROW(b.add_joint(0, JointModel::revolute(Eigen::Vector3d::UnitZ()), SE3(2 * Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero()), "j", "b", I),
+  EXPECT_THROW(b.add_joint(3, JointModel::revolute(Eigen::Vector3d::UnitZ()), SE3::Identity(), "j", "b", I),
+               std::invalid_argument);
+  EXPECT_THROW(b.add_joint(0, JointModel::revolute(Eigen::Vector3d::UnitZ()),
+                           SE3(2 * Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero()), "j", "b", I),
                std::invalid_argument);
   EXPECT_THROW(b.add_joint(0, JointModel::revolute(Eigen::Vector3d::UnitZ()), SE3::Identity(), "j", "b",
                            Inertia(-1.0, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity())),
                std::invalid_argument);
   JointLimits bad;
   bad.lower = Eigen::VectorXd::Zero(2);
-  EXPECT_THROW(b.add_joint(0, JointModel::revolute(Eigen::Vector3d::UnitZ()), SE3::Identity(), "j", "b", I, bad), std::invalid_argument);
+  EXPECT_THROW(b.add_joint(0, JointModel::revolute(Eigen::Vector3d::UnitZ()), SE3::Identity(), "j", "b", I, bad),
+               std::invalid_argument);
   b.add_joint(0, JointModel::revolute(Eigen::Vector3d::UnitZ()), SE3::Identity(), "j", "b", I);
   b.add_joint(1, JointModel::revolute(Eigen::Vector3d::UnitZ()), SE3::Identity(), "j", "c", I);
   EXPECT_THROW(b.build(), std::invalid_argument);  // duplicate joint name
@@ -75,12 +78,14 @@ TEST(Model, LockedJointsGiveTheReducedDynamics) {
       v[i] = a[i] = 0.0;
     }
     const Eigen::VectorXd tau_full = rnea(full, dfull, q, v, a);
-    const Eigen::VectorXd tau_red = rnea(reduced, dred, reduce_configuration(full, reduced, q),
-                                         reduce_configuration(full, reduced, v), reduce_configuration(full, reduced, a));
+    const Eigen::VectorXd tau_red =
+        rnea(reduced, dred, reduce_configuration(full, reduced, q), reduce_configuration(full, reduced, v),
+             reduce_configuration(full, reduced, a));
     EXPECT_LT((reduce_configuration(full, reduced, tau_full) - tau_red).norm(), 1e-10);
     forward_kinematics(full, dfull, q);
     forward_kinematics(reduced, dred, reduce_configuration(full, reduced, q));
-    EXPECT_TRUE(frame_placement(full, dfull, full.frame_id("head")).isApprox(frame_placement(reduced, dred, reduced.frame_id("head")), 1e-12));
+    EXPECT_TRUE(frame_placement(full, dfull, full.frame_id("head"))
+                    .isApprox(frame_placement(reduced, dred, reduced.frame_id("head")), 1e-12));
   }
   EXPECT_THROW(lock_joints(full, {"no_such_joint"}, q_ref), std::invalid_argument);
   EXPECT_THROW(lock_joints(full, head, Eigen::VectorXd::Zero(3)), std::invalid_argument);
@@ -97,7 +102,8 @@ TEST(Model, PositionLimitsCanBeReplacedPerCoordinate) {
     EXPECT_EQ(n.lower_position_limit()[j], m.lower_position_limit()[j]) << j;
     EXPECT_EQ(n.upper_position_limit()[j], m.upper_position_limit()[j]) << j;
   }
-  EXPECT_EQ(m.with_position_limits("l_knee", 0.0, 2.0).upper_position_limit()[m.idx_v("l_knee")], 2.0);  // 1-dof joint by name
+  EXPECT_EQ(m.with_position_limits("l_knee", 0.0, 2.0).upper_position_limit()[m.idx_v("l_knee")],
+            2.0);                                                                       // 1-dof joint by name
   EXPECT_THROW(m.with_position_limits("l_knee", 1.0, 0.0), std::invalid_argument);      // lower > upper
   EXPECT_THROW(m.with_position_limits("l_shoulder", 0.0, 1.0), std::invalid_argument);  // 3 coordinates: name one
   EXPECT_THROW(m.with_position_limits("tail", 0.0, 1.0), std::invalid_argument);

@@ -2,8 +2,8 @@
 // convergence of the small example, thread independence, reports and error paths.
 #include <cstdio>
 #include <fstream>
-#include <mcmotion/nlp/solve_refined.hpp>
 #include <mcmotion/nlp/report.hpp>
+#include <mcmotion/nlp/solve_refined.hpp>
 #include <set>
 #include <sstream>
 
@@ -59,7 +59,8 @@ TEST(MotionProblem, UserIntegrandTermsEnterCostAndGradient) {
   nlp::MotionProblem p = planar::problem(2.0, small_settings(), &qa, &qb);
   Eigen::VectorXd x = planar::initial_guess(p, qa, qb);
   const double before = p.cost(x);
-  p.add_integrand(std::make_shared<nlp::ContactForceSquaredIntegrand>(p.distribution(), std::vector<std::string>{"tip"}, 1e-3));
+  p.add_integrand(
+      std::make_shared<nlp::ContactForceSquaredIntegrand>(p.distribution(), std::vector<std::string>{"tip"}, 1e-3));
   const double after = p.cost(x);
   ASSERT_EQ(p.integrand_values().size(), 2);
   EXPECT_NEAR(after - before, p.integrand_values()[1], 1e-12 * std::abs(after));
@@ -72,8 +73,10 @@ TEST(MotionProblem, UserIntegrandTermsEnterCostAndGradient) {
 TEST(MotionProblem, DerivativesMatchFiniteDifferencesOnTheHumanoidWithFourContacts) {
   Eigen::VectorXd x;
   nlp::MotionProblem p = humanoid_problem(1, x);
-  p.add_constraint(std::make_shared<nlp::CenterOfMassConstraint>(Eigen::Vector3d(-1, -1, 0.3), Eigen::Vector3d(1, 1, 2)));
-  p.add_constraint(std::make_shared<nlp::FramePlacementConstraint>(p.model(), "seat_start", "seat", SE3::Identity(), OrientationMatch::Yaw,
+  p.add_constraint(
+      std::make_shared<nlp::CenterOfMassConstraint>(Eigen::Vector3d(-1, -1, 0.3), Eigen::Vector3d(1, 1, 2)));
+  p.add_constraint(std::make_shared<nlp::FramePlacementConstraint>(p.model(), "seat_start", "seat", SE3::Identity(),
+                                                                   OrientationMatch::Yaw,
                                                                    nlp::FramePlacementConstraint::When::Start));
   EXPECT_EQ(p.distribution().n_rows(), 8);
   test::check_derivatives(p, x, 2e-6);
@@ -267,7 +270,8 @@ TEST(MotionProblem, BadProblemsAreRejected) {
   const Model m = planar::model();
   const Contact tip = make_contact(m, "tip", "tip", {ContactPoint{}});
   // Wrong number of target torques; joint not in a closed chain; contradictory boundary conditions.
-  EXPECT_THROW(nlp::MotionProblem(m, {tip}, {"joint2"}, Eigen::VectorXd::Zero(2), small_settings()), std::invalid_argument);
+  EXPECT_THROW(nlp::MotionProblem(m, {tip}, {"joint2"}, Eigen::VectorXd::Zero(2), small_settings()),
+               std::invalid_argument);
   ModelBuilder b;
   const int l1 = b.add_joint(0, JointModel::revolute(Eigen::Vector3d::UnitY()), SE3::Identity(), "j1", "l1",
                              Inertia(1, Eigen::Vector3d(0, 0, 0.3), Eigen::Matrix3d::Identity() * 0.01));
@@ -275,7 +279,8 @@ TEST(MotionProblem, BadProblemsAreRejected) {
               Inertia(1, Eigen::Vector3d(0, 0, 0.3), Eigen::Matrix3d::Identity() * 0.01));
   b.add_frame("t1", l1, SE3::Identity());
   const Model two = b.build();
-  EXPECT_THROW(nlp::MotionProblem(two, {make_contact(two, "c", "t1", {ContactPoint{}})}, {"j2"}, Eigen::VectorXd::Zero(1), small_settings()),
+  EXPECT_THROW(nlp::MotionProblem(two, {make_contact(two, "c", "t1", {ContactPoint{}})}, {"j2"},
+                                  Eigen::VectorXd::Zero(1), small_settings()),
                std::invalid_argument);
   std::vector<CoordinateConditions> bc(3);
   bc[0].start = {0.0, true, true};
@@ -288,7 +293,8 @@ TEST(MotionProblem, BadProblemsAreRejected) {
 
 TEST(ConstraintTerms, BoundsMarginsAndFineGridChecks) {
   const Model m = planar::model();
-  nlp::FramePlacementConstraint tip(m, "tip_start", "tip", SE3::Identity(), OrientationMatch::None, nlp::FramePlacementConstraint::When::Start);
+  nlp::FramePlacementConstraint tip(m, "tip_start", "tip", SE3::Identity(), OrientationMatch::None,
+                                    nlp::FramePlacementConstraint::When::Start);
   Eigen::VectorXd lo, hi;
   tip.bounds(lo, hi);
   EXPECT_EQ(lo.size(), 3);
@@ -304,7 +310,7 @@ TEST(ConstraintTerms, BoundsMarginsAndFineGridChecks) {
   tl.bounds(lo, hi);
   EXPECT_NEAR(hi[0], 0.9 * m.effort_limit()[0], 1e-12);  // optimized with the margin
   tl.check_bounds(lo, hi);
-  EXPECT_EQ(hi[1], m.effort_limit()[2]);                  // reported against the true limit
+  EXPECT_EQ(hi[1], m.effort_limit()[2]);  // reported against the true limit
   EXPECT_THROW(nlp::TorqueLimitConstraint(m, {0}, 1.0), std::invalid_argument);
   EXPECT_FALSE(tl.check_everywhere());
   EXPECT_TRUE(nlp::ContactPlacementConstraint({}).check_everywhere());

@@ -54,7 +54,8 @@ TEST(Posture, StaticBalanceMovesTheCentreOfMassOverTheFeet) {
   forward_kinematics(m, d, h.standing);
   std::vector<Contact> feet;
   for (const char* s : {"l_", "r_"})
-    feet.push_back(make_contact(m, std::string(s) + "foot", std::string(s) + "sole", human::sole_corners(h, s, 0.8, 1.0),
+    feet.push_back(make_contact(m, std::string(s) + "foot", std::string(s) + "sole",
+                                human::sole_corners(h, s, 0.8, 1.0),
                                 frame_placement(m, d, m.frame_id(std::string(s) + "sole"))));
   Eigen::VectorXd bent = h.standing;
   bent[m.idx_v("lumbar_flexion")] = 45 * M_PI / 180;
@@ -68,7 +69,8 @@ TEST(Posture, StaticBalanceMovesTheCentreOfMassOverTheFeet) {
     const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m.nv());
     if (!fd.compute(m, dd, q, zero, zero, Eigen::Vector2d(1, 1), Eigen::VectorXd(0), out)) return false;
     bool ok = true;
-    for (const auto& F : out.forces) ok = ok && F.z() >= 1.0 - tol * weight && 0.8 * F.z() - F.head<2>().norm() >= -tol * weight;
+    for (const auto& F : out.forces)
+      ok = ok && F.z() >= 1.0 - tol * weight && 0.8 * F.z() - F.head<2>().norm() >= -tol * weight;
     return ok;
   };
   ASSERT_FALSE(balanced(bent, 0.0));  // the heels would have to pull on the floor
@@ -78,7 +80,8 @@ TEST(Posture, StaticBalanceMovesTheCentreOfMassOverTheFeet) {
   ASSERT_TRUE(r.converged) << r.message;
   EXPECT_TRUE(balanced(r.q, 1e-8));
   forward_kinematics(m, d, r.q);
-  for (const auto& t : feet) EXPECT_LT((frame_placement(m, d, t.frame).translation - t.world_T_environment.translation).norm(), 1e-8) << t.name;
+  for (const auto& t : feet)
+    EXPECT_LT((frame_placement(m, d, t.frame).translation - t.world_T_environment.translation).norm(), 1e-8) << t.name;
   // Without the option the same start is returned as it is: on its targets, not balanced.
   const nlp::PostureResult plain = nlp::solve_posture(m, feet, bent, bent);
   ASSERT_TRUE(plain.converged);

@@ -71,7 +71,9 @@ TEST(RneaDerivatives, MatchJetDerivativesAndFiniteDifferences) {
     for (int k = 0; k < nv; ++k) {
       Eigen::VectorXd qp = q, qm = q, vp = v, vm = v;
       qp[k] += h, qm[k] -= h, vp[k] += h, vm[k] -= h;
-      const auto tau = [&](const Eigen::VectorXd& qq, const Eigen::VectorXd& vv) { return Eigen::VectorXd(rnea(model, fd, qq, vv, a)); };
+      const auto tau = [&](const Eigen::VectorXd& qq, const Eigen::VectorXd& vv) {
+        return Eigen::VectorXd(rnea(model, fd, qq, vv, a));
+      };
       Fq.col(k) = (tau(qp, v) - tau(qm, v)) / (2 * h);
       Fv.col(k) = (tau(q, vp) - tau(q, vm)) / (2 * h);
     }
@@ -88,7 +90,8 @@ TEST(RneaDerivatives, ZeroVelocityIdentities) {
   const int nv = model.nv();
   Data data(model), ref(model);
   RneaDerivatives rd(model), rd0(model);
-  const Eigen::VectorXd q = test::random_vector(nv, rng, 1.0), a = test::random_vector(nv, rng, 2.0), z = Eigen::VectorXd::Zero(nv);
+  const Eigen::VectorXd q = test::random_vector(nv, rng, 1.0), a = test::random_vector(nv, rng, 2.0),
+                        z = Eigen::VectorXd::Zero(nv);
   compute_rnea_derivatives(model, data, q, z, a, rd);
   compute_rnea_derivatives(model, data, q, z, z, rd0);
   EXPECT_LT(max_abs(rd.dtau_dv), 1e-12);
@@ -134,11 +137,14 @@ TEST(KinematicsDerivatives, SeededJacobiansMatchAJetKinematicsPass) {
       compute_joint_jacobians(mj, ref, qj);
       double err = 0.0;
       for (int r = 0; r < 6; ++r)
-        for (int k = 0; k < nv; ++k) err = std::max(err, std::abs(seeded.J(r, k).a - ref.J(r, k).a) + (seeded.J(r, k).v - ref.J(r, k).v).cwiseAbs().maxCoeff());
+        for (int k = 0; k < nv; ++k)
+          err = std::max(err, std::abs(seeded.J(r, k).a - ref.J(r, k).a) +
+                                  (seeded.J(r, k).v - ref.J(r, k).v).cwiseAbs().maxCoeff());
       for (int b = 1; b < model.nbodies(); ++b)
         for (int c = 0; c < 3; ++c) {
           err = std::max(err, (seeded.oMi[b].translation[c].v - ref.oMi[b].translation[c].v).cwiseAbs().maxCoeff());
-          for (int r = 0; r < 3; ++r) err = std::max(err, (seeded.oMi[b].rotation(r, c).v - ref.oMi[b].rotation(r, c).v).cwiseAbs().maxCoeff());
+          for (int r = 0; r < 3; ++r)
+            err = std::max(err, (seeded.oMi[b].rotation(r, c).v - ref.oMi[b].rotation(r, c).v).cwiseAbs().maxCoeff());
         }
       EXPECT_LT(err, 1e-12) << model.name << " chunk " << c0;
     }

@@ -91,7 +91,8 @@ TEST(RowLayout, TheWorkedExampleOfItsHeaderHolds) {
   EXPECT_EQ(L.sample_terms[0], (std::vector<int>{0}));
   EXPECT_EQ(L.sample_terms[1], (std::vector<int>{0, 1}));
   ASSERT_EQ(L.jac_rows.size(), 90u);  // 10 rows x 9 local variables
-  const std::vector<int> row0(L.jac_cols.begin(), L.jac_cols.begin() + 9), row5(L.jac_cols.begin() + 45, L.jac_cols.begin() + 54);
+  const std::vector<int> row0(L.jac_cols.begin(), L.jac_cols.begin() + 9),
+      row5(L.jac_cols.begin() + 45, L.jac_cols.begin() + 54);
   EXPECT_EQ(row0, (std::vector<int>{0, 1, 2, 3, 5, 6, 7, 8, 10}));
   EXPECT_EQ(row5, (std::vector<int>{1, 2, 3, 4, 6, 7, 8, 9, 10}));
   EXPECT_EQ(L.jac_rows[45], 5);
@@ -112,15 +113,15 @@ TEST(StallRule, FiresAfterTheWindowAtAFeasibleIterateOnly) {
   nlp::StallRule off(0, 1e-6, 1e-6);
   EXPECT_FALSE(off.update(true, 1.0, 0.0));
   nlp::StallRule rule(3, 1e-3, 1e-6);
-  EXPECT_FALSE(rule.update(true, 10.0, 1.0));   // infeasible: no best yet
-  EXPECT_FALSE(rule.update(true, 5.0, 0.0));    // first feasible: best 5
-  EXPECT_FALSE(rule.update(true, 5.0, 0.0));    // 1 without improvement
-  EXPECT_FALSE(rule.update(false, 5.0, 0.0));   // restoration: count restarts
-  EXPECT_FALSE(rule.update(true, 5.0, 0.0));    // a new best
-  EXPECT_FALSE(rule.update(true, 4.9999, 0.0)); // within 1e-3 · 5: no improvement, 1
-  EXPECT_FALSE(rule.update(true, 5.0, 0.0));    // 2
-  EXPECT_FALSE(rule.update(true, 5.0, 1.0));    // 3, but infeasible
-  EXPECT_TRUE(rule.update(true, 5.0, 0.0));     // 4, feasible, within the tolerance
+  EXPECT_FALSE(rule.update(true, 10.0, 1.0));    // infeasible: no best yet
+  EXPECT_FALSE(rule.update(true, 5.0, 0.0));     // first feasible: best 5
+  EXPECT_FALSE(rule.update(true, 5.0, 0.0));     // 1 without improvement
+  EXPECT_FALSE(rule.update(false, 5.0, 0.0));    // restoration: count restarts
+  EXPECT_FALSE(rule.update(true, 5.0, 0.0));     // a new best
+  EXPECT_FALSE(rule.update(true, 4.9999, 0.0));  // within 1e-3 · 5: no improvement, 1
+  EXPECT_FALSE(rule.update(true, 5.0, 0.0));     // 2
+  EXPECT_FALSE(rule.update(true, 5.0, 1.0));     // 3, but infeasible
+  EXPECT_TRUE(rule.update(true, 5.0, 0.0));      // 4, feasible, within the tolerance
   EXPECT_TRUE(rule.fired());
   EXPECT_THROW(nlp::StallRule(-1, 0.0, 0.0), std::invalid_argument);
   EXPECT_THROW(nlp::StallRule(1, std::nan(""), 0.0), std::invalid_argument);

@@ -81,8 +81,10 @@ TEST(Spatial, CastToJetKeepsValues) {
 }
 
 TEST(Spatial, InertiaChecksRejectNonPhysical) {
-  EXPECT_THROW(check_inertia(Inertia(-1.0, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity()), "b"), std::invalid_argument);
-  EXPECT_THROW(check_inertia(Inertia(1.0, Eigen::Vector3d::Zero(), -Eigen::Matrix3d::Identity()), "b"), std::invalid_argument);
+  EXPECT_THROW(check_inertia(Inertia(-1.0, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity()), "b"),
+               std::invalid_argument);
+  EXPECT_THROW(check_inertia(Inertia(1.0, Eigen::Vector3d::Zero(), -Eigen::Matrix3d::Identity()), "b"),
+               std::invalid_argument);
   EXPECT_THROW(check_inertia(Inertia(1.0, Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 1, 3).asDiagonal()), "b"),
                std::invalid_argument);  // triangle inequality
   Eigen::Matrix3d asym = Eigen::Matrix3d::Identity();

@@ -1,8 +1,7 @@
-// The SPT study end to end (the study's settings) on a short scenario list: the healthy case, then knees passive at 50 and
-// 40 N.m (warm-started in that order, as the study does). Checks convergence, the fine-grid constraint
-// check, the prescribed knee torques and the direction of the trend (more FES torque, less hand force);
-// one scenario with its torque limits over whole pieces (interval mode, docs/interval.md); and the configuration's
-// bad-input paths.
+// The SPT study end to end (the study's settings) on a short scenario list: the healthy case, then knees passive at 50
+// and 40 N.m (warm-started in that order, as the study does). Checks convergence, the fine-grid constraint check, the
+// prescribed knee torques and the direction of the trend (more FES torque, less hand force); one scenario with its
+// torque limits over whole pieces (interval mode, docs/interval.md); and the configuration's bad-input paths.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -40,7 +39,8 @@ TEST(SptStudy, ThreeScenariosConvergeAndFesReducesHandForces) {
     }
     // The whole-motion certificate: accepted, and never below what the fine grid sees (it bounds every instant).
     EXPECT_LE(r.whole_motion_excess, c.acceptable_violation) << r.certificate;
-    ASSERT_TRUE(r.whole_motion_terms.count("contact_placement") && r.whole_motion_terms.count("friction")) << r.certificate;
+    ASSERT_TRUE(r.whole_motion_terms.count("contact_placement") && r.whole_motion_terms.count("friction"))
+        << r.certificate;
     EXPECT_GE(r.whole_motion_terms.at("contact_placement"), r.placement_violation - 1e-9) << r.certificate;
     EXPECT_GE(r.whole_motion_terms.at("friction"), r.friction_violation - 1e-9) << r.certificate;
     EXPECT_LT(r.whole_motion_error, 1e-3) << r.certificate;
@@ -48,7 +48,8 @@ TEST(SptStudy, ThreeScenariosConvergeAndFesReducesHandForces) {
   // Sc7 (50 N.m) needs less from the arms than Sc6 (40 N.m).
   EXPECT_LT(results[2].peak_leading, results[1].peak_leading);
   EXPECT_LT(results[2].peak_trailing, results[1].peak_trailing);
-  for (const char* f : {"study_summary.json", "study_summary.csv", "Sc1_trajectory.csv", "Sc7_solution.json", "Sc7_summary.json", "Sc7_skeleton.csv"})
+  for (const char* f : {"study_summary.json", "study_summary.csv", "Sc1_trajectory.csv", "Sc7_solution.json",
+                        "Sc7_summary.json", "Sc7_skeleton.csv"})
     EXPECT_TRUE(std::filesystem::exists(run.output + "/" + f)) << f;
   // A solution file restarts its scenario.
   auto sp = spt::build_scenario(c, c.scenarios[2]);
@@ -117,10 +118,13 @@ TEST(SptStudy, IntervalTorqueLimitsHoldBetweenSamplesWhereTheGridDoesNot) {
   spt::ScenarioResult rg, r;
   spt::measure_solution(*grid, sc, gs.x, rg);
   spt::measure_solution(*iv, sc, is.x, r);
-  std::printf("Sc7, %d dense points: grid worst torque %s %.4f of %.0f (violation %.3e), %d iterations; interval worst %s %.4f "
-              "(violation %.3e), truncation %.3e, %zu pieces, %d refinements, %d iterations; peak hand force grid/interval %.1f N / %.1f N\n",
-              gd.grid_points, gt.row.c_str(), gt.value, gt.upper, gt.violation, gs.iterations, it.row.c_str(), it.value, it.violation,
-              is.max_truncation, p.pieces().size(), is.refinements, is.iterations, rg.peak_leading, r.peak_leading);
+  std::printf(
+      "Sc7, %d dense points: grid worst torque %s %.4f of %.0f (violation %.3e), %d iterations; interval worst %s %.4f "
+      "(violation %.3e), truncation %.3e, %zu pieces, %d refinements, %d iterations; peak hand force grid/interval "
+      "%.1f N / %.1f N\n",
+      gd.grid_points, gt.row.c_str(), gt.value, gt.upper, gt.violation, gs.iterations, it.row.c_str(), it.value,
+      it.violation, is.max_truncation, p.pieces().size(), is.refinements, is.iterations, rg.peak_leading,
+      r.peak_leading);
   EXPECT_GT(gt.violation, 1e-3) << "the grid solution should exceed a torque limit between its samples";
   EXPECT_LE(is.max_truncation, c.refine.truncation_tolerance);
   EXPECT_EQ(is.interval_gaps, "");
@@ -132,37 +136,53 @@ TEST(SptStudy, IntervalTorqueLimitsHoldBetweenSamplesWhereTheGridDoesNot) {
   // found) and certifies the interval solution's torques.
   const mcmotion::nlp::Certificate gc = mcmotion::nlp::certify_constraints(*grid->problem, gs.x);
   const mcmotion::nlp::Certificate ic = mcmotion::nlp::certify_constraints(p, is.x);
-  std::printf("certificate, torque limits: grid %.4e, interval %.4e (interpolation error %.1e / %.1e)\n", gc.excess("torque_limit"),
-              ic.excess("torque_limit"), gc.max_error, ic.max_error);
+  std::printf("certificate, torque limits: grid %.4e, interval %.4e (interpolation error %.1e / %.1e)\n",
+              gc.excess("torque_limit"), ic.excess("torque_limit"), gc.max_error, ic.max_error);
   EXPECT_GE(gc.excess("torque_limit"), gt.violation - 1e-9);
   EXPECT_LE(ic.excess("torque_limit"), 1e-4 + is.max_truncation + ic.max_error) << ic.summary();
 }
 
 TEST(SptConfig, RejectsBadInput) {
   using nlohmann::json;
-  EXPECT_THROW(spt::config_from_json(json::parse(R"({"subjct": {}})")), std::invalid_argument);               // typo
-  EXPECT_THROW(spt::config_from_json(json::parse(R"({"subject": {"mass": -3}})")), std::invalid_argument);   // range
-  EXPECT_THROW(spt::config_from_json(json::parse(R"({"contacts": {"left_hand": {"position": [1, 2]}}})")), std::invalid_argument);
-  EXPECT_THROW(spt::config_from_json(json::parse(R"({"constraints": {"evaluation": "everywhere"}})")), std::invalid_argument);
+  EXPECT_THROW(spt::config_from_json(json::parse(R"({"subjct": {}})")), std::invalid_argument);             // typo
+  EXPECT_THROW(spt::config_from_json(json::parse(R"({"subject": {"mass": -3}})")), std::invalid_argument);  // range
+  EXPECT_THROW(spt::config_from_json(json::parse(R"({"contacts": {"left_hand": {"position": [1, 2]}}})")),
+               std::invalid_argument);
+  EXPECT_THROW(spt::config_from_json(json::parse(R"({"constraints": {"evaluation": "everywhere"}})")),
+               std::invalid_argument);
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"constraints": {"interval_pieces": 0}})")), std::invalid_argument);
-  EXPECT_THROW(spt::config_from_json(json::parse(R"({"constraints": {"interval_polynomial": "pade"}})")), std::invalid_argument);
-  EXPECT_THROW(spt::config_from_json(json::parse(R"({"solver": {"retry_from_guess": "sometimes"}})")), std::invalid_argument);
-  EXPECT_THROW(spt::config_from_json(json::parse(R"({"constraints": {"truncation_tolerance": 0}})")), std::invalid_argument);
-  EXPECT_THROW(spt::config_from_json(json::parse(R"({"contacts": {"hand_points": "fingertips"}})")), std::invalid_argument);
+  EXPECT_THROW(spt::config_from_json(json::parse(R"({"constraints": {"interval_polynomial": "pade"}})")),
+               std::invalid_argument);
+  EXPECT_THROW(spt::config_from_json(json::parse(R"({"solver": {"retry_from_guess": "sometimes"}})")),
+               std::invalid_argument);
+  EXPECT_THROW(spt::config_from_json(json::parse(R"({"constraints": {"truncation_tolerance": 0}})")),
+               std::invalid_argument);
+  EXPECT_THROW(spt::config_from_json(json::parse(R"({"contacts": {"hand_points": "fingertips"}})")),
+               std::invalid_argument);
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"contacts": {"seat_tilt_deg": -5}})")), std::invalid_argument);
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"contacts": {"seat_tilt_deg": 90}})")), std::invalid_argument);
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"contacts": {"hand_grip": "pinch"}})")), std::invalid_argument);
-  EXPECT_THROW(spt::config_from_json(json::parse(R"({"solver": {"ipopt_options": {"acceptable_iter": [5]}}})")), std::invalid_argument);
+  EXPECT_THROW(spt::config_from_json(json::parse(R"({"solver": {"ipopt_options": {"acceptable_iter": [5]}}})")),
+               std::invalid_argument);
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"solver": {"ipopt_options": 5}})")), std::invalid_argument);
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"solver": {"stall_iterations": -3}})")), std::invalid_argument);
-  EXPECT_THROW(spt::config_from_json(json::parse(R"({"solver": {"stall_relative_change": -1e-6}})")), std::invalid_argument);
-  EXPECT_THROW(spt::config_from_json(json::parse(R"({"subject": {"effort_override": {"lumbar_rotation": -1}}})")), std::invalid_argument);
-  EXPECT_THROW(spt::config_from_json(json::parse(R"({"scenarios": [{"name": "A"}, {"name": "A"}]})")), std::invalid_argument);
-  EXPECT_THROW(spt::config_from_json(json::parse(R"({"constraints": {"term_truncation_tolerance": {"friction": 0}}})")), std::invalid_argument);
-  EXPECT_THROW(spt::config_from_json(json::parse(R"({"constraints": {"term_focus_margin": {"friction": "wide"}}})")), std::exception);
-  EXPECT_THROW(spt::config_from_json(json::parse(R"({"constraints": {"term_focus_margin": 0.5}})")), std::invalid_argument);
-  EXPECT_THROW(spt::config_from_json(json::parse(R"({"constraints": {"evaluation": "interval", "placement_band": 0}})")), std::invalid_argument);
-  EXPECT_NO_THROW(spt::config_from_json(json::parse(R"({"constraints": {"placement_band": 0}})")));  // grid mode: no band needed
+  EXPECT_THROW(spt::config_from_json(json::parse(R"({"solver": {"stall_relative_change": -1e-6}})")),
+               std::invalid_argument);
+  EXPECT_THROW(spt::config_from_json(json::parse(R"({"subject": {"effort_override": {"lumbar_rotation": -1}}})")),
+               std::invalid_argument);
+  EXPECT_THROW(spt::config_from_json(json::parse(R"({"scenarios": [{"name": "A"}, {"name": "A"}]})")),
+               std::invalid_argument);
+  EXPECT_THROW(spt::config_from_json(json::parse(R"({"constraints": {"term_truncation_tolerance": {"friction": 0}}})")),
+               std::invalid_argument);
+  EXPECT_THROW(spt::config_from_json(json::parse(R"({"constraints": {"term_focus_margin": {"friction": "wide"}}})")),
+               std::exception);
+  EXPECT_THROW(spt::config_from_json(json::parse(R"({"constraints": {"term_focus_margin": 0.5}})")),
+               std::invalid_argument);
+  EXPECT_THROW(
+      spt::config_from_json(json::parse(R"({"constraints": {"evaluation": "interval", "placement_band": 0}})")),
+      std::invalid_argument);
+  EXPECT_NO_THROW(
+      spt::config_from_json(json::parse(R"({"constraints": {"placement_band": 0}})")));  // grid mode: no band needed
   EXPECT_THROW(spt::load_config("/nonexistent/spt.json"), std::invalid_argument);
   const spt::Config c = spt::config_from_json(json::parse(
       R"({"subject": {"mass": 80}, "solver": {"ipopt_options": {"acceptable_iter": 5, "acceptable_obj_change_tol": 1e-6, "mu_oracle": "loqo"}, "stall_iterations": 12},

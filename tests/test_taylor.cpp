@@ -62,7 +62,8 @@ TEST(Taylor, TruncationErrorHasOrderKPlusOne) {
     using std::pow;
     using std::sin;
     using std::sqrt;
-    return atan2(sin(x) * exp(x / 3.0), -sqrt(1.0 + x * x)) / (2.0 + cos(x)) + pow(1.5 + x, 0.7) - log(2.0 + x) + asin(x / 4.0);
+    return atan2(sin(x) * exp(x / 3.0), -sqrt(1.0 + x * x)) / (2.0 + cos(x)) + pow(1.5 + x, 0.7) - log(2.0 + x) +
+           asin(x / 4.0);
   };
   for (double x0 : {-0.7, 0.3, 1.1}) {
     const T7 P = f(x0 + tau);
@@ -71,7 +72,8 @@ TEST(Taylor, TruncationErrorHasOrderKPlusOne) {
     for (double h : {0.1, 0.05}) {
       const double err = std::abs(f(x0 + h) - P(h));
       if (prev > 0.0) {
-        EXPECT_GT(prev / err, 0.5 * std::pow(2.0, K + 1)) << "x0 " << x0 << " h " << h << " err " << err << " prev " << prev;
+        EXPECT_GT(prev / err, 0.5 * std::pow(2.0, K + 1))
+            << "x0 " << x0 << " h " << h << " err " << err << " prev " << prev;
       }
       prev = err;
     }

@@ -59,7 +59,8 @@ TEST(TaylorPipeline, ForceDistributionIsTheTaylorPolynomialOfTheDoublePipeline) 
   ASSERT_TRUE(fdt.compute(mt, dt, Path::poly(p.q, tau), Path::poly(p.v, tau), Path::poly(p.a, tau), beta.cast<TD>(),
                           targets.cast<TD>(), outt));
   auto at = [&](double t) {
-    EXPECT_TRUE(fd.compute(model, data, Path::poly(p.q, t), Path::poly(p.v, t), Path::poly(p.a, t), beta, targets, out));
+    EXPECT_TRUE(
+        fd.compute(model, data, Path::poly(p.q, t), Path::poly(p.v, t), Path::poly(p.a, t), beta, targets, out));
     return outputs(out);
   };
   auto series_at = [&](double t) {
@@ -107,10 +108,12 @@ TEST(TaylorPipeline, NestedJetCoefficientGradientsMatchCentralDifferences) {
   const Eigen::Vector2d targets(15.0, 25.0);
   // Directions: the constant coefficients of a few q, v, a entries and one β.
   const std::vector<int> dirs{0, 5, 9, 20, nv + 3, nv + 30, 2 * nv + 7, 3 * nv + 2};
-  auto eval = [&](const Eigen::VectorXd& dq, const Eigen::VectorXd& dv, const Eigen::VectorXd& da, const Eigen::VectorXd& db) {
+  auto eval = [&](const Eigen::VectorXd& dq, const Eigen::VectorXd& dv, const Eigen::VectorXd& da,
+                  const Eigen::VectorXd& db) {
     const TD tau(0.0, 1.0);
-    EXPECT_TRUE(fdt.compute(mt, dt, (Path::poly(p.q, tau) + dq.cast<TD>()).eval(), (Path::poly(p.v, tau) + dv.cast<TD>()).eval(),
-                            (Path::poly(p.a, tau) + da.cast<TD>()).eval(), (beta + db).cast<TD>(), targets.cast<TD>(), outt));
+    EXPECT_TRUE(fdt.compute(
+        mt, dt, (Path::poly(p.q, tau) + dq.cast<TD>()).eval(), (Path::poly(p.v, tau) + dv.cast<TD>()).eval(),
+        (Path::poly(p.a, tau) + da.cast<TD>()).eval(), (beta + db).cast<TD>(), targets.cast<TD>(), outt));
     std::vector<double> r;
     for (const auto& f : outt.forces)
       for (int k = 0; k < 3; ++k)
@@ -126,7 +129,8 @@ TEST(TaylorPipeline, NestedJetCoefficientGradientsMatchCentralDifferences) {
     const Eigen::Matrix<TD, Eigen::Dynamic, 1> q = Path::poly(p.q, TD(0.0, 1.0)), v = Path::poly(p.v, TD(0.0, 1.0)),
                                                a = Path::poly(p.a, TD(0.0, 1.0));
     for (int j = 0; j < nv; ++j)
-      for (int m = 0; m <= K; ++m) qj[j].c[m] = test::Jet8(q[j].c[m]), vj[j].c[m] = test::Jet8(v[j].c[m]), aj[j].c[m] = test::Jet8(a[j].c[m]);
+      for (int m = 0; m <= K; ++m)
+        qj[j].c[m] = test::Jet8(q[j].c[m]), vj[j].c[m] = test::Jet8(v[j].c[m]), aj[j].c[m] = test::Jet8(a[j].c[m]);
   }
   for (std::size_t d = 0; d < dirs.size(); ++d) {
     const int z = dirs[d];

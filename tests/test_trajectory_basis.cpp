@@ -50,7 +50,8 @@ TEST(Basis, ReproducesPolynomialsUpToTheDegree) {
     Eigen::MatrixXd out(1, 4);
     for (double x : {0.0, 0.123, 0.5, 0.77, 1.0}) {
       spline.evaluate_normalized(x, std::min(3, K), out);
-      for (int d = 0; d <= std::min(3, K); ++d) EXPECT_NEAR(out(0, d), poly(x, d), 1e-8) << "degree " << K << " derivative " << d;
+      for (int d = 0; d <= std::min(3, K); ++d)
+        EXPECT_NEAR(out(0, d), poly(x, d), 1e-8) << "degree " << K << " derivative " << d;
     }
   }
 }

@@ -104,7 +104,8 @@ TEST(Bounds, HoldOnADenseSampleAndAreTightOnALine) {
     int satisfied = 0;
     for (int trial = 0; trial < 20; ++trial) {
       Eigen::MatrixXd P(n, m);
-      for (int j = 0; j < n; ++j) P.row(j) = (lo[j] + (hi[j] - lo[j]) * (test::random_vector(m, rng).array() + 1) / 2).transpose();
+      for (int j = 0; j < n; ++j)
+        P.row(j) = (lo[j] + (hi[j] - lo[j]) * (test::random_vector(m, rng).array() + 1) / 2).transpose();
       Eigen::VectorXd z = Eigen::VectorXd::Zero(n * m + 1);
       for (int j = 0; j < n; ++j) z.segment(j * m, m) = P.row(j).transpose();
       // Smallest T the rows allow (row r: a_r . p + c_r T^k <= 0 with c_r < 0), with a small margin.
@@ -158,7 +159,8 @@ TEST(Bounds, HoldOnADenseSampleAndAreTightOnALine) {
 
 TEST(Jerk, GramIntegralMatchesQuadratureAndItsGradient) {
   std::mt19937 rng(5);
-  for (const KnotVector& t : {KnotVector::clamped_uniform(5, 10), KnotVector::clamped(4, {0.2, 0.25, 0.7}), KnotVector::clamped_uniform(3, 7)}) {
+  for (const KnotVector& t : {KnotVector::clamped_uniform(5, 10), KnotVector::clamped(4, {0.2, 0.25, 0.7}),
+                              KnotVector::clamped_uniform(3, 7)}) {
     Eigen::MatrixXd P(3, t.n_ctrl());
     for (int j = 0; j < 3; ++j) P.row(j) = test::random_vector(t.n_ctrl(), rng).transpose();
     const double T = 1.3;
@@ -180,11 +182,13 @@ TEST(Jerk, GramIntegralMatchesQuadratureAndItsGradient) {
     }
     EXPECT_NEAR(J, ref, 1e-8 * ref);
     const double h = 1e-6;
-    EXPECT_NEAR(dT, (jerk_integral<double>(G, P, T + h) - jerk_integral<double>(G, P, T - h)) / (2 * h), 1e-6 * std::abs(dT));
+    EXPECT_NEAR(dT, (jerk_integral<double>(G, P, T + h) - jerk_integral<double>(G, P, T - h)) / (2 * h),
+                1e-6 * std::abs(dT));
     Eigen::MatrixXd Pp = P, Pm = P;
     Pp(1, 3) += h;
     Pm(1, 3) -= h;
-    EXPECT_NEAR(dP(1, 3), (jerk_integral<double>(G, Pp, T) - jerk_integral<double>(G, Pm, T)) / (2 * h), 1e-6 * (1 + std::abs(dP(1, 3))));
+    EXPECT_NEAR(dP(1, 3), (jerk_integral<double>(G, Pp, T) - jerk_integral<double>(G, Pm, T)) / (2 * h),
+                1e-6 * (1 + std::abs(dP(1, 3))));
   }
 }
 
@@ -195,7 +199,8 @@ TEST(Fit, RecoversASplineFromItsSamples) {
   Eigen::MatrixXd Y(3, s.size());
   for (int k = 0; k < s.size(); ++k) Y.col(k) = sp.position(s[k]);
   EXPECT_LT((fit_control_points(sp.knots(), s, Y) - sp.control_points()).cwiseAbs().maxCoeff(), 1e-10);
-  EXPECT_THROW(fit_control_points(sp.knots(), Eigen::VectorXd::LinSpaced(3, 0.0, 1.0), Y.leftCols(3)), std::invalid_argument);
+  EXPECT_THROW(fit_control_points(sp.knots(), Eigen::VectorXd::LinSpaced(3, 0.0, 1.0), Y.leftCols(3)),
+               std::invalid_argument);
 }
 
 TEST(SpanPolynomial, ReproducesTheSplineAndBernsteinBoundsIt) {

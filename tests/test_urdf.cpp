@@ -8,7 +8,9 @@ using namespace mcmotion;
 
 namespace {
 std::string robot(const std::string& body) { return "<robot name=\"r\">" + body + "</robot>"; }
-const char* kLink = "<link name=\"%s\"><inertial><mass value=\"1\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial></link>";
+const char* kLink =
+    "<link name=\"%s\"><inertial><mass value=\"1\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" "
+    "izz=\"1\"/></inertial></link>";
 std::string link(const std::string& n) {
   char buf[512];
   std::snprintf(buf, sizeof buf, kLink, n.c_str());
@@ -115,12 +117,13 @@ TEST(Urdf, RootOptions) {
   EXPECT_TRUE(m.has_frame("a"));
   EXPECT_NEAR(m.total_mass(), 2.0, 1e-12);  // a is welded to the world; its mass stays on body 0
   // A root named world is the world (ROS convention).
-  const Model w = urdf::load_from_string(robot("<link name=\"world\"/>" + link("b") + joint("j", "continuous", "world", "b")));
+  const Model w =
+      urdf::load_from_string(robot("<link name=\"world\"/>" + link("b") + joint("j", "continuous", "world", "b")));
   EXPECT_EQ(w.nv(), 1);
   EXPECT_TRUE(std::isinf(w.upper_position_limit()[0]));
   // Fixed joints merge the child into the parent body and keep it as a frame.
-  const Model f = urdf::load_from_string(robot(link("a") + link("b") + link("c") + joint("j", "revolute", "a", "b") +
-                                              joint("weld", "fixed", "b", "c")));
+  const Model f = urdf::load_from_string(
+      robot(link("a") + link("b") + link("c") + joint("j", "revolute", "a", "b") + joint("weld", "fixed", "b", "c")));
   EXPECT_EQ(f.nbodies(), 3);
   EXPECT_EQ(f.frame(f.frame_id("c")).body, f.body_id("b"));
   EXPECT_NEAR(f.inertia(f.body_id("b")).mass, 2.0, 1e-12);
@@ -133,31 +136,40 @@ TEST(Urdf, BadInputGetsClearErrors) {
   expect_error(robot(""), "no link");
   expect_error(robot(link("a") + link("b") + joint("j", "ball", "a", "b")), "unknown joint type 'ball'");
   expect_error(robot(link("a") + link("b") + joint("j", "planar", "a", "b")), "unsupported joint type 'planar'");
-  expect_error(robot(link("a") + link("b") + link("c") + joint("j1", "revolute", "a", "c") + joint("j2", "revolute", "b", "c")),
-               "link 'c' has two parents (joints 'j1' and 'j2')");
+  expect_error(
+      robot(link("a") + link("b") + link("c") + joint("j1", "revolute", "a", "c") + joint("j2", "revolute", "b", "c")),
+      "link 'c' has two parents (joints 'j1' and 'j2')");
   expect_error(robot(link("a") + link("b") + joint("j1", "revolute", "a", "b") + joint("j2", "revolute", "b", "a")),
                "no root link: the joints form a cycle");
-  expect_error(robot(link("r") + link("a") + link("b") + joint("j0", "revolute", "r", "x") ), "missing child link 'x'");
-  expect_error(robot(link("a") + link("b") + joint("j", "revolute", "ghost", "b")), "joint 'j': missing parent link 'ghost'");
-  expect_error(robot(link("a") + link("b") + link("c") + joint("j1", "revolute", "a", "b") + joint("j2", "revolute", "c", "c")),
-               "cycle");
+  expect_error(robot(link("r") + link("a") + link("b") + joint("j0", "revolute", "r", "x")), "missing child link 'x'");
+  expect_error(robot(link("a") + link("b") + joint("j", "revolute", "ghost", "b")),
+               "joint 'j': missing parent link 'ghost'");
+  expect_error(
+      robot(link("a") + link("b") + link("c") + joint("j1", "revolute", "a", "b") + joint("j2", "revolute", "c", "c")),
+      "cycle");
   expect_error(robot(link("a") + link("b")), "several root links");
   expect_error(robot(link("a") + link("a")), "duplicate link name 'a'");
-  expect_error(robot("<link name=\"n\"><inertial><mass value=\"-2\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial></link>"),
+  expect_error(robot("<link name=\"n\"><inertial><mass value=\"-2\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" "
+                     "iyz=\"0\" izz=\"1\"/></inertial></link>"),
                "link 'n': negative mass");
-  expect_error(robot("<link name=\"n\"><inertial><mass value=\"2\"/><inertia ixx=\"-1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial></link>"),
+  expect_error(robot("<link name=\"n\"><inertial><mass value=\"2\"/><inertia ixx=\"-1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" "
+                     "iyz=\"0\" izz=\"1\"/></inertial></link>"),
                "link 'n': rotational inertia is not positive definite");
-  expect_error(robot("<link name=\"n\"><inertial><mass value=\"abc\"/></inertial></link>"), "link 'n' mass: not a finite number");
+  expect_error(robot("<link name=\"n\"><inertial><mass value=\"abc\"/></inertial></link>"),
+               "link 'n' mass: not a finite number");
   expect_error(robot("<link name=\"n\"><inertial><mass value=\"nan\"/></inertial></link>"), "not a finite number");
-  expect_error(robot(link("a") + link("b") +
-                     "<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><origin xyz=\"0 1\"/></joint>"),
-               "joint 'j' origin xyz: expected 3 numbers");
+  expect_error(
+      robot(link("a") + link("b") +
+            "<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><origin xyz=\"0 1\"/></joint>"),
+      "joint 'j' origin xyz: expected 3 numbers");
   expect_error(robot(link("a") + link("b") + "<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/></joint>"),
                "joint 'j': missing <child");
+  expect_error(
+      robot(link("a") + link("b") +
+            "<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><axis xyz=\"0 0 0\"/></joint>"),
+      "joint 'j': zero axis");
   expect_error(robot(link("a") + link("b") +
-                     "<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><axis xyz=\"0 0 0\"/></joint>"),
-               "joint 'j': zero axis");
-  expect_error(robot(link("a") + link("b") +
-                     "<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><limit lower=\"1\" upper=\"-1\"/></joint>"),
+                     "<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><limit lower=\"1\" "
+                     "upper=\"-1\"/></joint>"),
                "lower limit above upper limit");
 }

@@ -20,18 +20,23 @@ int main(int argc, char** argv) {
   app.add_option("-c,--config", opt.config, "study configuration (JSON); default: the paper's settings");
   app.add_option("-o,--output", run.output, "output folder")->capture_default_str();
   app.add_option("-s,--scenario", opt.only, "run only these scenarios (e.g. -s Sc1 -s Sc5)");
-  app.add_option("--knee-torque", opt.knee_torque, "override: every passive-knee scenario at this torque (N·m, extension positive)");
+  app.add_option("--knee-torque", opt.knee_torque,
+                 "override: every passive-knee scenario at this torque (N·m, extension positive)");
   app.add_option("--mass", opt.mass, "override: subject mass (kg)");
   app.add_option("--height", opt.height, "override: subject height (m)");
   app.add_option("-j,--threads", opt.threads, "override: evaluation threads");
   app.add_option("--control-points", opt.control_points, "override: control points per coordinate");
-  app.add_option("--beta-control-points", opt.beta_control_points, "override: beta control points per contact (1: constant beta)");
+  app.add_option("--beta-control-points", opt.beta_control_points,
+                 "override: beta control points per contact (1: constant beta)");
   app.add_option("--max-iterations", opt.max_iterations, "override: Ipopt iteration limit");
-  app.add_option("--evaluation", opt.evaluation, "override: constraints between samples, \"grid\" or \"interval\" (docs/interval.md)");
-  app.add_option("--interval-polynomial", opt.interval_polynomial, "override: interval pieces as \"taylor\" series or \"chebyshev\" interpolation");
+  app.add_option("--evaluation", opt.evaluation,
+                 "override: constraints between samples, \"grid\" or \"interval\" (docs/interval.md)");
+  app.add_option("--interval-polynomial", opt.interval_polynomial,
+                 "override: interval pieces as \"taylor\" series or \"chebyshev\" interpolation");
   app.add_option("--torque-margin", opt.torque_margin, "override: torque-limit margin at the samples (fraction)");
   app.add_option("--initial", run.initial, "start from this solution file (a *_solution.json of the same settings)");
-  app.add_option("--progress-every", run.progress_every, "print a progress line every N Ipopt iterations")->capture_default_str();
+  app.add_option("--progress-every", run.progress_every, "print a progress line every N Ipopt iterations")
+      ->capture_default_str();
   app.add_flag("--no-warm-start", opt.no_warm_start, "start every scenario from the initial guess");
   app.add_flag("-q,--quiet", run.quiet, "no progress lines");
   CLI11_PARSE(app, argc, argv);
@@ -50,13 +55,15 @@ int main(int argc, char** argv) {
     if (opt.no_warm_start) cfg.warm_start = false;
     if (opt.evaluation) cfg.evaluation = *opt.evaluation;
     if (opt.torque_margin) cfg.problem.torque_limit_margin = *opt.torque_margin;
-    if (opt.interval_polynomial) cfg.problem.interval_polynomial = spt::interval_polynomial_from(*opt.interval_polynomial);
+    if (opt.interval_polynomial)
+      cfg.problem.interval_polynomial = spt::interval_polynomial_from(*opt.interval_polynomial);
     if (opt.knee_torque)
       for (auto& s : cfg.scenarios)
         if (s.knee_torque) s.knee_torque = *opt.knee_torque;
     cfg.validate();
     for (const auto& s : cfg.scenarios)
-      if (opt.only.empty() || std::find(opt.only.begin(), opt.only.end(), s.name) != opt.only.end()) scenarios.push_back(s);
+      if (opt.only.empty() || std::find(opt.only.begin(), opt.only.end(), s.name) != opt.only.end())
+        scenarios.push_back(s);
     for (const auto& n : opt.only)
       if (std::none_of(cfg.scenarios.begin(), cfg.scenarios.end(), [&](const spt::Scenario& s) { return s.name == n; }))
         throw std::invalid_argument("unknown scenario '" + n + "'");
@@ -75,6 +82,7 @@ int main(int argc, char** argv) {
   const double total = spt::seconds_since(t0);
   spt::print_table(results);
   std::printf("study: %zu scenarios in %.1f s; results in %s/\n", results.size(), total, run.output.c_str());
-  const bool all_ok = std::all_of(results.begin(), results.end(), [](const spt::ScenarioResult& r) { return r.success; });
+  const bool all_ok =
+      std::all_of(results.begin(), results.end(), [](const spt::ScenarioResult& r) { return r.success; });
   return all_ok ? 0 : 1;
 }

@@ -109,7 +109,7 @@ struct Config {
     s.duration_min = 0.3, s.duration_max = 6.0;
     s.threads = 2;
     s.torque_limit_margin = 0.1;
-    s.placement_band = 0.01;  // m and rad: hands and feet within this of their placements at the other Gauss nodes
+    s.placement_band = 0.01;     // m and rad: hands and feet within this of their placements at the other Gauss nodes
     s.placement_at_ends = true;  // the end postures are unknowns: hands and feet on their placements there too
     /// Chebyshev pieces: ~50x smaller truncation on the same pieces than Taylor, and none left above the
     /// tolerance on Sc4-Sc6 where Taylor left some
@@ -139,21 +139,28 @@ struct Config {
     };
     const auto& p = problem;
     need(mass > 0 && height > 0, "subject mass and height must be positive");
-    for (const auto& [name, limit] : effort_override) need(limit > 0, "subject.effort_override of '" + name + "' must be positive");
+    for (const auto& [name, limit] : effort_override)
+      need(limit > 0, "subject.effort_override of '" + name + "' must be positive");
     need(sex == "male" || sex == "female", "subject sex must be \"male\" or \"female\"");
-    need(seat_depth >= 0 && back_shift_guess >= 0 && back_shift_guess <= seat_depth, "contacts: need 0 <= back_shift_guess <= seat_depth");
+    need(seat_depth >= 0 && back_shift_guess >= 0 && back_shift_guess <= seat_depth,
+         "contacts: need 0 <= back_shift_guess <= seat_depth");
     need(seat_tilt_deg >= 0 && seat_tilt_deg < 90, "contacts.seat_tilt_deg must be in [0, 90)");
     need(mu_feet > 0 && mu_hands > 0, "friction coefficients must be positive");
     need(alpha_feet > 0 && alpha_hands > 0, "alpha must be positive");
-    need(hand_points == "corners" || hand_points == "centre", "contacts.hand_points must be \"corners\" or \"centre\", not \"" + hand_points + "\"");
-    need(hand_grip == "palm" || hand_grip == "handle", "contacts.hand_grip must be \"palm\" or \"handle\", not \"" + hand_grip + "\"");
-    need(p.beta_min > 0 && p.beta_max >= p.beta_min && beta_initial >= p.beta_min && beta_initial <= p.beta_max, "beta bounds/initial value");
+    need(hand_points == "corners" || hand_points == "centre",
+         "contacts.hand_points must be \"corners\" or \"centre\", not \"" + hand_points + "\"");
+    need(hand_grip == "palm" || hand_grip == "handle",
+         "contacts.hand_grip must be \"palm\" or \"handle\", not \"" + hand_grip + "\"");
+    need(p.beta_min > 0 && p.beta_max >= p.beta_min && beta_initial >= p.beta_min && beta_initial <= p.beta_max,
+         "beta bounds/initial value");
     need(p.beta_control_points >= 1 && p.beta_control_points <= 20, "beta.control_points must be in 1..20");
     need(p.torque_weight >= 0 && p.jerk_weight >= 0 && p.duration_weight >= 0, "cost weights must be non-negative");
     need(p.degree >= 3 && p.degree <= 7, "spline degree must be in 3..7 (jerk and zero end accelerations)");
-    need(p.n_ctrl >= p.degree + 5, "control_points must be at least degree + 5 (the ends tie 2 or 3 control points each)");
+    need(p.n_ctrl >= p.degree + 5,
+         "control_points must be at least degree + 5 (the ends tie 2 or 3 control points each)");
     need(p.nodes_per_span >= 1 && p.nodes_per_span <= 8, "nodes_per_span must be in 1..8");
-    need(p.duration_min > 0 && p.duration_max >= p.duration_min && duration_initial >= p.duration_min && duration_initial <= p.duration_max,
+    need(p.duration_min > 0 && p.duration_max >= p.duration_min && duration_initial >= p.duration_min &&
+             duration_initial <= p.duration_max,
          "duration bounds/initial value");
     need(p.threads >= 1, "threads must be >= 1");
     need(p.torque_limit_margin >= 0 && p.torque_limit_margin < 1, "solver.torque_limit_margin must be in [0, 1)");
@@ -163,19 +170,22 @@ struct Config {
     need(retry_from_guess == "always" || retry_from_guess == "never" || retry_from_guess == "unless_infeasible",
          "solver.retry_from_guess must be \"always\", \"never\" or \"unless_infeasible\"");
     need(evaluation == "grid" || evaluation == "interval", "constraints.evaluation must be \"grid\" or \"interval\"");
-    need(evaluation == "grid" || p.placement_band > 0 ||
-             std::find(interval_terms.begin(), interval_terms.end(), "contact_placement_band") == interval_terms.end(),
-         "constraints.interval_terms lists contact_placement_band but placement_band is 0 (no band to put over pieces)");
+    need(
+        evaluation == "grid" || p.placement_band > 0 ||
+            std::find(interval_terms.begin(), interval_terms.end(), "contact_placement_band") == interval_terms.end(),
+        "constraints.interval_terms lists contact_placement_band but placement_band is 0 (no band to put over pieces)");
     need(p.interval_pieces >= 1 && p.interval_pieces <= 16, "constraints.interval_pieces must be in 1..16");
     need(p.placement_band >= 0 && std::isfinite(p.placement_band), "constraints: placement_band must be >= 0");
     need(refine.truncation_tolerance > 0 && refine.max_rounds >= 0 && p.interval_equality_tolerance >= 0,
          "constraints: truncation_tolerance > 0, max_refinements >= 0 and equality_tolerance >= 0");
     for (const auto& [k, v] : refine.term_truncation_tolerance)
       need(v > 0 && std::isfinite(v), "constraints.term_truncation_tolerance." + k + " must be > 0");
-    for (const auto& [k, v] : refine.term_focus_margin) need(std::isfinite(v), "constraints.term_focus_margin." + k + " must be finite");
+    for (const auto& [k, v] : refine.term_focus_margin)
+      need(std::isfinite(v), "constraints.term_focus_margin." + k + " must be finite");
     need(!scenarios.empty(), "no scenario");
     std::set<std::string> names;
-    for (const auto& s : scenarios) need(names.insert(s.name).second && !s.name.empty(), "scenario names must be unique and non-empty");
+    for (const auto& s : scenarios)
+      need(names.insert(s.name).second && !s.name.empty(), "scenario names must be unique and non-empty");
   }
 };
 
@@ -183,7 +193,8 @@ struct Config {
 inline mcmotion::nlp::IntervalPolynomial interval_polynomial_from(const std::string& name) {
   if (name == "taylor") return mcmotion::nlp::IntervalPolynomial::Taylor;
   if (name == "chebyshev") return mcmotion::nlp::IntervalPolynomial::Chebyshev;
-  throw std::invalid_argument("spt config: constraints.interval_polynomial must be \"taylor\" or \"chebyshev\", not \"" + name + "\"");
+  throw std::invalid_argument(
+      "spt config: constraints.interval_polynomial must be \"taylor\" or \"chebyshev\", not \"" + name + "\"");
 }
 
 namespace detail {
@@ -194,33 +205,42 @@ using json = nlohmann::json;
 template <class C, class F>
 void visit_keys(C& c, F&& f) {
   auto& p = c.problem;
-  f("subject", "mass", c.mass), f("subject", "height", c.height), f("subject", "sex", c.sex), f("subject", "lock_head", c.lock_head);
+  f("subject", "mass", c.mass), f("subject", "height", c.height), f("subject", "sex", c.sex),
+      f("subject", "lock_head", c.lock_head);
   f("subject", "effort_override", c.effort_override);
   f("contacts", "right_foot", c.right_foot), f("contacts", "left_foot", c.left_foot);
   f("contacts", "right_hand", c.right_hand), f("contacts", "left_hand", c.left_hand);
   f("contacts", "initial_back", c.initial_back), f("contacts", "final_back", c.final_back);
   f("contacts", "seat_depth", c.seat_depth), f("contacts", "back_shift_guess", c.back_shift_guess);
-  f("contacts", "seat_tilt_deg", c.seat_tilt_deg), f("contacts", "hand_points", c.hand_points), f("contacts", "hand_grip", c.hand_grip);
-  f("friction", "feet", c.mu_feet), f("friction", "hands", c.mu_hands), f("friction", "unilateral_epsilon", p.unilateral_epsilon);
+  f("contacts", "seat_tilt_deg", c.seat_tilt_deg), f("contacts", "hand_points", c.hand_points),
+      f("contacts", "hand_grip", c.hand_grip);
+  f("friction", "feet", c.mu_feet), f("friction", "hands", c.mu_hands),
+      f("friction", "unilateral_epsilon", p.unilateral_epsilon);
   f("alpha", "feet", c.alpha_feet), f("alpha", "hands", c.alpha_hands);
   f("beta", "optimize", p.optimize_beta), f("beta", "min", p.beta_min), f("beta", "max", p.beta_max);
   f("beta", "initial", c.beta_initial), f("beta", "control_points", p.beta_control_points);
   f("cost", "a", p.torque_weight), f("cost", "b", p.jerk_weight), f("cost", "c", p.duration_weight);
-  f("spline", "degree", p.degree), f("spline", "control_points", p.n_ctrl), f("spline", "nodes_per_span", p.nodes_per_span);
-  f("duration", "min", p.duration_min), f("duration", "max", p.duration_max), f("duration", "initial", c.duration_initial);
+  f("spline", "degree", p.degree), f("spline", "control_points", p.n_ctrl),
+      f("spline", "nodes_per_span", p.nodes_per_span);
+  f("duration", "min", p.duration_min), f("duration", "max", p.duration_max),
+      f("duration", "initial", c.duration_initial);
   f("guess", "lift_height", c.lift_height);
   f("boundary", "rest_acceleration", c.rest_acceleration);
   f("solver", "max_iterations", c.solver.max_iterations), f("solver", "tolerance", c.solver.tolerance);
   f("solver", "acceptable_tolerance", c.solver.acceptable_tolerance), f("solver", "ipopt_options", c.solver);
-  f("solver", "stall_iterations", c.solver.stall_iterations), f("solver", "stall_relative_change", c.solver.stall_relative_change);
+  f("solver", "stall_iterations", c.solver.stall_iterations),
+      f("solver", "stall_relative_change", c.solver.stall_relative_change);
   f("solver", "stall_violation", c.solver.stall_violation);
   f("solver", "acceptable_violation", c.acceptable_violation), f("solver", "threads", p.threads);
   f("solver", "warm_start", c.warm_start), f("solver", "warm_start_multipliers", c.warm_start_multipliers);
   f("solver", "retry_from_guess", c.retry_from_guess), f("solver", "torque_limit_margin", p.torque_limit_margin);
   f("constraints", "evaluation", c.evaluation), f("constraints", "interval_terms", c.interval_terms);
-  f("constraints", "interval_pieces", p.interval_pieces), f("constraints", "interval_polynomial", p.interval_polynomial);
-  f("constraints", "equality_tolerance", p.interval_equality_tolerance), f("constraints", "placement_band", p.placement_band);
-  f("constraints", "truncation_tolerance", c.refine.truncation_tolerance), f("constraints", "max_refinements", c.refine.max_rounds);
+  f("constraints", "interval_pieces", p.interval_pieces),
+      f("constraints", "interval_polynomial", p.interval_polynomial);
+  f("constraints", "equality_tolerance", p.interval_equality_tolerance),
+      f("constraints", "placement_band", p.placement_band);
+  f("constraints", "truncation_tolerance", c.refine.truncation_tolerance),
+      f("constraints", "max_refinements", c.refine.max_rounds);
   f("constraints", "focus_margin", c.refine.focus_margin);
   f("constraints", "term_truncation_tolerance", c.refine.term_truncation_tolerance);
   f("constraints", "term_focus_margin", c.refine.term_focus_margin);
@@ -271,7 +291,9 @@ template <typename T>
 json write(const T& value) {
   return json(value);
 }
-inline json write(const Placement& p) { return {{"position", {p.position.x(), p.position.y(), p.position.z()}}, {"yaw_deg", p.yaw_deg}}; }
+inline json write(const Placement& p) {
+  return {{"position", {p.position.x(), p.position.y(), p.position.z()}}, {"yaw_deg", p.yaw_deg}};
+}
 inline json write(const mcmotion::nlp::IntervalPolynomial& v) {
   return v == mcmotion::nlp::IntervalPolynomial::Chebyshev ? "chebyshev" : "taylor";
 }
@@ -295,7 +317,8 @@ inline Config config_from_json(const nlohmann::json& j) {
   for (const auto& [section, keys] : known)
     if (j.contains(section)) detail::reject_unknown(j.at(section), keys, section);
   detail::visit_keys(c, [&](const char* section, const char* key, auto& field) {
-    if (j.contains(section) && j.at(section).contains(key)) detail::read(j.at(section).at(key), std::string(section) + "." + key, field);
+    if (j.contains(section) && j.at(section).contains(key))
+      detail::read(j.at(section).at(key), std::string(section) + "." + key, field);
   });
   if (j.contains("scenarios")) {
     c.scenarios.clear();
@@ -303,7 +326,8 @@ inline Config config_from_json(const nlohmann::json& j) {
       detail::reject_unknown(e, {"name", "knee_torque"}, "scenarios[]");
       Scenario s;
       s.name = e.at("name").get<std::string>();
-      if (e.contains("knee_torque") && !e.at("knee_torque").is_null()) s.knee_torque = e.at("knee_torque").get<double>();
+      if (e.contains("knee_torque") && !e.at("knee_torque").is_null())
+        s.knee_torque = e.at("knee_torque").get<double>();
       c.scenarios.push_back(s);
     }
   }
@@ -336,9 +360,12 @@ inline Config load_config(const std::string& path) {
 /// \brief The configuration as JSON (written next to the results, so every run records its settings).
 inline nlohmann::json config_to_json(const Config& c) {
   nlohmann::json j = nlohmann::json::object();
-  detail::visit_keys(c, [&](const char* section, const char* key, const auto& field) { j[section][key] = detail::write(field); });
+  detail::visit_keys(
+      c, [&](const char* section, const char* key, const auto& field) { j[section][key] = detail::write(field); });
   nlohmann::json sc = nlohmann::json::array();
-  for (const auto& s : c.scenarios) sc.push_back({{"name", s.name}, {"knee_torque", s.knee_torque ? nlohmann::json(*s.knee_torque) : nlohmann::json(nullptr)}});
+  for (const auto& s : c.scenarios)
+    sc.push_back(
+        {{"name", s.name}, {"knee_torque", s.knee_torque ? nlohmann::json(*s.knee_torque) : nlohmann::json(nullptr)}});
   j["scenarios"] = sc;
   return j;
 }

@@ -7,8 +7,8 @@
 
 #include <mcmotion/io/atomic_file.hpp>
 #include <mcmotion/nlp/certify.hpp>
-#include <mcmotion/nlp/solve_result.hpp>
 #include <mcmotion/nlp/report.hpp>
+#include <mcmotion/nlp/solve_result.hpp>
 
 #include "spt_problem.hpp"
 
@@ -22,20 +22,20 @@ struct ScenarioResult {
   int iterations = 0;
   double solve_time = 0.0, duration = 0.0, cost = 0.0;
   std::vector<mcmotion::nlp::NamedValue> cost_terms;  ///< (name, weighted value), nlp::MotionProblem::cost_terms
-  double max_violation = 0.0;          ///< worst constraint violation on the fine grid
-  std::string worst_constraint;        ///< where it is
+  double max_violation = 0.0;                         ///< worst constraint violation on the fine grid
+  std::string worst_constraint;                       ///< where it is
   double placement_violation = 0.0, friction_violation = 0.0;  ///< fine grid, m and body-weight units
-  double knee_torque_error = 0.0;      ///< N·m, largest |Γ_knee − prescribed| on the fine grid (Sc2–Sc7)
+  double knee_torque_error = 0.0;  ///< N·m, largest |Γ_knee − prescribed| on the fine grid (Sc2–Sc7)
   double peak_leading = 0.0, peak_trailing = 0.0;  ///< N, resultant hand forces (left leads, right trails)
-  double body_weight = 0.0;            ///< N
-  double back_shift = 0.0;             ///< m (see solve_end_postures)
-  std::string warm_start_from;         ///< scenario whose solution started this one, if any
+  double body_weight = 0.0;                        ///< N
+  double back_shift = 0.0;                         ///< m (see solve_end_postures)
+  std::string warm_start_from;                     ///< scenario whose solution started this one, if any
   Eigen::VectorXd beta;
-  std::string report;                  ///< the fine-grid constraint report
-  double max_truncation = 0.0;         ///< interval mode: largest Taylor truncation of the interval rows
+  std::string report;                             ///< the fine-grid constraint report
+  double max_truncation = 0.0;                    ///< interval mode: largest Taylor truncation of the interval rows
   std::map<std::string, double> term_truncation;  ///< the same per interval term, in its rows' units
-  int interval_pieces = 0;             ///< interval mode: pieces after refinement (0 in grid mode)
-  std::string interval_gaps;           ///< interval mode: what the pieces leave uncovered (nlp::SolveResult)
+  int interval_pieces = 0;                        ///< interval mode: pieces after refinement (0 in grid mode)
+  std::string interval_gaps;                      ///< interval mode: what the pieces leave uncovered (nlp::SolveResult)
   /// whole-motion certificate (nlp::certify_constraints): largest excess over the limits at any instant
   /// (an equality's |residual|), its row, each term's, the interpolation error included, and the text
   double whole_motion_excess = 0.0, whole_motion_error = 0.0;
@@ -43,7 +43,9 @@ struct ScenarioResult {
   std::map<std::string, double> whole_motion_terms;
 };
 
-inline nlohmann::json optional_json(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+inline nlohmann::json optional_json(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
 
 /// The eq. 14 terms of a result (paper_terms.hpp names them).
 inline double cost_torque(const ScenarioResult& r) { return mcmotion::nlp::cost_term(r.cost_terms, "torque_squared"); }
@@ -86,8 +88,12 @@ inline nlohmann::json result_json(const ScenarioResult& r) {
           {"max_truncation", r.max_truncation},
           {"term_truncation", r.term_truncation},
           {"interval_gaps", r.interval_gaps},
-          {"whole_motion", {{"max_excess", r.whole_motion_excess}, {"worst", r.whole_motion_worst}, {"terms", r.whole_motion_terms},
-                            {"interpolation_error", r.whole_motion_error}, {"report", r.certificate}}},
+          {"whole_motion",
+           {{"max_excess", r.whole_motion_excess},
+            {"worst", r.whole_motion_worst},
+            {"terms", r.whole_motion_terms},
+            {"interpolation_error", r.whole_motion_error},
+            {"report", r.certificate}}},
           {"beta", std::vector<double>(r.beta.data(), r.beta.data() + r.beta.size())}};
 }
 
@@ -104,7 +110,8 @@ inline int contact_index(const mcmotion::nlp::MotionProblem& p, const std::strin
 inline void measure_solution(ScenarioProblem& sp, const Scenario& sc, const Eigen::VectorXd& x, ScenarioResult& r) {
   mcmotion::nlp::MotionProblem& p = *sp.problem;
   const auto& fd = p.distribution();
-  const int lh = contact_index(p, "left_hand"), rh = contact_index(p, "right_hand");  // the left hand leads, the right one trails
+  const int lh = contact_index(p, "left_hand"),
+            rh = contact_index(p, "right_hand");  // the left hand leads, the right one trails
   const int lk = sp.human.model.idx_v("l_knee"), rk = sp.human.model.idx_v("r_knee");
   // One pass over the fine grid: the report and, at the same points, the peaks and the knee torque error.
   auto visit = [&](double, const mcmotion::nlp::PointValues& v) {
@@ -112,7 +119,8 @@ inline void measure_solution(ScenarioProblem& sp, const Scenario& sc, const Eige
     r.peak_leading = std::max(r.peak_leading, fd.resultant(v.world_forces, lh).norm());
     r.peak_trailing = std::max(r.peak_trailing, fd.resultant(v.world_forces, rh).norm());
     if (sc.knee_torque)
-      r.knee_torque_error = std::max({r.knee_torque_error, std::abs(v.tau[lk] + *sc.knee_torque), std::abs(v.tau[rk] + *sc.knee_torque)});
+      r.knee_torque_error =
+          std::max({r.knee_torque_error, std::abs(v.tau[lk] + *sc.knee_torque), std::abs(v.tau[rk] + *sc.knee_torque)});
   };
   const mcmotion::nlp::ConstraintReport rep = mcmotion::nlp::check_constraints(p, x, 10, 1e-6, visit);
   r.max_violation = rep.max_violation;
@@ -149,7 +157,8 @@ inline std::string trajectory_csv(const ScenarioProblem& sp, const Eigen::Vector
     return fd.contacts()[c].name + "_p" + std::to_string(i - fd.contact_first_point(c));
   };
   for (int i = 0; i < fd.n_points(); ++i)
-    for (const char* f : {"_world_x", "_world_y", "_world_z", "_local_x", "_local_y", "_local_z"}) os << ",F_" << point_name(i) << f;
+    for (const char* f : {"_world_x", "_world_y", "_world_z", "_local_x", "_local_y", "_local_z"})
+      os << ",F_" << point_name(i) << f;
   for (int c = 0; c < fd.n_contacts(); ++c) os << ",F_" << fd.contacts()[c].name << "_resultant";
   os << ",ok\n";
   const double T = p.duration(x);
@@ -176,8 +185,9 @@ inline std::string skeleton_csv(const ScenarioProblem& sp, const Eigen::VectorXd
   const Model& m = sp.human.model;
   std::vector<std::string> frames = {"seat", "head_top"};
   for (const char* side : {"l_", "r_"})
-    for (const char* f : {"shoulder_center", "elbow_center", "wrist_center", "palm", "hip_center", "knee_center", "ankle_center",
-                          "sole_heel_lateral", "sole_heel_medial", "sole_toe_medial", "sole_toe_lateral"})
+    for (const char* f :
+         {"shoulder_center", "elbow_center", "wrist_center", "palm", "hip_center", "knee_center", "ankle_center",
+          "sole_heel_lateral", "sole_heel_medial", "sole_toe_medial", "sole_toe_lateral"})
       frames.push_back(std::string(side) + f);
   std::ostringstream os;
   os << std::setprecision(6) << "time,percent,pelvis_x,pelvis_y,pelvis_z,torso_x,torso_y,torso_z";
@@ -205,7 +215,8 @@ inline std::string skeleton_csv(const ScenarioProblem& sp, const Eigen::VectorXd
 /// The solution file: X, its control points (coordinate x control point), β, T_f, knots and names; with `solved`
 /// (its solve, X = solved->x) also the multipliers and the rows' names, so `--initial` warm-starts
 /// Ipopt as the study's neighbours do.
-inline nlohmann::json solution_json(const ScenarioProblem& sp, const Eigen::VectorXd& x, const mcmotion::nlp::SolveResult* solved = nullptr) {
+inline nlohmann::json solution_json(const ScenarioProblem& sp, const Eigen::VectorXd& x,
+                                    const mcmotion::nlp::SolveResult* solved = nullptr) {
   mcmotion::nlp::MotionProblem& p = *sp.problem;
   const Eigen::MatrixXd P = p.control_points(x);
   nlohmann::json cp = nlohmann::json::object();
@@ -219,16 +230,18 @@ inline nlohmann::json solution_json(const ScenarioProblem& sp, const Eigen::Vect
   nlohmann::json contacts = nlohmann::json::array();
   for (const auto& c : p.distribution().contacts()) contacts.push_back(c.name);
   nlohmann::json j = {{"x", std::vector<double>(x.data(), x.data() + x.size())},
-          {"duration", p.duration(x)},
-          {"beta", std::vector<double>(beta.data(), beta.data() + beta.size())},
-          {"beta_control_points", p.n_beta_control_points()},
-          {"contacts", contacts},
-          {"degree", p.knots().degree()},
-          {"knots", std::vector<double>(kv.data(), kv.data() + kv.size())},
-          {"control_points", cp}};
+                      {"duration", p.duration(x)},
+                      {"beta", std::vector<double>(beta.data(), beta.data() + beta.size())},
+                      {"beta_control_points", p.n_beta_control_points()},
+                      {"contacts", contacts},
+                      {"degree", p.knots().degree()},
+                      {"knots", std::vector<double>(kv.data(), kv.data() + kv.size())},
+                      {"control_points", cp}};
   if (solved && solved->lambda.size() == p.n_constraints() && solved->z_lower.size() == x.size()) {
     const auto vec = [](const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
-    j["multipliers"] = {{"z_lower", vec(solved->z_lower)}, {"z_upper", vec(solved->z_upper)}, {"lambda", vec(solved->lambda)},
+    j["multipliers"] = {{"z_lower", vec(solved->z_lower)},
+                        {"z_upper", vec(solved->z_upper)},
+                        {"lambda", vec(solved->lambda)},
                         {"row_keys", p.row_keys()}};
   }
   return j;
@@ -276,7 +289,8 @@ inline bool read_multipliers(const std::string& path, const Eigen::VectorXd& x, 
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument("solution '" + path + "': malformed \"multipliers\" (" + e.what() + ")");
   }
-  if (lambda.size() != row_keys.size()) throw std::invalid_argument("solution '" + path + "': \"lambda\" and \"row_keys\" differ in size");
+  if (lambda.size() != row_keys.size())
+    throw std::invalid_argument("solution '" + path + "': \"lambda\" and \"row_keys\" differ in size");
   if (zl.size() != static_cast<std::size_t>(x.size()) || zu.size() != zl.size()) return false;
   out = mcmotion::nlp::SolveResult{};
   out.x = x;
@@ -290,19 +304,23 @@ inline std::string study_csv(const std::vector<ScenarioResult>& results) {
   std::ostringstream os;
   os << std::setprecision(8)
      << "name,knee_torque,duration,peak_force_leading_hand,peak_force_trailing_hand,peak_force_leading_hand_percent_bw,"
-        "peak_force_trailing_hand_percent_bw,cost,cost_torque,cost_jerk,cost_duration,status,max_violation,placement_violation,"
+        "peak_force_trailing_hand_percent_bw,cost,cost_torque,cost_jerk,cost_duration,status,max_violation,placement_"
+        "violation,"
         "friction_violation,whole_motion_excess,knee_torque_error,iterations,solve_time\n";
   for (const auto& r : results) {
-    os << r.name << ',' << (r.knee_torque ? std::to_string(*r.knee_torque) : "") << ',' << r.duration << ',' << r.peak_leading << ','
-       << r.peak_trailing << ',' << (r.body_weight > 0 ? 100 * r.peak_leading / r.body_weight : 0) << ','
-       << (r.body_weight > 0 ? 100 * r.peak_trailing / r.body_weight : 0) << ',' << r.cost << ',' << cost_torque(r) << ','
-       << cost_jerk(r) << ',' << cost_duration(r) << ",\"" << r.status << "\"," << r.max_violation << ',' << r.placement_violation
-       << ',' << r.friction_violation << ',' << r.whole_motion_excess << ',' << r.knee_torque_error << ',' << r.iterations << ','
-       << r.solve_time << '\n';
+    os << r.name << ',' << (r.knee_torque ? std::to_string(*r.knee_torque) : "") << ',' << r.duration << ','
+       << r.peak_leading << ',' << r.peak_trailing << ','
+       << (r.body_weight > 0 ? 100 * r.peak_leading / r.body_weight : 0) << ','
+       << (r.body_weight > 0 ? 100 * r.peak_trailing / r.body_weight : 0) << ',' << r.cost << ',' << cost_torque(r)
+       << ',' << cost_jerk(r) << ',' << cost_duration(r) << ",\"" << r.status << "\"," << r.max_violation << ','
+       << r.placement_violation << ',' << r.friction_violation << ',' << r.whole_motion_excess << ','
+       << r.knee_torque_error << ',' << r.iterations << ',' << r.solve_time << '\n';
   }
   return os.str();
 }
 
-inline void write_json(const std::string& path, const nlohmann::json& j) { mcmotion::io::write_file_atomically(path, j.dump(2) + "\n"); }
+inline void write_json(const std::string& path, const nlohmann::json& j) {
+  mcmotion::io::write_file_atomically(path, j.dump(2) + "\n");
+}
 
 }  // namespace spt

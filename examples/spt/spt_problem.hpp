@@ -17,7 +17,8 @@
 namespace spt {
 
 inline mcmotion::SE3 placement_se3(const Placement& p) {
-  return mcmotion::SE3(mcmotion::rotation_about_axis(Eigen::Vector3d(Eigen::Vector3d::UnitZ()), p.yaw_deg * M_PI / 180.0), p.position);
+  return mcmotion::SE3(
+      mcmotion::rotation_about_axis(Eigen::Vector3d(Eigen::Vector3d::UnitZ()), p.yaw_deg * M_PI / 180.0), p.position);
 }
 
 inline mcmotion::human::HumanModel build_human(const Config& c) {
@@ -47,9 +48,12 @@ inline std::vector<mcmotion::Contact> build_contacts(const mcmotion::human::Huma
     out.push_back(make_contact(h.model, side == "r_" ? "right_foot" : "left_foot", side + "sole",
                                human::sole_corners(h, side, c.mu_feet, c.alpha_feet), placement_se3(where)));
   for (const auto& [side, where] : {std::pair<std::string, Placement>{"r_", c.right_hand}, {"l_", c.left_hand}}) {
-    const std::vector<ContactPoint> points = c.hand_points == "corners" ? human::palm_corners(h, side, c.mu_hands, c.alpha_hands)
-                                                                        : std::vector<ContactPoint>{ContactPoint{Eigen::Vector3d::Zero(), c.mu_hands, c.alpha_hands}};
-    out.push_back(make_contact(h.model, side == "r_" ? "right_hand" : "left_hand", side + "palm", points, placement_se3(where),
+    const std::vector<ContactPoint> points =
+        c.hand_points == "corners"
+            ? human::palm_corners(h, side, c.mu_hands, c.alpha_hands)
+            : std::vector<ContactPoint>{ContactPoint{Eigen::Vector3d::Zero(), c.mu_hands, c.alpha_hands}};
+    out.push_back(make_contact(h.model, side == "r_" ? "right_hand" : "left_hand", side + "palm", points,
+                               placement_se3(where),
                                c.hand_grip == "handle" ? OrientationMatch::Hinge : OrientationMatch::Yaw));
   }
   return out;
@@ -96,7 +100,8 @@ struct EndPostures {
 /// `back_shift_guess` behind the configured back points (world −x), or at the nearest multiple of 5 mm
 /// within [0, seat_depth] where both postures are reachable; the shift is reported. The final posture
 /// starts from the mirror image of the initial one (Table IV-A is symmetric).
-inline EndPostures solve_end_postures(const mcmotion::human::HumanModel& h, const std::vector<mcmotion::Contact>& contacts, const Config& c) {
+inline EndPostures solve_end_postures(const mcmotion::human::HumanModel& h,
+                                      const std::vector<mcmotion::Contact>& contacts, const Config& c) {
   using namespace mcmotion;
   auto solve_on = [&](const SE3& seat, const Eigen::VectorXd* q0, const char* which) {
     std::vector<Contact> targets = contacts;
@@ -127,8 +132,8 @@ inline EndPostures solve_end_postures(const mcmotion::human::HumanModel& h, cons
     }
     return EndPostures{ra.q, rb.q, shift};
   }
-  throw std::runtime_error("SPT end postures unreachable within the joint ranges even with the back " + std::to_string(c.seat_depth) +
-                           " m behind the configured seat point (" + last + ")");
+  throw std::runtime_error("SPT end postures unreachable within the joint ranges even with the back " +
+                           std::to_string(c.seat_depth) + " m behind the configured seat point (" + last + ")");
 }
 
 /// Everything one scenario needs; the problem refers to `human.model`, so this is not copyable.
@@ -143,7 +148,8 @@ struct ScenarioProblem {
 };
 
 /// Builds the scenario's problem. `ends` may be passed in (they do not depend on the knee torque).
-inline std::unique_ptr<ScenarioProblem> build_scenario(const Config& c, const Scenario& sc, const EndPostures* ends = nullptr) {
+inline std::unique_ptr<ScenarioProblem> build_scenario(const Config& c, const Scenario& sc,
+                                                       const EndPostures* ends = nullptr) {
   auto out = std::make_unique<ScenarioProblem>();
   out->human = build_human(c);
   const mcmotion::Model& m = out->human.model;
@@ -168,8 +174,9 @@ inline std::unique_ptr<ScenarioProblem> build_scenario(const Config& c, const Sc
   out->problem = std::make_unique<mcmotion::nlp::MotionProblem>(m, out->contacts, passive, targets, c.problem, bc);
   mcmotion::nlp::add_paper_terms(*out->problem, c.problem);
   using FP = mcmotion::nlp::FramePlacementConstraint;
-  for (const auto& [name, where, when] : {std::tuple<const char*, Placement, FP::When>{"initial_back", c.initial_back, FP::When::Start},
-                                          {"final_back", c.final_back, FP::When::End}}) {
+  for (const auto& [name, where, when] :
+       {std::tuple<const char*, Placement, FP::When>{"initial_back", c.initial_back, FP::When::Start},
+        {"final_back", c.final_back, FP::When::End}}) {
     auto term = std::make_shared<FP>(m, name, "seat", placement_se3(where), mcmotion::OrientationMatch::Yaw, when);
     Eigen::VectorXd lo = Eigen::VectorXd::Zero(6), hi = Eigen::VectorXd::Zero(6);
     lo[0] = -c.seat_depth;  // world x: anywhere along the seat, behind the configured point

@@ -13,8 +13,8 @@ namespace spt {
 
 struct RunOptions {
   std::string output = "results";
-  std::string initial;       ///< start every scenario from this solution file
-  int progress_every = 25;   ///< Ipopt iterations between progress lines
+  std::string initial;      ///< start every scenario from this solution file
+  int progress_every = 25;  ///< Ipopt iterations between progress lines
   bool quiet = false;
 };
 
@@ -35,8 +35,8 @@ struct Solved {
 /// Where a scenario starts: X and, for a warm start, the solution whose multipliers come along.
 struct StartPoint {
   Eigen::VectorXd x;
-  std::string from;                                   ///< a solution file or a scenario name; empty: the initial guess
-  std::optional<mcmotion::nlp::SolveResult> warm;     ///< multipliers carried to this problem's rows
+  std::string from;                                ///< a solution file or a scenario name; empty: the initial guess
+  std::optional<mcmotion::nlp::SolveResult> warm;  ///< multipliers carried to this problem's rows
 };
 
 /// The start: a given solution file (with its multipliers, if it has them), else the solved scenario with
@@ -64,22 +64,23 @@ inline StartPoint choose_start(const Config& cfg, const Scenario& sc, const RunO
     }
   }
   if (start.x.size() == 0) start.x = initial_guess(sp, cfg);
-  if (cfg.warm_start_multipliers && source) start.warm = mcmotion::nlp::carry_multipliers(source->result, source->row_keys, p.row_keys());
+  if (cfg.warm_start_multipliers && source)
+    start.warm = mcmotion::nlp::carry_multipliers(source->result, source->row_keys, p.row_keys());
   return start;
 }
 
 /// Solves from the start; accepted when Ipopt succeeds (or the stall rule accepts) and the fine grid and
 /// the whole-motion certificate confirm it. A failed warm start is solved again from the initial guess
 /// (`retry_from_guess`) and the better outcome kept. Fills r (measurements, status) and returns the solve.
-inline mcmotion::nlp::SolveResult solve_with_retries(const Config& cfg, const Scenario& sc, const RunOptions& opt, ScenarioProblem& sp,
-                                                     const StartPoint& start, ScenarioResult& r) {
+inline mcmotion::nlp::SolveResult solve_with_retries(const Config& cfg, const Scenario& sc, const RunOptions& opt,
+                                                     ScenarioProblem& sp, const StartPoint& start, ScenarioResult& r) {
   mcmotion::nlp::MotionProblem& p = *sp.problem;
   mcmotion::nlp::SolverOptions so = solver_options(cfg);
   const std::string tag = sc.name;
   so.callback = [&](const mcmotion::nlp::IterationInfo& it) {
     if (!opt.quiet && it.iteration % opt.progress_every == 0)
-      std::printf("  %s  iter %5d  cost %11.4f  infeasibility %9.2e  dual %9.2e  %7.1f s\n", tag.c_str(), it.iteration, it.cost,
-                  it.infeasibility, it.dual_infeasibility, it.seconds);
+      std::printf("  %s  iter %5d  cost %11.4f  infeasibility %9.2e  dual %9.2e  %7.1f s\n", tag.c_str(), it.iteration,
+                  it.cost, it.infeasibility, it.dual_infeasibility, it.seconds);
     std::fflush(stdout);
     return true;
   };
@@ -93,7 +94,8 @@ inline mcmotion::nlp::SolveResult solve_with_retries(const Config& cfg, const Sc
     out.cost = res.cost;
     out.cost_terms = res.cost_terms;
     measure_solution(sp, sc, res.x, out);
-    out.success = res.success && out.max_violation <= cfg.acceptable_violation && out.whole_motion_excess <= cfg.acceptable_violation;
+    out.success = res.success && out.max_violation <= cfg.acceptable_violation &&
+                  out.whole_motion_excess <= cfg.acceptable_violation;
     return res;
   };
   r.warm_start_from = start.from;
@@ -101,12 +103,16 @@ inline mcmotion::nlp::SolveResult solve_with_retries(const Config& cfg, const Sc
   const bool infeasible = sr.status.find("infeasible") != std::string::npos;
   const bool retry = cfg.retry_from_guess == "always" || (cfg.retry_from_guess == "unless_infeasible" && !infeasible);
   if (!r.success && retry && !r.warm_start_from.empty() && opt.initial.empty()) {
-    if (!opt.quiet) std::printf("  %s: %s from %s; again from the initial guess\n", tag.c_str(), sr.status.c_str(), r.warm_start_from.c_str());
+    if (!opt.quiet)
+      std::printf("  %s: %s from %s; again from the initial guess\n", tag.c_str(), sr.status.c_str(),
+                  r.warm_start_from.c_str());
     ScenarioResult again = r;
     again.warm_start_from.clear();
-    again.placement_violation = again.friction_violation = again.knee_torque_error = again.peak_leading = again.peak_trailing = 0.0;
+    again.placement_violation = again.friction_violation = again.knee_torque_error = again.peak_leading =
+        again.peak_trailing = 0.0;
     mcmotion::nlp::SolveResult sr2 = attempt(initial_guess(sp, cfg), again, nullptr);
-    if (again.success || (!sr.success && sr2.success) || (sr.success == sr2.success && again.max_violation < r.max_violation)) {
+    if (again.success || (!sr.success && sr2.success) ||
+        (sr.success == sr2.success && again.max_violation < r.max_violation)) {
       r = again;
       sr = sr2;
     } else {
@@ -114,11 +120,13 @@ inline mcmotion::nlp::SolveResult solve_with_retries(const Config& cfg, const Sc
     }
   }
   const bool grid_bad = r.max_violation > cfg.acceptable_violation;
-  r.status = r.success ? sr.status
-                       : sr.status + (sr.success ? " but" : ";") +
-                             (grid_bad || r.whole_motion_excess <= cfg.acceptable_violation
-                                  ? " fine-grid violation " + std::to_string(r.max_violation) + " (" + r.worst_constraint + ")"
-                                  : " whole-motion excess " + std::to_string(r.whole_motion_excess) + " (" + r.whole_motion_worst + ")");
+  r.status =
+      r.success ? sr.status
+                : sr.status + (sr.success ? " but" : ";") +
+                      (grid_bad || r.whole_motion_excess <= cfg.acceptable_violation
+                           ? " fine-grid violation " + std::to_string(r.max_violation) + " (" + r.worst_constraint + ")"
+                           : " whole-motion excess " + std::to_string(r.whole_motion_excess) + " (" +
+                                 r.whole_motion_worst + ")");
   if (!r.interval_gaps.empty()) r.status += "; interval mode: " + r.interval_gaps;
   return sr;
 }
@@ -136,8 +144,9 @@ inline void write_scenario_files(const std::string& folder, const Scenario& sc, 
 }
 
 /// Solves one scenario; every failure ends up in the result (status), never as an exception.
-inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const RunOptions& opt, const EndPostures* ends,
-                                   std::map<std::string, Solved>& solved, const std::vector<Scenario>& all) {
+inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const RunOptions& opt,
+                                   const EndPostures* ends, std::map<std::string, Solved>& solved,
+                                   const std::vector<Scenario>& all) {
   ScenarioResult r;
   r.name = sc.name;
   r.knee_torque = sc.knee_torque;
@@ -149,7 +158,8 @@ inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const 
     const mcmotion::nlp::SolveResult sr = solve_with_retries(cfg, sc, opt, *sp, start, r);
     r.solve_time = seconds_since(t0);
     write_scenario_files(opt.output, sc, *sp, sr, r);
-    if (r.success) solved[sc.name] = Solved{sr, sp->problem->row_keys()};  // only accepted solutions seed the neighbours
+    if (r.success)
+      solved[sc.name] = Solved{sr, sp->problem->row_keys()};  // only accepted solutions seed the neighbours
   } catch (const std::exception& e) {
     r.status = std::string("error: ") + e.what();
     r.success = false;
@@ -159,22 +169,24 @@ inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const 
 }
 
 inline void print_table(const std::vector<ScenarioResult>& rs) {
-  std::printf("\n%-5s %8s %7s %21s %21s %9s %9s %9s %11s %11s %6s %7s  %s\n", "scen", "knee Nm", "T_f s", "leading hand N (%BW)",
-              "trailing hand N (%BW)", "c_torque", "c_jerk", "c_time", "max viol", "whole mot.", "iter", "time s", "status");
+  std::printf("\n%-5s %8s %7s %21s %21s %9s %9s %9s %11s %11s %6s %7s  %s\n", "scen", "knee Nm", "T_f s",
+              "leading hand N (%BW)", "trailing hand N (%BW)", "c_torque", "c_jerk", "c_time", "max viol", "whole mot.",
+              "iter", "time s", "status");
   for (const auto& r : rs) {
     const double bw = r.body_weight > 0 ? r.body_weight : 1.0;
     char knee[16];
     if (r.knee_torque) std::snprintf(knee, sizeof knee, "%.1f", *r.knee_torque);
     else std::snprintf(knee, sizeof knee, "healthy");
-    std::printf("%-5s %8s %7.3f %12.1f (%5.1f%%) %12.1f (%5.1f%%) %9.3f %9.3f %9.3f %11.2e %11.2e %6d %7.1f  %s\n", r.name.c_str(), knee,
-                r.duration, r.peak_leading, 100 * r.peak_leading / bw, r.peak_trailing, 100 * r.peak_trailing / bw, cost_torque(r),
-                cost_jerk(r), cost_duration(r), r.max_violation, r.whole_motion_excess, r.iterations, r.solve_time, r.status.c_str());
+    std::printf("%-5s %8s %7.3f %12.1f (%5.1f%%) %12.1f (%5.1f%%) %9.3f %9.3f %9.3f %11.2e %11.2e %6d %7.1f  %s\n",
+                r.name.c_str(), knee, r.duration, r.peak_leading, 100 * r.peak_leading / bw, r.peak_trailing,
+                100 * r.peak_trailing / bw, cost_torque(r), cost_jerk(r), cost_duration(r), r.max_violation,
+                r.whole_motion_excess, r.iterations, r.solve_time, r.status.c_str());
   }
 }
 
-
 /// Runs `scenarios` (in order) and writes the study summary; returns the results.
-inline std::vector<ScenarioResult> run_study(const Config& cfg, const std::vector<Scenario>& scenarios, const RunOptions& opt) {
+inline std::vector<ScenarioResult> run_study(const Config& cfg, const std::vector<Scenario>& scenarios,
+                                             const RunOptions& opt) {
   std::filesystem::create_directories(opt.output);
   write_json(opt.output + "/config_used.json", config_to_json(cfg));
   const auto t0 = std::chrono::steady_clock::now();
@@ -213,13 +225,14 @@ inline std::vector<ScenarioResult> run_study(const Config& cfg, const std::vecto
       r = run_scenario(cfg, sc, opt, &*ends, solved, scenarios);
     }
     if (!opt.quiet)
-      std::printf("  -> %s, %d iterations, %.1f s, peak hand forces %.1f / %.1f N\n", r.status.c_str(), r.iterations, r.solve_time,
-                  r.peak_leading, r.peak_trailing);
+      std::printf("  -> %s, %d iterations, %.1f s, peak hand forces %.1f / %.1f N\n", r.status.c_str(), r.iterations,
+                  r.solve_time, r.peak_leading, r.peak_trailing);
     by_name[sc.name] = r;
   }
   std::vector<ScenarioResult> results;
   for (const auto& sc : scenarios) results.push_back(by_name[sc.name]);
-  nlohmann::json study = {{"scenarios", nlohmann::json::array()}, {"total_time", seconds_since(t0)}, {"config", config_to_json(cfg)}};
+  nlohmann::json study = {
+      {"scenarios", nlohmann::json::array()}, {"total_time", seconds_since(t0)}, {"config", config_to_json(cfg)}};
   for (const auto& r : results) study["scenarios"].push_back(result_json(r));
   write_json(opt.output + "/study_summary.json", study);
   mcmotion::io::write_file_atomically(opt.output + "/study_summary.csv", study_csv(results));

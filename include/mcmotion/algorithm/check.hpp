@@ -18,8 +18,8 @@ namespace detail {
 template <typename Scalar>
 inline void check_size(const ConstVectorRef<Scalar>& x, int n, const char* fn, const char* what) {
   if (x.size() != n)
-    throw std::invalid_argument(std::string(fn) + ": " + what + " has size " + std::to_string(x.size()) + ", expected " +
-                                std::to_string(n));
+    throw std::invalid_argument(std::string(fn) + ": " + what + " has size " + std::to_string(x.size()) +
+                                ", expected " + std::to_string(n));
 }
 template <typename Scalar>
 inline void check_data(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data, const char* fn) {

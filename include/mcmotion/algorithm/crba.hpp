@@ -18,7 +18,8 @@ inline const typename DataTpl<Scalar>::MatrixX& crba(const ModelTpl<Scalar>& mod
   for (int i = 1; i < nb; ++i) {
     const auto& jm = model.joint(i);
     joint_calc(jm, q.data() + jm.idx_v, data.zero_v.data() + jm.idx_v, data.joints[i]);
-    compose_joint_placement(model.joint_placement(i), model.placement_is_translation(i), data.joints[i].M, data.liMi[i]);
+    compose_joint_placement(model.joint_placement(i), model.placement_is_translation(i), data.joints[i].M,
+                            data.liMi[i]);
     data.Ycrb[i] = model.inertia(i);
   }
   typename JointStateTpl<Scalar>::Matrix6x F;

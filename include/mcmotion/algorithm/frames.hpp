@@ -60,8 +60,8 @@ inline MotionTpl<Scalar> frame_acceleration(const ModelTpl<Scalar>& model, const
 namespace detail {
 /// d/dt (J_rf v) from a body-frame spatial acceleration `acc` of the frame's body.
 template <typename Scalar>
-inline MotionTpl<Scalar> frame_velocity_derivative(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data, int frame,
-                                                   const MotionTpl<Scalar>& acc, ReferenceFrame rf) {
+inline MotionTpl<Scalar> frame_velocity_derivative(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data,
+                                                   int frame, const MotionTpl<Scalar>& acc, ReferenceFrame rf) {
   const auto& fr = model.frame(frame);
   const MotionTpl<Scalar> a_local = fr.body_T_frame.actInv(acc);
   if (rf == ReferenceFrame::Local) return a_local;
@@ -77,10 +77,12 @@ inline MotionTpl<Scalar> frame_velocity_derivative(const ModelTpl<Scalar>& model
 /// (Local or LocalWorldAligned) after forward_kinematics(q, v, a).
 template <typename Scalar>
 inline MotionTpl<Scalar> frame_classical_acceleration(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data,
-                                                      int frame, ReferenceFrame rf = ReferenceFrame::LocalWorldAligned) {
+                                                      int frame,
+                                                      ReferenceFrame rf = ReferenceFrame::LocalWorldAligned) {
   detail::check_frame(model, frame, "frame_classical_acceleration");
   const auto& fr = model.frame(frame);
-  const MotionTpl<Scalar> lwa = detail::frame_velocity_derivative(model, data, frame, data.a[fr.body], ReferenceFrame::LocalWorldAligned);
+  const MotionTpl<Scalar> lwa =
+      detail::frame_velocity_derivative(model, data, frame, data.a[fr.body], ReferenceFrame::LocalWorldAligned);
   if (rf != ReferenceFrame::Local) return lwa;
   const Matrix3Tpl<Scalar> Rt = (data.oMi[fr.body].rotation * fr.body_T_frame.rotation).transpose();
   return MotionTpl<Scalar>(Rt * lwa.linear, Rt * lwa.angular);

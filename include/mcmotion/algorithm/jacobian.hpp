@@ -46,8 +46,12 @@ inline void frame_jacobian(const ModelTpl<Scalar>& model, const DataTpl<Scalar>&
     for (int k = jm.idx_v; k < jm.idx_v + jm.nv; ++k) {
       const MotionTpl<Scalar> col(data.J.col(k));
       switch (rf) {
-        case ReferenceFrame::World: J.col(k) = col.toVector(); break;
-        case ReferenceFrame::Local: J.col(k) = oMf.actInv(col).toVector(); break;
+        case ReferenceFrame::World:
+          J.col(k) = col.toVector();
+          break;
+        case ReferenceFrame::Local:
+          J.col(k) = oMf.actInv(col).toVector();
+          break;
         case ReferenceFrame::LocalWorldAligned:
           J.col(k).template head<3>() = col.linear + col.angular.cross(oMf.translation);
           J.col(k).template tail<3>() = col.angular;
@@ -59,8 +63,9 @@ inline void frame_jacobian(const ModelTpl<Scalar>& model, const DataTpl<Scalar>&
 
 /// \brief compute_joint_jacobians then frame_jacobian; also fills data.oMf[frame].
 template <typename Scalar, typename Derived>
-inline void compute_frame_jacobian(const ModelTpl<Scalar>& model, DataTpl<Scalar>& data, const ConstVectorRef<Scalar>& q,
-                                   int frame, ReferenceFrame rf, const Eigen::MatrixBase<Derived>& J) {
+inline void compute_frame_jacobian(const ModelTpl<Scalar>& model, DataTpl<Scalar>& data,
+                                   const ConstVectorRef<Scalar>& q, int frame, ReferenceFrame rf,
+                                   const Eigen::MatrixBase<Derived>& J) {
   compute_joint_jacobians(model, data, q);
   detail::check_frame(model, frame, "compute_frame_jacobian");
   data.oMf[frame] = data.oMi[model.frame(frame).body] * model.frame(frame).body_T_frame;

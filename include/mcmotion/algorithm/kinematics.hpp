@@ -16,7 +16,8 @@ inline void forward_kinematics(const ModelTpl<Scalar>& model, DataTpl<Scalar>& d
   for (int i = 1; i < model.nbodies(); ++i) {
     const auto& jm = model.joint(i);
     data.joints[i].M = joint_transform(jm, q.data() + jm.idx_v);
-    compose_joint_placement(model.joint_placement(i), model.placement_is_translation(i), data.joints[i].M, data.liMi[i]);
+    compose_joint_placement(model.joint_placement(i), model.placement_is_translation(i), data.joints[i].M,
+                            data.liMi[i]);
     const int p = model.parent(i);
     data.oMi[i] = p > 0 ? data.oMi[p] * data.liMi[i] : data.liMi[i];
   }

@@ -33,7 +33,8 @@ inline void seed_joint_jacobians(const Model& model, const Data& data, const std
     throw std::invalid_argument("seed_joint_jacobians: Jet data was built for another model");
   for (int d = 0; d < N; ++d)
     if (coordinate[d] < -1 || coordinate[d] >= model.nv())
-      throw std::invalid_argument("seed_joint_jacobians: coordinate " + std::to_string(coordinate[d]) + " out of range");
+      throw std::invalid_argument("seed_joint_jacobians: coordinate " + std::to_string(coordinate[d]) +
+                                  " out of range");
   for (int b = 1; b < model.nbodies(); ++b) {
     const Eigen::Matrix3d& R = data.oMi[b].rotation;
     const Eigen::Vector3d& p = data.oMi[b].translation;

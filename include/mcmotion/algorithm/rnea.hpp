@@ -13,7 +13,8 @@ namespace detail {
 template <typename Scalar>
 inline const typename DataTpl<Scalar>::VectorX& rnea_impl(const ModelTpl<Scalar>& model, DataTpl<Scalar>& data,
                                                           const Scalar* q, const Scalar* v, const Scalar* a,
-                                                          const std::vector<ForceTpl<Scalar>>* fext, bool with_jacobians = false) {
+                                                          const std::vector<ForceTpl<Scalar>>* fext,
+                                                          bool with_jacobians = false) {
   const int nb = model.nbodies();
   data.v[0].setZero();
   data.a_gf[0] = -model.gravity();
@@ -30,7 +31,8 @@ inline const typename DataTpl<Scalar>::VectorX& rnea_impl(const ModelTpl<Scalar>
       for (int k = 0; k < jm.nv; ++k) data.J.col(iv + k) = data.oMi[i].act(MotionTpl<Scalar>(js.S.col(k))).toVector();
     }
     data.v[i] = data.liMi[i].actInv(data.v[p]) + js.vJ;
-    data.a_gf[i] = data.liMi[i].actInv(data.a_gf[p]) + joint_motion(jm, js, a + iv) + js.cJ + velocity_product(jm, data.v[i], js.vJ);
+    data.a_gf[i] = data.liMi[i].actInv(data.a_gf[p]) + joint_motion(jm, js, a + iv) + js.cJ +
+                   velocity_product(jm, data.v[i], js.vJ);
     data.f[i] = I * data.a_gf[i] + data.v[i].cross(I * data.v[i]);
     if (fext) data.f[i] -= (*fext)[i];
   }
@@ -70,8 +72,8 @@ inline const typename DataTpl<Scalar>::VectorX& rnea(const ModelTpl<Scalar>& mod
   detail::check_size<Scalar>(v, model.nv(), "rnea", "v");
   detail::check_size<Scalar>(a, model.nv(), "rnea", "a");
   if (static_cast<int>(fext.size()) != model.nbodies())
-    throw std::invalid_argument("rnea: fext has " + std::to_string(fext.size()) + " entries, expected nbodies = " +
-                                std::to_string(model.nbodies()));
+    throw std::invalid_argument("rnea: fext has " + std::to_string(fext.size()) +
+                                " entries, expected nbodies = " + std::to_string(model.nbodies()));
   return detail::rnea_impl<Scalar>(model, data, q.data(), v.data(), a.data(), &fext);
 }
 
@@ -79,7 +81,8 @@ inline const typename DataTpl<Scalar>::VectorX& rnea(const ModelTpl<Scalar>& mod
 /// same pass (what the force distribution needs).
 template <typename Scalar>
 inline const typename DataTpl<Scalar>::VectorX& rnea_and_jacobians(const ModelTpl<Scalar>& model, DataTpl<Scalar>& data,
-                                                                   const ConstVectorRef<Scalar>& q, const ConstVectorRef<Scalar>& v,
+                                                                   const ConstVectorRef<Scalar>& q,
+                                                                   const ConstVectorRef<Scalar>& v,
                                                                    const ConstVectorRef<Scalar>& a) {
   detail::check_data(model, data, "rnea_and_jacobians");
   detail::check_size<Scalar>(q, model.nv(), "rnea_and_jacobians", "q");

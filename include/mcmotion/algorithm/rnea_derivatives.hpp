@@ -35,19 +35,10 @@ struct RneaDerivativesTpl {
   using Force = ForceTpl<Scalar>;
 
   explicit RneaDerivativesTpl(const ModelTpl<Scalar>& model)
-      : nv(model.nv()),
-        dtau_dq(MatrixX::Zero(nv, nv)),
-        dtau_dv(MatrixX::Zero(nv, nv)),
-        M(MatrixX::Zero(nv, nv)),
-        tau(VectorX::Zero(nv)),
-        V(model.nbodies(), Motion::Zero()),
-        A(model.nbodies(), Motion::Zero()),
-        Ic(model.nbodies(), Matrix6::Zero()),
-        Mc(model.nbodies(), Matrix6::Zero()),
-        Fc(model.nbodies(), Force::Zero()),
-        s(nv, Motion::Zero()),
-        u(nv, Motion::Zero()),
-        w(nv, Motion::Zero()) {}
+      : nv(model.nv()), dtau_dq(MatrixX::Zero(nv, nv)), dtau_dv(MatrixX::Zero(nv, nv)), M(MatrixX::Zero(nv, nv)),
+        tau(VectorX::Zero(nv)), V(model.nbodies(), Motion::Zero()), A(model.nbodies(), Motion::Zero()),
+        Ic(model.nbodies(), Matrix6::Zero()), Mc(model.nbodies(), Matrix6::Zero()), Fc(model.nbodies(), Force::Zero()),
+        s(nv, Motion::Zero()), u(nv, Motion::Zero()), w(nv, Motion::Zero()) {}
 
   int nv;
   MatrixX dtau_dq;  ///< ∂τ/∂q
@@ -80,9 +71,9 @@ inline Scalar dot6(const Eigen::Matrix<Scalar, 6, 1>& a, const MotionTpl<Scalar>
 /// \brief ∂τ/∂q, ∂τ/∂q̇ and M = ∂τ/∂q̈ of τ = rnea(q, q̇, q̈) into `out`; also fills data.liMi, data.oMi,
 /// data.joints and data.J as rnea_and_jacobians does (bitwise the same placements and Jacobian).
 template <typename Scalar>
-inline void compute_rnea_derivatives(const ModelTpl<Scalar>& model, DataTpl<Scalar>& data, const ConstVectorRef<Scalar>& q,
-                                     const ConstVectorRef<Scalar>& v, const ConstVectorRef<Scalar>& a,
-                                     RneaDerivativesTpl<Scalar>& out) {
+inline void compute_rnea_derivatives(const ModelTpl<Scalar>& model, DataTpl<Scalar>& data,
+                                     const ConstVectorRef<Scalar>& q, const ConstVectorRef<Scalar>& v,
+                                     const ConstVectorRef<Scalar>& a, RneaDerivativesTpl<Scalar>& out) {
   using Motion = MotionTpl<Scalar>;
   using Force = ForceTpl<Scalar>;
   using Vector6 = Eigen::Matrix<Scalar, 6, 1>;
@@ -138,10 +129,11 @@ inline void compute_rnea_derivatives(const ModelTpl<Scalar>& model, DataTpl<Scal
       const int k = jm.idx_v + c;
       const Motion& sk = out.s[k];
       out.tau[k] = sk.toVector().dot(out.Fc[i].toVector());
-      const Vector6 ak = out.Ic[i] * sk.toVector();             // I^c_k s_k (I^c symmetric)
+      const Vector6 ak = out.Ic[i] * sk.toVector();              // I^c_k s_k (I^c symmetric)
       const Vector6 bk = out.Mc[i].transpose() * sk.toVector();  // M^cᵀ_k s_k
       // Coordinate k against itself, and its subtree's effect on every coordinate m ≺ k.
-      const Vector6 Yk = sk.cross(out.Fc[i]).toVector() + out.Ic[i] * out.w[k].toVector() + out.Mc[i] * out.u[k].toVector();
+      const Vector6 Yk =
+          sk.cross(out.Fc[i]).toVector() + out.Ic[i] * out.w[k].toVector() + out.Mc[i] * out.u[k].toVector();
       const Vector6 Zk = -(Scalar(2) * (out.Ic[i] * out.u[k].toVector()) + out.Mc[i] * sk.toVector());
       auto pair = [&](int m) {  // m ≼ k
         out.dtau_dq(k, m) = detail::dot6(ak, out.w[m]) + detail::dot6(bk, out.u[m]);

@@ -21,8 +21,8 @@ namespace mcmotion {
 template <typename Scalar>
 struct ContactPointTpl {
   Vector3Tpl<Scalar> offset = Vector3Tpl<Scalar>::Zero();  ///< position in the contact frame
-  Scalar mu = Scalar(0.8);                                  ///< friction coefficient
-  Scalar alpha = Scalar(1);                                 ///< weight of the tangential components (eq. 8)
+  Scalar mu = Scalar(0.8);                                 ///< friction coefficient
+  Scalar alpha = Scalar(1);                                ///< weight of the tangential components (eq. 8)
 
   template <typename NewScalar>
   ContactPointTpl<NewScalar> cast() const {
@@ -41,11 +41,12 @@ enum class OrientationMatch {
 template <typename Scalar>
 struct ContactTpl {
   std::string name;
-  int frame = -1;                             ///< model frame that carries the contact
+  int frame = -1;  ///< model frame that carries the contact
   std::vector<ContactPointTpl<Scalar>> points;
   SE3Tpl<Scalar> world_T_environment = SE3Tpl<Scalar>::Identity();  ///< where the contact frame must be
   OrientationMatch orientation = OrientationMatch::Yaw;
-  Eigen::Matrix<bool, 3, 1> position_mask = Eigen::Matrix<bool, 3, 1>::Constant(true);  ///< world axes of the position rows
+  Eigen::Matrix<bool, 3, 1> position_mask =
+      Eigen::Matrix<bool, 3, 1>::Constant(true);  ///< world axes of the position rows
 
   template <typename NewScalar>
   ContactTpl<NewScalar> cast() const {
@@ -79,8 +80,10 @@ inline Contact make_contact(const Model& model, const std::string& name, const s
     throw std::invalid_argument("contact '" + name + "': unknown frame '" + frame_name + "'");
   if (points.empty()) throw std::invalid_argument("contact '" + name + "': no contact point");
   for (const auto& p : points) {
-    if (!(p.mu >= 0.0) || !std::isfinite(p.mu)) throw std::invalid_argument("contact '" + name + "': negative or non-finite friction coefficient");
-    if (!(p.alpha > 0.0) || !std::isfinite(p.alpha)) throw std::invalid_argument("contact '" + name + "': alpha must be positive");
+    if (!(p.mu >= 0.0) || !std::isfinite(p.mu))
+      throw std::invalid_argument("contact '" + name + "': negative or non-finite friction coefficient");
+    if (!(p.alpha > 0.0) || !std::isfinite(p.alpha))
+      throw std::invalid_argument("contact '" + name + "': alpha must be positive");
     if (!p.offset.allFinite()) throw std::invalid_argument("contact '" + name + "': non-finite point offset");
   }
   check_rotation(world_T_environment.rotation, "contact '" + name + "' environment frame");
@@ -105,8 +108,8 @@ inline int contact_placement_dim(const ContactTpl<Scalar>& c) {
 /// Each orientation row is one component of a contact axis in the environment frame that vanishes on target;
 /// near it the rows are independent (a small rotation ω changes them by ±ω_x, ±ω_y, ±ω_z).
 template <typename Scalar, typename Out>
-inline void contact_placement_residual(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data, const ContactTpl<Scalar>& c,
-                                       Out&& r) {
+inline void contact_placement_residual(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data,
+                                       const ContactTpl<Scalar>& c, Out&& r) {
   const auto& fr = model.frame(c.frame);
   const SE3Tpl<Scalar> oMc = data.oMi[fr.body] * fr.body_T_frame;
   const Matrix3Tpl<Scalar>& Re = c.world_T_environment.rotation;

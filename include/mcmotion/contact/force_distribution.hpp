@@ -41,29 +41,30 @@ struct ForceDistributionDataTpl {
 
   explicit ForceDistributionDataTpl(const ForceDistributionTpl<Scalar>& fd);
 
-  std::vector<Vector3> forces;        ///< per point, contact frame (environment on body)
-  std::vector<Vector3> world_forces;  ///< per point, world axes
-  std::vector<Vector3> positions;     ///< per point, world position
+  std::vector<Vector3> forces;                ///< per point, contact frame (environment on body)
+  std::vector<Vector3> world_forces;          ///< per point, world axes
+  std::vector<Vector3> positions;             ///< per point, world position
   std::vector<Matrix3Tpl<Scalar>> rotations;  ///< per point: A_i, world rotation of its contact frame
-  MatrixX C;                          ///< (n_rows x 3 n_points): the effects η (rows: base, then constant torques)
-  MatrixX Omega;                      ///< eq. 13
-  VectorX b, lambda;                  ///< eq. 12 right-hand side and multipliers
-  VectorX tau;                        ///< Γ = D − Σ J_iᵀ A_i F_i (size nv)
+  MatrixX C;          ///< (n_rows x 3 n_points): the effects η (rows: base, then constant torques)
+  MatrixX Omega;      ///< eq. 13
+  VectorX b, lambda;  ///< eq. 12 right-hand side and multipliers
+  VectorX tau;        ///< Γ = D − Σ J_iᵀ A_i F_i (size nv)
   std::vector<ForceTpl<Scalar>> subtree_wrench;  ///< world wrenches (about the origin) of the forces per subtree
-  Eigen::LDLT<MatrixX> ldlt;           ///< factorization of Omega (Jet scalars)
-  Eigen::MatrixXd Omega_values;        ///< plain values of Omega
-  Eigen::LDLT<Eigen::MatrixXd> ldlt_values;  ///< their factorization (conditioning; the solve for double)
+  Eigen::LDLT<MatrixX> ldlt;                     ///< factorization of Omega (Jet scalars)
+  Eigen::MatrixXd Omega_values;                  ///< plain values of Omega
+  Eigen::LDLT<Eigen::MatrixXd> ldlt_values;      ///< their factorization (conditioning; the solve for double)
   bool ok = false;
-  std::string message;      ///< why the solve failed, if it did
-  double omega_condition = 0.0;   ///< condition estimate of Ω: max of LDLT's 1-norm estimate and the pivot ratio
+  std::string message;           ///< why the solve failed, if it did
+  double omega_condition = 0.0;  ///< condition estimate of Ω: max of LDLT's 1-norm estimate and the pivot ratio
 
   /// \brief Exact 2-norm condition number of Ω (eigenvalue ratio), for diagnostics.
   double omega_condition_number() const {
-    const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Omega_values, Eigen::EigenvaluesOnly).eigenvalues();
+    const Eigen::VectorXd ev =
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Omega_values, Eigen::EigenvaluesOnly).eigenvalues();
     return ev[0] > 0.0 ? ev[ev.size() - 1] / ev[0] : std::numeric_limits<double>::infinity();
   }
-  double residual_base = 0.0;     ///< max |Γ| over the base rows (eq. 6)
-  double residual_constant = 0.0; ///< max |Γ_e − target| (eq. 7)
+  double residual_base = 0.0;      ///< max |Γ| over the base rows (eq. 6)
+  double residual_constant = 0.0;  ///< max |Γ_e − target| (eq. 7)
 };
 
 template <typename Scalar_>
@@ -85,11 +86,14 @@ class ForceDistributionTpl {
     n_base_ = static_cast<int>(rows_.size());
     std::vector<int> contact_bodies;
     for (const auto& c : contacts_) {
-      if (c.frame < 0 || c.frame >= model.nframes()) throw std::invalid_argument("force distribution: contact '" + c.name + "' has no valid frame");
+      if (c.frame < 0 || c.frame >= model.nframes())
+        throw std::invalid_argument("force distribution: contact '" + c.name + "' has no valid frame");
       if (c.points.empty()) throw std::invalid_argument("force distribution: contact '" + c.name + "' has no point");
       for (const auto& p : c.points) {
-        if (!(scalar_value(p.mu) >= 0.0)) throw std::invalid_argument("force distribution: contact '" + c.name + "': negative friction coefficient");
-        if (!(scalar_value(p.alpha) > 0.0)) throw std::invalid_argument("force distribution: contact '" + c.name + "': alpha must be positive");
+        if (!(scalar_value(p.mu) >= 0.0))
+          throw std::invalid_argument("force distribution: contact '" + c.name + "': negative friction coefficient");
+        if (!(scalar_value(p.alpha) > 0.0))
+          throw std::invalid_argument("force distribution: contact '" + c.name + "': alpha must be positive");
         point_contact_.push_back(static_cast<int>(&c - contacts_.data()));
         point_body_.push_back(model.frame(c.frame).body);
         point_offset_.push_back(p.offset);
@@ -100,7 +104,8 @@ class ForceDistributionTpl {
     std::set<int> seen;
     for (const auto& name : constant_torque) {
       const int k = model.idx_v(name);
-      if (!seen.insert(k).second) throw std::invalid_argument("force distribution: constant-torque coordinate '" + name + "' given twice");
+      if (!seen.insert(k).second)
+        throw std::invalid_argument("force distribution: constant-torque coordinate '" + name + "' given twice");
       const int body = model.coordinate_body(k);
       if (model.joint(body).type == JointType::Floating)
         throw std::invalid_argument("force distribution: '" + name + "' is a floating-base coordinate, not a joint");
@@ -109,16 +114,17 @@ class ForceDistributionTpl {
       bool inside = false, outside = n_base_ == 0;
       for (int b : contact_bodies) (model.in_subtree(body, b) ? inside : outside) = true;
       if (!inside || !outside)
-        throw std::invalid_argument("force distribution: constant-torque joint '" + name +
-                                    "' is not in a closed kinematic chain (" +
-                                    (inside ? "every contact is below it" : "no contact below it") +
-                                    "): eq. 7 cannot be satisfied");
+        throw std::invalid_argument(
+            "force distribution: constant-torque joint '" + name + "' is not in a closed kinematic chain (" +
+            (inside ? "every contact is below it" : "no contact below it") + "): eq. 7 cannot be satisfied");
       rows_.push_back(k);
       row_names_.push_back(name);
     }
     row_body_.clear();
     for (int k : rows_) row_body_.push_back(model.coordinate_body(k));
-    if (n_base_ == 0 && rows_.empty()) throw std::invalid_argument("force distribution: no floating base and no constant-torque joint: nothing to distribute");
+    if (n_base_ == 0 && rows_.empty())
+      throw std::invalid_argument(
+          "force distribution: no floating base and no constant-torque joint: nothing to distribute");
   }
 
   int n_contacts() const { return static_cast<int>(contacts_.size()); }
@@ -140,7 +146,9 @@ class ForceDistributionTpl {
   std::vector<int> torque_limited_coordinates(const ModelTpl<Scalar>& model) const {
     std::vector<int> out;
     for (int k = 0; k < model.nv(); ++k)
-      if (std::find(rows_.begin(), rows_.end(), k) == rows_.end() && std::isfinite(scalar_value(model.effort_limit()[k]))) out.push_back(k);
+      if (std::find(rows_.begin(), rows_.end(), k) == rows_.end() &&
+          std::isfinite(scalar_value(model.effort_limit()[k])))
+        out.push_back(k);
     return out;
   }
   /// World resultant of contact c's point forces (`world_forces` as in Data::world_forces).
@@ -188,8 +196,8 @@ class ForceDistributionTpl {
   /// double solve at the same q by a derivative pass along directions that do not move q. With
   /// `check_condition` false the conditioning test (and fd.omega_condition) is skipped: for passes that
   /// follow a double solve at the same point, which has passed it.
-  bool solve_from_effects(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data, const VectorX& D, const VectorX& beta,
-                          const VectorX& targets, Data& fd, bool check_condition) const {
+  bool solve_from_effects(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data, const VectorX& D,
+                          const VectorX& beta, const VectorX& targets, Data& fd, bool check_condition) const {
     check_inputs(model, D, beta, targets);
     return solve_impl(model, data, D, beta, targets, fd, check_condition);
   }
@@ -200,8 +208,8 @@ class ForceDistributionTpl {
   /// affine in D: their derivative parts come from base's factorization (one solve with N right-hand
   /// sides), with no Jet arithmetic on Ω.
   template <typename Base>
-  bool solve_along_dynamics(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data, const VectorX& D, const VectorX& beta,
-                            const Base& base, Data& fd) const {
+  bool solve_along_dynamics(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data, const VectorX& D,
+                            const VectorX& beta, const Base& base, Data& fd) const {
     constexpr int N = Scalar::DIMENSION;
     using MatrixXN = Eigen::Matrix<double, Eigen::Dynamic, N>;
     if (D.size() != model.nv()) throw std::invalid_argument("force distribution: D has the wrong size");
@@ -214,7 +222,8 @@ class ForceDistributionTpl {
     const MatrixXN ld = base.ldlt_values.solve(bd);
     for (int r = 0; r < n_rows(); ++r) fd.lambda[r] = Scalar(base.lambda[r], ld.row(r).transpose());
     for (int i = 0; i < n_points(); ++i) {
-      const Eigen::Vector3d winv = inverse_weights(scalar_value(beta[point_contact_[i]]), scalar_value(point_alpha_[i]));
+      const Eigen::Vector3d winv =
+          inverse_weights(scalar_value(beta[point_contact_[i]]), scalar_value(point_alpha_[i]));
       const Eigen::Matrix<double, 3, N> Fd = winv.asDiagonal() * (base.C.middleCols(3 * i, 3).transpose() * ld);
       const Eigen::Matrix<double, 3, N> Wd = base.rotations[i] * Fd;
       for (int c = 0; c < 3; ++c) {
@@ -273,17 +282,21 @@ class ForceDistributionTpl {
     fd.residual_base = 0.0;
     fd.residual_constant = 0.0;
     for (int r = 0; r < n_rows(); ++r) {
-      const double e = std::abs(scalar_value(fd.tau[rows_[r]]) - (r < n_base_ ? 0.0 : scalar_value(targets[r - n_base_])));
-      (r < n_base_ ? fd.residual_base : fd.residual_constant) = std::max(r < n_base_ ? fd.residual_base : fd.residual_constant, e);
+      const double e =
+          std::abs(scalar_value(fd.tau[rows_[r]]) - (r < n_base_ ? 0.0 : scalar_value(targets[r - n_base_])));
+      (r < n_base_ ? fd.residual_base : fd.residual_constant) =
+          std::max(r < n_base_ ? fd.residual_base : fd.residual_constant, e);
     }
     fd.ok = true;
     fd.message.clear();
     return true;
   }
-  void check_inputs(const ModelTpl<Scalar>& model, const VectorX& D, const VectorX& beta, const VectorX& targets) const {
+  void check_inputs(const ModelTpl<Scalar>& model, const VectorX& D, const VectorX& beta,
+                    const VectorX& targets) const {
     if (D.size() != model.nv()) throw std::invalid_argument("force distribution: D has the wrong size");
     if (beta.size() != n_contacts())
-      throw std::invalid_argument("force distribution: " + std::to_string(beta.size()) + " weights beta for " + std::to_string(n_contacts()) + " contacts");
+      throw std::invalid_argument("force distribution: " + std::to_string(beta.size()) + " weights beta for " +
+                                  std::to_string(n_contacts()) + " contacts");
     if (targets.size() != n_constant_torque())
       throw std::invalid_argument("force distribution: " + std::to_string(targets.size()) + " target torques for " +
                                   std::to_string(n_constant_torque()) + " constant-torque joints");
@@ -305,7 +318,8 @@ class ForceDistributionTpl {
     fd.omega_condition = rcond > 0.0 ? 1.0 / rcond : std::numeric_limits<double>::infinity();
     if (!(fd.omega_condition <= max_condition_)) {
       fail(fd, "Omega is singular or badly conditioned (condition estimate " + std::to_string(fd.omega_condition) +
-                   "): the contacts cannot balance the base" + (n_constant_torque() ? " and the constant-torque joints" : std::string()));
+                   "): the contacts cannot balance the base" +
+                   (n_constant_torque() ? " and the constant-torque joints" : std::string()));
       return false;
     }
     return true;
@@ -352,19 +366,12 @@ class ForceDistributionTpl {
 
 template <typename Scalar>
 ForceDistributionDataTpl<Scalar>::ForceDistributionDataTpl(const ForceDistributionTpl<Scalar>& fd)
-    : forces(fd.n_points(), Vector3::Zero()),
-      world_forces(fd.n_points(), Vector3::Zero()),
-      positions(fd.n_points(), Vector3::Zero()),
-      rotations(fd.n_points(), Matrix3Tpl<Scalar>::Identity()),
-      C(MatrixX::Zero(fd.n_rows(), 3 * fd.n_points())),
-      Omega(MatrixX::Zero(fd.n_rows(), fd.n_rows())),
-      b(VectorX::Zero(fd.n_rows())),
-      lambda(VectorX::Zero(fd.n_rows())),
-      tau(VectorX::Zero(fd.nv_)),
-      subtree_wrench(fd.nbodies_, ForceTpl<Scalar>::Zero()),
-      ldlt(fd.n_rows()),
-      Omega_values(Eigen::MatrixXd::Zero(fd.n_rows(), fd.n_rows())),
-      ldlt_values(fd.n_rows()) {}
+    : forces(fd.n_points(), Vector3::Zero()), world_forces(fd.n_points(), Vector3::Zero()),
+      positions(fd.n_points(), Vector3::Zero()), rotations(fd.n_points(), Matrix3Tpl<Scalar>::Identity()),
+      C(MatrixX::Zero(fd.n_rows(), 3 * fd.n_points())), Omega(MatrixX::Zero(fd.n_rows(), fd.n_rows())),
+      b(VectorX::Zero(fd.n_rows())), lambda(VectorX::Zero(fd.n_rows())), tau(VectorX::Zero(fd.nv_)),
+      subtree_wrench(fd.nbodies_, ForceTpl<Scalar>::Zero()), ldlt(fd.n_rows()),
+      Omega_values(Eigen::MatrixXd::Zero(fd.n_rows(), fd.n_rows())), ldlt_values(fd.n_rows()) {}
 
 using ForceDistribution = ForceDistributionTpl<double>;
 using ForceDistributionData = ForceDistributionDataTpl<double>;

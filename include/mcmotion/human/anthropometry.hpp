@@ -26,19 +26,33 @@ enum class Sex { Male, Female };
 /// One row of de Leva's Table 4 for one sex.
 struct SegmentParameters {
   const char* name;
-  double mass_percent;    ///< % of body mass
-  double com_percent;     ///< % of the segment length from the proximal (first-named) endpoint
+  double mass_percent;  ///< % of body mass
+  double com_percent;   ///< % of the segment length from the proximal (first-named) endpoint
   double r_sagittal, r_transverse, r_longitudinal;  ///< % of the segment length
-  double length_mm;       ///< length for the reference subject
+  double length_mm;                                 ///< length for the reference subject
 };
 
-enum Segment { kHead, kUpperTrunk, kMidTrunk, kLowerTrunk, kUpperArm, kForearm, kHand, kThigh, kShank, kFoot, kSegmentCount };
+enum Segment {
+  kHead,
+  kUpperTrunk,
+  kMidTrunk,
+  kLowerTrunk,
+  kUpperArm,
+  kForearm,
+  kHand,
+  kThigh,
+  kShank,
+  kFoot,
+  kSegmentCount
+};
 
 /// Reference subjects of de Leva (1996).
 struct ReferenceSubject {
   double mass_kg, height_m;
 };
-inline ReferenceSubject reference_subject(Sex sex) { return sex == Sex::Male ? ReferenceSubject{73.0, 1.741} : ReferenceSubject{61.9, 1.735}; }
+inline ReferenceSubject reference_subject(Sex sex) {
+  return sex == Sex::Male ? ReferenceSubject{73.0, 1.741} : ReferenceSubject{61.9, 1.735};
+}
 
 /// \brief de Leva (1996) Table 4 (see the file comment for the endpoints).
 inline const std::array<SegmentParameters, kSegmentCount>& de_leva_table(Sex sex) {

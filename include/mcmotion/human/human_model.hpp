@@ -28,8 +28,8 @@ namespace mcmotion {
 namespace human {
 
 struct Subject {
-  double mass = 75.0;   ///< kg
-  double height = 1.75; ///< m (stature)
+  double mass = 75.0;    ///< kg
+  double height = 1.75;  ///< m (stature)
   Sex sex = Sex::Male;
   /// Optional per-segment overrides (segment names of de_leva_table: "head", "thigh", ...; bilateral
   /// segments are set on both sides): length in m, mass in kg (the total mass then changes accordingly).
@@ -62,17 +62,18 @@ namespace detail {
 /// and the metatarsal heads at 60 % in front of it; the palm 50 % down the hand, its surface 0.0086 H
 /// (half a hand thickness) medial of the hand axis; the palm's load-bearing patch from the heel of the
 /// hand (20 % of de Leva's hand length, wrist centre to 3rd metacarpale) to the metacarpal heads (95 %),
-/// 0.04 H wide (a hand breadth is about 0.05 H; the corners sit inside the edge). The neck closes the stature: vertex at H.
+/// 0.04 H wide (a hand breadth is about 0.05 H; the corners sit inside the edge). The neck closes the stature: vertex
+/// at H.
 constexpr double kAnkleHeight = 0.039, kFootBreadth = 0.055, kShoulderHalfWidth = 0.5 * 0.259 * 0.8,
                  kShoulderBelowSuprasternale = 0.02, kHipHalfWidth = 0.05, kSeatBelowHip = 0.05, kSeatBehindHip = 0.01,
-                 kHeelBehindAnkle = 0.2, kToeInFrontOfAnkle = 0.6, kPalmSurface = 0.0086, kPalmHeel = 0.20, kPalmKnuckles = 0.95,
-                 kPalmBreadth = 0.04;
+                 kHeelBehindAnkle = 0.2, kToeInFrontOfAnkle = 0.6, kPalmSurface = 0.0086, kPalmHeel = 0.20,
+                 kPalmKnuckles = 0.95, kPalmBreadth = 0.04;
 
 inline double deg(double d) { return d * M_PI / 180.0; }
 
 /// Inertia of a segment of mass m and length L lying along `axis_long` with radii (% of L).
-inline Inertia segment_inertia(double m, double L, const Eigen::Vector3d& com, const SegmentParameters& p, int axis_long,
-                               int axis_sag) {
+inline Inertia segment_inertia(double m, double L, const Eigen::Vector3d& com, const SegmentParameters& p,
+                               int axis_long, int axis_sag) {
   Eigen::Vector3d I = Eigen::Vector3d::Zero();
   const int axis_trans = 3 - axis_long - axis_sag;
   I[axis_sag] = m * std::pow(p.r_sagittal / 100.0 * L, 2);
@@ -90,8 +91,10 @@ struct Limits3 {
 /// override of an unknown segment, or a non-positive override.
 inline HumanModel build_model(const Subject& subject, const BuildOptions& options = {}) {
   using namespace detail;
-  if (!(subject.mass > 0.0) || !std::isfinite(subject.mass)) throw std::invalid_argument("human model: mass must be positive and finite");
-  if (!(subject.height > 0.0) || !std::isfinite(subject.height)) throw std::invalid_argument("human model: height must be positive and finite");
+  if (!(subject.mass > 0.0) || !std::isfinite(subject.mass))
+    throw std::invalid_argument("human model: mass must be positive and finite");
+  if (!(subject.height > 0.0) || !std::isfinite(subject.height))
+    throw std::invalid_argument("human model: height must be positive and finite");
   const auto& table = de_leva_table(subject.sex);
   const ReferenceSubject ref = reference_subject(subject.sex);
   HumanModel hm;
@@ -105,8 +108,12 @@ inline HumanModel build_model(const Subject& subject, const BuildOptions& option
     for (const auto& [name, value] : ov) {
       int s = 0;
       while (s < kSegmentCount && name != table[s].name) ++s;
-      if (s == kSegmentCount) throw std::invalid_argument(std::string("human model: ") + what + " override for unknown segment '" + name + "'");
-      if (!(value > 0.0) || !std::isfinite(value)) throw std::invalid_argument(std::string("human model: ") + what + " override of '" + name + "' must be positive");
+      if (s == kSegmentCount)
+        throw std::invalid_argument(std::string("human model: ") + what + " override for unknown segment '" + name +
+                                    "'");
+      if (!(value > 0.0) || !std::isfinite(value))
+        throw std::invalid_argument(std::string("human model: ") + what + " override of '" + name +
+                                    "' must be positive");
       dst[s] = value;
     }
   };
@@ -118,19 +125,22 @@ inline HumanModel build_model(const Subject& subject, const BuildOptions& option
   // of men's strength (Miller et al. 1993, Eur. J. Appl. Physiol. 66:254-262).
   const double s_up = subject.mass / 75.0 * (subject.sex == Sex::Female ? 0.52 : 1.0);
   const double s_low = subject.mass / 75.0 * (subject.sex == Sex::Female ? 0.66 : 1.0);
-  const double vmax = 10.0;  // rad/s, every joint: an assumption (about the top speed of isokinetic dynamometry, 500 deg/s)
+  const double vmax =
+      10.0;  // rad/s, every joint: an assumption (about the top speed of isokinetic dynamometry, 500 deg/s)
 
-  ModelBuilder b("human_" + std::string(subject.sex == Sex::Male ? "male_" : "female_") + std::to_string(int(std::round(subject.mass))) + "kg");
+  ModelBuilder b("human_" + std::string(subject.sex == Sex::Male ? "male_" : "female_") +
+                 std::to_string(int(std::round(subject.mass))) + "kg");
   const Eigen::Vector3d ex = Eigen::Vector3d::UnitX(), ey = Eigen::Vector3d::UnitY(), ez = Eigen::Vector3d::UnitZ();
   auto trans = [](double x, double y, double z) { return SE3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(x, y, z)); };
   auto lim3 = [&](const Limits3& l, double scale) {
-    JointLimits r{Eigen::Vector3d(deg(l.lo[0]), deg(l.lo[1]), deg(l.lo[2])), Eigen::Vector3d(deg(l.hi[0]), deg(l.hi[1]), deg(l.hi[2])),
-                  Eigen::Vector3d::Constant(vmax), scale * Eigen::Vector3d(l.effort[0], l.effort[1], l.effort[2])};
+    JointLimits r{Eigen::Vector3d(deg(l.lo[0]), deg(l.lo[1]), deg(l.lo[2])),
+                  Eigen::Vector3d(deg(l.hi[0]), deg(l.hi[1]), deg(l.hi[2])), Eigen::Vector3d::Constant(vmax),
+                  scale * Eigen::Vector3d(l.effort[0], l.effort[1], l.effort[2])};
     return r;
   };
   auto lim1 = [&](double lo, double hi, double effort) {
-    return JointLimits{Eigen::VectorXd::Constant(1, deg(lo)), Eigen::VectorXd::Constant(1, deg(hi)), Eigen::VectorXd::Constant(1, vmax),
-                       Eigen::VectorXd::Constant(1, effort)};
+    return JointLimits{Eigen::VectorXd::Constant(1, deg(lo)), Eigen::VectorXd::Constant(1, deg(hi)),
+                       Eigen::VectorXd::Constant(1, vmax), Eigen::VectorXd::Constant(1, effort)};
   };
   auto axes = [](const Eigen::Vector3d& a, const Eigen::Vector3d& c, const Eigen::Vector3d& d) {
     Eigen::Matrix3d A;
@@ -141,52 +151,66 @@ inline HumanModel build_model(const Subject& subject, const BuildOptions& option
     return std::vector<std::string>{j + "_" + a, j + "_" + c, j + "_" + d};
   };
 
-  // Pelvis = lower trunk (omphalion -> mid-hip JC); frame at the mid-hip JC, com 61.15 % (male) down from the omphalion.
+  // Pelvis = lower trunk (omphalion -> mid-hip JC); frame at the mid-hip JC, com 61.15 % (male) down from the
+  // omphalion.
   const double Llt = L[kLowerTrunk], Lmt = L[kMidTrunk], Lut = L[kUpperTrunk];
-  const int pelvis = b.add_joint(0, JointModel::floating(), SE3::Identity(), "root_joint", "pelvis",
-                                 segment_inertia(M[kLowerTrunk], Llt, Eigen::Vector3d(0, 0, Llt * (1 - table[kLowerTrunk].com_percent / 100)),
-                                                 table[kLowerTrunk], 2, 0),
-                                 {}, {"pelvis_tx", "pelvis_ty", "pelvis_tz", "pelvis_rx", "pelvis_ry", "pelvis_rz"});
+  const int pelvis = b.add_joint(
+      0, JointModel::floating(), SE3::Identity(), "root_joint", "pelvis",
+      segment_inertia(M[kLowerTrunk], Llt, Eigen::Vector3d(0, 0, Llt * (1 - table[kLowerTrunk].com_percent / 100)),
+                      table[kLowerTrunk], 2, 0),
+      {}, {"pelvis_tx", "pelvis_ty", "pelvis_tz", "pelvis_rx", "pelvis_ry", "pelvis_rz"});
   // Torso = mid trunk + upper trunk, frame at the omphalion (lumbar joint).
   // Sources of the ranges of motion: AAOS, Joint Motion: Method of Measuring and Recording (1965);
   // torques: representative peak isometric values for a 75 kg man after Anderson, Madigan & Nussbaum (2007),
   // J. Biomech. 40:3105 (hip, knee, ankle) and Chaffin, Andersson & Martin, Occupational Biomechanics (trunk,
   // shoulder, elbow, wrist); the limit is the larger of the two directions.
   const Inertia torso_I =
-      segment_inertia(M[kMidTrunk], Lmt, Eigen::Vector3d(0, 0, Lmt * (1 - table[kMidTrunk].com_percent / 100)), table[kMidTrunk], 2, 0) +
-      segment_inertia(M[kUpperTrunk], Lut, Eigen::Vector3d(0, 0, Lmt + Lut * (1 - table[kUpperTrunk].com_percent / 100)), table[kUpperTrunk], 2, 0);
-  const int torso = b.add_joint(pelvis, JointModel::spherical(axes(ey, ex, ez)), trans(0, 0, Llt), "lumbar", "torso", torso_I,
-                                lim3({{-25, -35, -45}, {80, 35, 45}, {250, 200, 80}}, s_up), names3("lumbar", "flexion", "bending", "rotation"));
+      segment_inertia(M[kMidTrunk], Lmt, Eigen::Vector3d(0, 0, Lmt * (1 - table[kMidTrunk].com_percent / 100)),
+                      table[kMidTrunk], 2, 0) +
+      segment_inertia(M[kUpperTrunk], Lut,
+                      Eigen::Vector3d(0, 0, Lmt + Lut * (1 - table[kUpperTrunk].com_percent / 100)), table[kUpperTrunk],
+                      2, 0);
+  const int torso = b.add_joint(pelvis, JointModel::spherical(axes(ey, ex, ez)), trans(0, 0, Llt), "lumbar", "torso",
+                                torso_I, lim3({{-25, -35, -45}, {80, 35, 45}, {250, 200, 80}}, s_up),
+                                names3("lumbar", "flexion", "bending", "rotation"));
   // Head (vertex -> mid-gonion, com 59.76 % from the vertex) on a neck that closes the stature.
   hm.ankle_height = kAnkleHeight * H;
   hm.hip_height = hm.ankle_height + L[kShank] + L[kThigh];
   const double suprasternale = Lmt + Lut;  // in the torso frame
   const double neck = H - (hm.hip_height + Llt + suprasternale + L[kHead]);
   if (!(neck > 0.0)) throw std::invalid_argument("human model: the segment lengths exceed the stature");
-  const int head = b.add_joint(torso, JointModel::spherical(axes(ey, ex, ez)), trans(0, 0, suprasternale), "neck", "head",
-                               segment_inertia(M[kHead], L[kHead], Eigen::Vector3d(0, 0, neck + L[kHead] * (1 - table[kHead].com_percent / 100)),
-                                               table[kHead], 2, 0),
-                               lim3({{-45, -45, -60}, {45, 45, 60}, {40, 40, 20}}, s_up), names3("neck", "flexion", "bending", "rotation"));
+  const int head = b.add_joint(
+      torso, JointModel::spherical(axes(ey, ex, ez)), trans(0, 0, suprasternale), "neck", "head",
+      segment_inertia(M[kHead], L[kHead], Eigen::Vector3d(0, 0, neck + L[kHead] * (1 - table[kHead].com_percent / 100)),
+                      table[kHead], 2, 0),
+      lim3({{-45, -45, -60}, {45, 45, 60}, {40, 40, 20}}, s_up), names3("neck", "flexion", "bending", "rotation"));
   b.add_frame("head_top", head, trans(0, 0, neck + L[kHead]));
 
   for (int side = 0; side < 2; ++side) {
     const std::string p = side == 0 ? "l_" : "r_";
     const double sy = side == 0 ? 1.0 : -1.0;  // lateral direction
     // Arm.
-    const int ua = b.add_joint(torso, JointModel::spherical(axes(-ey, sy * ex, -sy * ez)),
-                               trans(0, sy * kShoulderHalfWidth * H, suprasternale - kShoulderBelowSuprasternale * H), p + "shoulder", p + "upper_arm",
-                               segment_inertia(M[kUpperArm], L[kUpperArm], Eigen::Vector3d(0, 0, -L[kUpperArm] * table[kUpperArm].com_percent / 100),
-                                               table[kUpperArm], 2, 0),
-                               lim3({{-60, -30, -90}, {180, 180, 70}, {90, 90, 50}}, s_up), names3(p + "shoulder", "flexion", "abduction", "rotation"));
-    const int elbow = b.add_joint(ua, JointModel::revolute(-ey), trans(0, 0, -L[kUpperArm]), p + "elbow", p + "elbow_link", Inertia::Zero(),
-                                  lim1(0, 150, 80 * s_up));
-    const int fa = b.add_joint(elbow, JointModel::revolute(-sy * ez), SE3::Identity(), p + "pronation", p + "forearm",
-                               segment_inertia(M[kForearm], L[kForearm], Eigen::Vector3d(0, 0, -L[kForearm] * table[kForearm].com_percent / 100),
-                                               table[kForearm], 2, 0),
-                               lim1(-80, 80, 12 * s_up));
-    const int hand = b.add_joint(fa, JointModel::revolute(-sy * ex), trans(0, 0, -L[kForearm]), p + "wrist", p + "hand",
-                                 segment_inertia(M[kHand], L[kHand], Eigen::Vector3d(0, 0, -L[kHand] * table[kHand].com_percent / 100), table[kHand], 2, 0),
-                                 lim1(-70, 80, 20 * s_up));
+    const int ua =
+        b.add_joint(torso, JointModel::spherical(axes(-ey, sy * ex, -sy * ez)),
+                    trans(0, sy * kShoulderHalfWidth * H, suprasternale - kShoulderBelowSuprasternale * H),
+                    p + "shoulder", p + "upper_arm",
+                    segment_inertia(M[kUpperArm], L[kUpperArm],
+                                    Eigen::Vector3d(0, 0, -L[kUpperArm] * table[kUpperArm].com_percent / 100),
+                                    table[kUpperArm], 2, 0),
+                    lim3({{-60, -30, -90}, {180, 180, 70}, {90, 90, 50}}, s_up),
+                    names3(p + "shoulder", "flexion", "abduction", "rotation"));
+    const int elbow = b.add_joint(ua, JointModel::revolute(-ey), trans(0, 0, -L[kUpperArm]), p + "elbow",
+                                  p + "elbow_link", Inertia::Zero(), lim1(0, 150, 80 * s_up));
+    const int fa = b.add_joint(
+        elbow, JointModel::revolute(-sy * ez), SE3::Identity(), p + "pronation", p + "forearm",
+        segment_inertia(M[kForearm], L[kForearm],
+                        Eigen::Vector3d(0, 0, -L[kForearm] * table[kForearm].com_percent / 100), table[kForearm], 2, 0),
+        lim1(-80, 80, 12 * s_up));
+    const int hand = b.add_joint(
+        fa, JointModel::revolute(-sy * ex), trans(0, 0, -L[kForearm]), p + "wrist", p + "hand",
+        segment_inertia(M[kHand], L[kHand], Eigen::Vector3d(0, 0, -L[kHand] * table[kHand].com_percent / 100),
+                        table[kHand], 2, 0),
+        lim1(-70, 80, 20 * s_up));
     // Palm: z into the hand (from the medial palm surface towards the back of the hand), x towards the fingers.
     Eigen::Matrix3d Rpalm;
     Rpalm.col(0) = -ez;
@@ -195,26 +219,35 @@ inline HumanModel build_model(const Subject& subject, const BuildOptions& option
     b.add_frame(p + "palm", hand, SE3(Rpalm, Eigen::Vector3d(0, -sy * kPalmSurface * H, -0.5 * L[kHand])));
     // Palm patch corners (the thumb is forward, +x, in the zero posture on both sides).
     for (const auto& [name, f] : {std::pair<const char*, double>{"heel", kPalmHeel}, {"knuckles", kPalmKnuckles}})
-      for (const auto& [edge, x] : {std::pair<const char*, double>{"thumb", 0.5 * kPalmBreadth * H}, {"little", -0.5 * kPalmBreadth * H}})
+      for (const auto& [edge, x] :
+           {std::pair<const char*, double>{"thumb", 0.5 * kPalmBreadth * H}, {"little", -0.5 * kPalmBreadth * H}})
         b.add_frame(p + "palm_" + name + "_" + edge, hand, trans(x, -sy * kPalmSurface * H, -f * L[kHand]));
     b.add_frame(p + "shoulder_center", ua, SE3::Identity());
     b.add_frame(p + "elbow_center", fa, SE3::Identity());
     b.add_frame(p + "wrist_center", hand, SE3::Identity());
     // Leg.
-    const int th = b.add_joint(pelvis, JointModel::spherical(axes(-ey, sy * ex, -sy * ez)), trans(0, sy * kHipHalfWidth * H, 0), p + "hip", p + "thigh",
-                               segment_inertia(M[kThigh], L[kThigh], Eigen::Vector3d(0, 0, -L[kThigh] * table[kThigh].com_percent / 100), table[kThigh], 2, 0),
-                               lim3({{-30, -30, -45}, {120, 45, 45}, {250, 150, 80}}, s_low), names3(p + "hip", "flexion", "abduction", "rotation"));
-    const int sh = b.add_joint(th, JointModel::revolute(ey), trans(0, 0, -L[kThigh]), p + "knee", p + "shank",
-                               segment_inertia(M[kShank], L[kShank], Eigen::Vector3d(0, 0, -L[kShank] * table[kShank].com_percent / 100), table[kShank], 2, 0),
-                               lim1(0, 135, 250 * s_low));
+    const int th = b.add_joint(
+        pelvis, JointModel::spherical(axes(-ey, sy * ex, -sy * ez)), trans(0, sy * kHipHalfWidth * H, 0), p + "hip",
+        p + "thigh",
+        segment_inertia(M[kThigh], L[kThigh], Eigen::Vector3d(0, 0, -L[kThigh] * table[kThigh].com_percent / 100),
+                        table[kThigh], 2, 0),
+        lim3({{-30, -30, -45}, {120, 45, 45}, {250, 150, 80}}, s_low),
+        names3(p + "hip", "flexion", "abduction", "rotation"));
+    const int sh = b.add_joint(
+        th, JointModel::revolute(ey), trans(0, 0, -L[kThigh]), p + "knee", p + "shank",
+        segment_inertia(M[kShank], L[kShank], Eigen::Vector3d(0, 0, -L[kShank] * table[kShank].com_percent / 100),
+                        table[kShank], 2, 0),
+        lim1(0, 135, 250 * s_low));
     const double Lf = L[kFoot], ha = hm.ankle_height;
     const Eigen::Vector3d foot_com((-kHeelBehindAnkle + table[kFoot].com_percent / 100) * Lf, 0, -0.5 * ha);
-    const int foot = b.add_joint(sh, JointModel::spherical(axes(-ey, -sy * ex, -sy * ez)), trans(0, 0, -L[kShank]), p + "ankle", p + "foot",
-                                 segment_inertia(M[kFoot], Lf, foot_com, table[kFoot], 0, 2),
-                                 lim3({{-50, -15, -30}, {20, 35, 30}, {200, 60, 40}}, s_low), names3(p + "ankle", "dorsiflexion", "inversion", "rotation"));
+    const int foot = b.add_joint(sh, JointModel::spherical(axes(-ey, -sy * ex, -sy * ez)), trans(0, 0, -L[kShank]),
+                                 p + "ankle", p + "foot", segment_inertia(M[kFoot], Lf, foot_com, table[kFoot], 0, 2),
+                                 lim3({{-50, -15, -30}, {20, 35, 30}, {200, 60, 40}}, s_low),
+                                 names3(p + "ankle", "dorsiflexion", "inversion", "rotation"));
     b.add_frame(p + "sole", foot, trans(0, 0, -ha));  // z up: the floor pushes into the foot
     const double half = 0.5 * kFootBreadth * H;
-    for (const auto& [name, x] : {std::pair<const char*, double>{"heel", -kHeelBehindAnkle * Lf}, {"toe", kToeInFrontOfAnkle * Lf}})
+    for (const auto& [name, x] :
+         {std::pair<const char*, double>{"heel", -kHeelBehindAnkle * Lf}, {"toe", kToeInFrontOfAnkle * Lf}})
       for (const auto& [lat, y] : {std::pair<const char*, double>{"lateral", sy * half}, {"medial", -sy * half}})
         b.add_frame(p + "sole_" + name + "_" + lat, foot, trans(x, y, -ha));
     b.add_frame(p + "hip_center", th, SE3::Identity());
@@ -267,8 +300,8 @@ inline Eigen::VectorXd mirror_configuration(const Model& model, const Eigen::Vec
     if (n.rfind("l_", 0) == 0 || n.rfind("r_", 0) == 0) {
       r[model.idx_v((n[0] == 'l' ? "r_" : "l_") + n.substr(2))] = q[k];
     } else {
-      const bool flip = n == "pelvis_ty" || n == "pelvis_rx" || n == "pelvis_rz" || n.find("_bending") != std::string::npos ||
-                        (n.find("_rotation") != std::string::npos);
+      const bool flip = n == "pelvis_ty" || n == "pelvis_rx" || n == "pelvis_rz" ||
+                        n.find("_bending") != std::string::npos || (n.find("_rotation") != std::string::npos);
       r[k] = flip ? -q[k] : q[k];
     }
   }
@@ -284,11 +317,13 @@ inline std::vector<ContactPoint> corner_points(const HumanModel& h, const std::s
   update_frame_placements(h.model, d);
   const SE3& frame = d.oMf[h.model.frame_id(base)];
   std::vector<ContactPoint> corners;
-  for (const char* k : names) corners.push_back(ContactPoint{frame.actInv(d.oMf[h.model.frame_id(prefix + k)].translation), mu, alpha});
+  for (const char* k : names)
+    corners.push_back(ContactPoint{frame.actInv(d.oMf[h.model.frame_id(prefix + k)].translation), mu, alpha});
   return corners;
 }
 inline void check_side(const char* who, const std::string& side) {
-  if (side != "l_" && side != "r_") throw std::invalid_argument(std::string(who) + ": side must be \"l_\" or \"r_\", not '" + side + "'");
+  if (side != "l_" && side != "r_")
+    throw std::invalid_argument(std::string(who) + ": side must be \"l_\" or \"r_\", not '" + side + "'");
 }
 }  // namespace detail
 
@@ -296,7 +331,8 @@ inline void check_side(const char* who, const std::string& side) {
 /// medial) as contact points in its sole frame, with friction coefficient `mu` and weight `alpha` (eq. 10).
 inline std::vector<ContactPoint> sole_corners(const HumanModel& h, const std::string& side, double mu, double alpha) {
   detail::check_side("sole_corners", side);
-  return detail::corner_points(h, side + "sole", side + "sole_", {"heel_lateral", "heel_medial", "toe_lateral", "toe_medial"}, mu, alpha);
+  return detail::corner_points(h, side + "sole", side + "sole_",
+                               {"heel_lateral", "heel_medial", "toe_lateral", "toe_medial"}, mu, alpha);
 }
 
 /// \brief The four corners of a palm's load-bearing patch (heel of the hand to the metacarpal heads; heel
@@ -305,7 +341,8 @@ inline std::vector<ContactPoint> sole_corners(const HumanModel& h, const std::st
 /// carries a couple as well as a force, as a foot does; one point at the palm centre cannot.
 inline std::vector<ContactPoint> palm_corners(const HumanModel& h, const std::string& side, double mu, double alpha) {
   detail::check_side("palm_corners", side);
-  return detail::corner_points(h, side + "palm", side + "palm_", {"heel_thumb", "heel_little", "knuckles_thumb", "knuckles_little"}, mu, alpha);
+  return detail::corner_points(h, side + "palm", side + "palm_",
+                               {"heel_thumb", "heel_little", "knuckles_thumb", "knuckles_little"}, mu, alpha);
 }
 
 }  // namespace human

@@ -61,8 +61,7 @@ inline Eigen::Vector3d matrix_to_rpy(const Eigen::Matrix3d& R) {
 
 /// \brief Throws unless `R` is a rotation matrix to `tol` (used at public boundaries).
 inline void check_rotation(const Eigen::Matrix3d& R, const std::string& what, double tol = 1e-9) {
-  if (!R.allFinite() || (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > tol ||
-      R.determinant() < 0.0)
+  if (!R.allFinite() || (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > tol || R.determinant() < 0.0)
     throw std::invalid_argument(what + ": not a rotation matrix");
 }
 

@@ -26,28 +26,14 @@ struct DataTpl {
   using Inertia = InertiaTpl<Scalar>;
 
   explicit DataTpl(const ModelTpl<Scalar>& model)
-      : nv(model.nv()),
-        joints(model.nbodies()),
-        liMi(model.nbodies(), SE3::Identity()),
-        oMi(model.nbodies(), SE3::Identity()),
-        v(model.nbodies(), Motion::Zero()),
-        a(model.nbodies(), Motion::Zero()),
-        a_drift(model.nbodies(), Motion::Zero()),
-        a_gf(model.nbodies(), Motion::Zero()),
-        f(model.nbodies(), Force::Zero()),
-        Ycrb(model.nbodies(), Inertia::Zero()),
-        oMf(model.nframes(), SE3::Identity()),
-        tau(VectorX::Zero(model.nv())),
-        nle(VectorX::Zero(model.nv())),
-        g(VectorX::Zero(model.nv())),
-        M(MatrixX::Zero(model.nv(), model.nv())),
-        J(Matrix6x::Zero(6, model.nv())),
-        mass_subtree(model.nbodies(), Scalar(0)),
-        ocom_subtree(model.nbodies(), Vector3::Zero()),
-        com(Vector3::Zero()),
-        vcom(Vector3::Zero()),
-        Jcom(Matrix3x::Zero(3, model.nv())),
-        zero_v(VectorX::Zero(model.nv())) {}
+      : nv(model.nv()), joints(model.nbodies()), liMi(model.nbodies(), SE3::Identity()),
+        oMi(model.nbodies(), SE3::Identity()), v(model.nbodies(), Motion::Zero()), a(model.nbodies(), Motion::Zero()),
+        a_drift(model.nbodies(), Motion::Zero()), a_gf(model.nbodies(), Motion::Zero()),
+        f(model.nbodies(), Force::Zero()), Ycrb(model.nbodies(), Inertia::Zero()),
+        oMf(model.nframes(), SE3::Identity()), tau(VectorX::Zero(model.nv())), nle(VectorX::Zero(model.nv())),
+        g(VectorX::Zero(model.nv())), M(MatrixX::Zero(model.nv(), model.nv())), J(Matrix6x::Zero(6, model.nv())),
+        mass_subtree(model.nbodies(), Scalar(0)), ocom_subtree(model.nbodies(), Vector3::Zero()), com(Vector3::Zero()),
+        vcom(Vector3::Zero()), Jcom(Matrix3x::Zero(3, model.nv())), zero_v(VectorX::Zero(model.nv())) {}
 
   int nv;
   std::vector<JointStateTpl<Scalar>> joints;  ///< X_J, S, vJ, cJ of each joint

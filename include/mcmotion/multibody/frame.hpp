@@ -14,8 +14,8 @@ enum class FrameType { Body, Fixed, Operational };
 template <typename Scalar>
 struct FrameTpl {
   std::string name;
-  int body = 0;                  ///< the body the frame moves with (0 = world)
-  SE3Tpl<Scalar> body_T_frame;   ///< placement in that body's frame
+  int body = 0;                 ///< the body the frame moves with (0 = world)
+  SE3Tpl<Scalar> body_T_frame;  ///< placement in that body's frame
   FrameType type = FrameType::Operational;
 
   template <typename NewScalar>

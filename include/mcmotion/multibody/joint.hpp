@@ -24,10 +24,14 @@ enum class JointType { Revolute, Prismatic, Spherical, Floating };
 
 inline const char* to_string(JointType t) {
   switch (t) {
-    case JointType::Revolute: return "revolute";
-    case JointType::Prismatic: return "prismatic";
-    case JointType::Spherical: return "spherical";
-    case JointType::Floating: return "floating";
+    case JointType::Revolute:
+      return "revolute";
+    case JointType::Prismatic:
+      return "prismatic";
+    case JointType::Spherical:
+      return "spherical";
+    case JointType::Floating:
+      return "floating";
   }
   return "unknown";
 }
@@ -35,9 +39,12 @@ inline const char* to_string(JointType t) {
 inline int joint_nv(JointType t) {
   switch (t) {
     case JointType::Revolute:
-    case JointType::Prismatic: return 1;
-    case JointType::Spherical: return 3;
-    case JointType::Floating: return 6;
+    case JointType::Prismatic:
+      return 1;
+    case JointType::Spherical:
+      return 3;
+    case JointType::Floating:
+      return 6;
   }
   return 0;
 }
@@ -55,9 +62,15 @@ template <typename Scalar>
 MCMOTION_INLINE Matrix3Tpl<Scalar> principal_rotation(int k, const Scalar& c, const Scalar& s) {
   Matrix3Tpl<Scalar> R;
   switch (k) {
-    case 0: R << Scalar(1), Scalar(0), Scalar(0), Scalar(0), c, -s, Scalar(0), s, c; break;
-    case 1: R << c, Scalar(0), s, Scalar(0), Scalar(1), Scalar(0), -s, Scalar(0), c; break;
-    default: R << c, -s, Scalar(0), s, c, Scalar(0), Scalar(0), Scalar(0), Scalar(1); break;
+    case 0:
+      R << Scalar(1), Scalar(0), Scalar(0), Scalar(0), c, -s, Scalar(0), s, c;
+      break;
+    case 1:
+      R << c, Scalar(0), s, Scalar(0), Scalar(1), Scalar(0), -s, Scalar(0), c;
+      break;
+    default:
+      R << c, -s, Scalar(0), s, c, Scalar(0), Scalar(0), Scalar(0), Scalar(1);
+      break;
   }
   return R;
 }
@@ -110,7 +123,8 @@ struct JointModelTpl {
  private:
   static JointModelTpl single(JointType t, const Eigen::Vector3d& axis) {
     const double n = axis.norm();
-    if (!axis.allFinite() || n < 1e-12) throw std::invalid_argument(std::string(to_string(t)) + " joint: zero or non-finite axis");
+    if (!axis.allFinite() || n < 1e-12)
+      throw std::invalid_argument(std::string(to_string(t)) + " joint: zero or non-finite axis");
     JointModelTpl j;
     j.type = t;
     j.nv = 1;
@@ -126,7 +140,8 @@ struct JointModelTpl {
     j.nv = joint_nv(t);
     for (int k = 0; k < 3; ++k) {
       const double n = A.col(k).norm();
-      if (!A.col(k).allFinite() || n < 1e-12) throw std::invalid_argument(std::string(to_string(t)) + " joint: zero Euler axis");
+      if (!A.col(k).allFinite() || n < 1e-12)
+        throw std::invalid_argument(std::string(to_string(t)) + " joint: zero Euler axis");
       const Eigen::Vector3d u = A.col(k) / n;
       j.axes.col(k) = u.template cast<Scalar>();
       j.principal[k] = detail::principal_axis_index(u);
@@ -148,7 +163,8 @@ struct JointStateTpl {
   SE3Tpl<Scalar> M;
   Matrix6x S;
   MotionTpl<Scalar> vJ, cJ;
-  JointStateTpl() : M(SE3Tpl<Scalar>::Identity()), S(6, 0), vJ(MotionTpl<Scalar>::Zero()), cJ(MotionTpl<Scalar>::Zero()) {}
+  JointStateTpl()
+      : M(SE3Tpl<Scalar>::Identity()), S(6, 0), vJ(MotionTpl<Scalar>::Zero()), cJ(MotionTpl<Scalar>::Zero()) {}
 };
 
 namespace detail {
@@ -180,15 +196,15 @@ inline SE3Tpl<Scalar> joint_transform(const JointModelTpl<Scalar>& jm, const Sca
   switch (jm.type) {
     case JointType::Revolute:
       return SE3(detail::axis_rotation<Scalar>(jm.axes.col(0), jm.principal[0], q[0]), Vector3Tpl<Scalar>::Zero());
-    case JointType::Prismatic: return SE3(Matrix3Tpl<Scalar>::Identity(), jm.axes.col(0) * q[0]);
+    case JointType::Prismatic:
+      return SE3(Matrix3Tpl<Scalar>::Identity(), jm.axes.col(0) * q[0]);
     case JointType::Spherical:
     case JointType::Floating: {
       const int o = jm.type == JointType::Floating ? 3 : 0;
       const Scalar* qa = q + o;
-      const Matrix3Tpl<Scalar> R =
-          detail::axis_rotation<Scalar>(jm.axes.col(0), jm.principal[0], qa[0]) *
-          detail::axis_rotation<Scalar>(jm.axes.col(1), jm.principal[1], qa[1]) *
-          detail::axis_rotation<Scalar>(jm.axes.col(2), jm.principal[2], qa[2]);
+      const Matrix3Tpl<Scalar> R = detail::axis_rotation<Scalar>(jm.axes.col(0), jm.principal[0], qa[0]) *
+                                   detail::axis_rotation<Scalar>(jm.axes.col(1), jm.principal[1], qa[1]) *
+                                   detail::axis_rotation<Scalar>(jm.axes.col(2), jm.principal[2], qa[2]);
       Vector3Tpl<Scalar> p = Vector3Tpl<Scalar>::Zero();
       if (o) p << q[0], q[1], q[2];
       return SE3(R, p);
@@ -199,7 +215,8 @@ inline SE3Tpl<Scalar> joint_transform(const JointModelTpl<Scalar>& jm, const Sca
 
 /// \brief Full joint calc: X_J, S, vJ and cJ from the joint's slice of q and qd.
 template <typename Scalar>
-MCMOTION_INLINE void joint_calc(const JointModelTpl<Scalar>& jm, const Scalar* q, const Scalar* qd, JointStateTpl<Scalar>& js) {
+MCMOTION_INLINE void joint_calc(const JointModelTpl<Scalar>& jm, const Scalar* q, const Scalar* qd,
+                                JointStateTpl<Scalar>& js) {
   using Vector3 = Vector3Tpl<Scalar>;
   using Matrix3 = Matrix3Tpl<Scalar>;
   switch (jm.type) {
@@ -279,12 +296,16 @@ MCMOTION_INLINE MotionTpl<Scalar> velocity_product(const JointModelTpl<Scalar>& 
 
 /// \brief S * qdd for the joint (qdd points at the joint's first coordinate).
 template <typename Scalar>
-MCMOTION_INLINE MotionTpl<Scalar> joint_motion(const JointModelTpl<Scalar>& jm, const JointStateTpl<Scalar>& js, const Scalar* qdd) {
+MCMOTION_INLINE MotionTpl<Scalar> joint_motion(const JointModelTpl<Scalar>& jm, const JointStateTpl<Scalar>& js,
+                                               const Scalar* qdd) {
   switch (jm.type) {
-    case JointType::Revolute: return MotionTpl<Scalar>(Vector3Tpl<Scalar>::Zero(), jm.axes.col(0) * qdd[0]);
-    case JointType::Prismatic: return MotionTpl<Scalar>(jm.axes.col(0) * qdd[0], Vector3Tpl<Scalar>::Zero());
+    case JointType::Revolute:
+      return MotionTpl<Scalar>(Vector3Tpl<Scalar>::Zero(), jm.axes.col(0) * qdd[0]);
+    case JointType::Prismatic:
+      return MotionTpl<Scalar>(jm.axes.col(0) * qdd[0], Vector3Tpl<Scalar>::Zero());
     default: {
-      const Eigen::Matrix<Scalar, 6, 1> m = js.S * Eigen::Map<const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>(qdd, jm.nv);
+      const Eigen::Matrix<Scalar, 6, 1> m =
+          js.S * Eigen::Map<const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>(qdd, jm.nv);
       return MotionTpl<Scalar>(m);
     }
   }
@@ -293,16 +314,21 @@ MCMOTION_INLINE MotionTpl<Scalar> joint_motion(const JointModelTpl<Scalar>& jm, 
 /// \brief tau_J = S^T f, written to tau[0 .. nv).
 template <typename Scalar>
 MCMOTION_INLINE void joint_force_projection(const JointModelTpl<Scalar>& jm, const JointStateTpl<Scalar>& js,
-                                   const ForceTpl<Scalar>& f, Scalar* tau) {
+                                            const ForceTpl<Scalar>& f, Scalar* tau) {
   switch (jm.type) {
-    case JointType::Revolute: tau[0] = jm.axes.col(0).dot(f.angular); return;
-    case JointType::Prismatic: tau[0] = jm.axes.col(0).dot(f.linear); return;
+    case JointType::Revolute:
+      tau[0] = jm.axes.col(0).dot(f.angular);
+      return;
+    case JointType::Prismatic:
+      tau[0] = jm.axes.col(0).dot(f.linear);
+      return;
     case JointType::Spherical:
       Eigen::Map<Vector3Tpl<Scalar>>(tau).noalias() = js.S.template bottomRows<3>().transpose() * f.angular;
       return;
     case JointType::Floating:
       Eigen::Map<Vector3Tpl<Scalar>>(tau).noalias() = js.M.rotation * f.linear;
-      Eigen::Map<Vector3Tpl<Scalar>>(tau + 3).noalias() = js.S.template bottomRightCorner<3, 3>().transpose() * f.angular;
+      Eigen::Map<Vector3Tpl<Scalar>>(tau + 3).noalias() =
+          js.S.template bottomRightCorner<3, 3>().transpose() * f.angular;
       return;
   }
 }

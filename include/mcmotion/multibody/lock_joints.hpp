@@ -38,11 +38,13 @@ inline Model lock_joints(const Model& model, const std::vector<std::string>& loc
       builder.add_fixed_body(new_body[i], new_T_old[i], model.body_name(i), model.inertia(i));
       continue;
     }
-    JointLimits lim{model.lower_position_limit().segment(jm.idx_v, jm.nv), model.upper_position_limit().segment(jm.idx_v, jm.nv),
+    JointLimits lim{model.lower_position_limit().segment(jm.idx_v, jm.nv),
+                    model.upper_position_limit().segment(jm.idx_v, jm.nv),
                     model.velocity_limit().segment(jm.idx_v, jm.nv), model.effort_limit().segment(jm.idx_v, jm.nv)};
     std::vector<std::string> names;
     for (int k = jm.idx_v; k < jm.idx_v + jm.nv; ++k) names.push_back(model.coordinate_name(k));
-    new_body[i] = builder.add_joint(new_body[p], jm, placement, model.joint_name(i), model.body_name(i), model.inertia(i), lim, names);
+    new_body[i] = builder.add_joint(new_body[p], jm, placement, model.joint_name(i), model.body_name(i),
+                                    model.inertia(i), lim, names);
   }
   for (const auto& f : model.frames()) {
     if (f.type == FrameType::Body) continue;

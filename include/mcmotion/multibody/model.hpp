@@ -92,9 +92,11 @@ class ModelTpl {
 
   /// \brief A copy with the position range of coordinate `n` replaced (lower <= upper; ±inf allowed).
   ModelTpl with_position_limits(const std::string& n, const Scalar& lower, const Scalar& upper) const {
-    if (!(lower <= upper)) throw std::invalid_argument("model: position limits of '" + n + "' must satisfy lower <= upper");
+    if (!(lower <= upper))
+      throw std::invalid_argument("model: position limits of '" + n + "' must satisfy lower <= upper");
     const int k = idx_v(n);
-    if (!coordinate_index_.count(n) && joint_nv(n) != 1) throw std::invalid_argument("model: '" + n + "' has several coordinates; name one");
+    if (!coordinate_index_.count(n) && joint_nv(n) != 1)
+      throw std::invalid_argument("model: '" + n + "' has several coordinates; name one");
     ModelTpl m = *this;
     m.lower_[k] = lower;
     m.upper_[k] = upper;
@@ -106,7 +108,8 @@ class ModelTpl {
   ModelTpl with_effort_limit(const std::string& n, const Scalar& limit) const {
     if (!(limit > Scalar(0))) throw std::invalid_argument("model: effort limit of '" + n + "' must be positive");
     const int k = idx_v(n);
-    if (!coordinate_index_.count(n) && joint_nv(n) != 1) throw std::invalid_argument("model: '" + n + "' has several coordinates; name one");
+    if (!coordinate_index_.count(n) && joint_nv(n) != 1)
+      throw std::invalid_argument("model: '" + n + "' has several coordinates; name one");
     ModelTpl m = *this;
     m.effort_[k] = limit;
     return m;

@@ -54,7 +54,8 @@ class ModelBuilderTpl {
                                   " coordinate names for " + std::to_string(joint.nv) + " coordinates");
     check_parent(parent, "joint '" + joint_name + "'");
     check_rotation(parent_T_joint.rotation, "joint '" + joint_name + "' placement");
-    if (!parent_T_joint.translation.allFinite()) throw std::invalid_argument("joint '" + joint_name + "' placement: non-finite translation");
+    if (!parent_T_joint.translation.allFinite())
+      throw std::invalid_argument("joint '" + joint_name + "' placement: non-finite translation");
     check_inertia(I, "body '" + body_name + "'");
     check_limits(limits, joint.nv, joint_name);
     m_.parents_.push_back(parent);
@@ -168,8 +169,10 @@ class ModelBuilderTpl {
       insert_unique(m.joint_index_, m.joint_names_[i], i, "joint");
     }
     for (int k = 0; k < nv; ++k)
-      if (!m.joint_index_.count(m.coordinate_names_[k])) insert_unique(m.coordinate_index_, m.coordinate_names_[k], k, "coordinate");
-    for (int f = 0; f < static_cast<int>(m.frames_.size()); ++f) insert_unique(m.frame_index_, m.frames_[f].name, f, "frame");
+      if (!m.joint_index_.count(m.coordinate_names_[k]))
+        insert_unique(m.coordinate_index_, m.coordinate_names_[k], k, "coordinate");
+    for (int f = 0; f < static_cast<int>(m.frames_.size()); ++f)
+      insert_unique(m.frame_index_, m.frames_[f].name, f, "frame");
     return m;
   }
 
@@ -185,7 +188,8 @@ class ModelBuilderTpl {
 
  private:
   void check_parent(int parent, const std::string& what) const {
-    if (parent < 0 || parent >= nbodies()) throw std::invalid_argument(what + ": parent body " + std::to_string(parent) + " does not exist");
+    if (parent < 0 || parent >= nbodies())
+      throw std::invalid_argument(what + ": parent body " + std::to_string(parent) + " does not exist");
   }
   static void check_limits(const JointLimits& l, int nv, const std::string& joint) {
     auto size_ok = [&](const Eigen::VectorXd& v, const char* what) {
@@ -204,7 +208,8 @@ class ModelBuilderTpl {
       throw std::invalid_argument("joint '" + joint + "': negative velocity or effort limit");
   }
   static void insert_unique(std::unordered_map<std::string, int>& map, const std::string& n, int i, const char* what) {
-    if (!map.emplace(n, i).second) throw std::invalid_argument(std::string("model: duplicate ") + what + " name '" + n + "'");
+    if (!map.emplace(n, i).second)
+      throw std::invalid_argument(std::string("model: duplicate ") + what + " name '" + n + "'");
   }
 
   Model m_;

@@ -22,8 +22,9 @@ inline Model double_pendulum(double m1 = 1.0, double m2 = 1.0, double l1 = 1.0, 
   ModelBuilder b("double_pendulum");
   const int b1 = b.add_joint(0, JointModel::revolute(Eigen::Vector3d::UnitY()), SE3::Identity(), "hinge1", "link1",
                              Inertia(m1, Eigen::Vector3d(0, 0, -l1), Eigen::Matrix3d::Zero()));
-  b.add_joint(b1, JointModel::revolute(Eigen::Vector3d::UnitY()), SE3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, -l1)),
-              "hinge2", "link2", Inertia(m2, Eigen::Vector3d(0, 0, -l2), Eigen::Matrix3d::Zero()));
+  b.add_joint(b1, JointModel::revolute(Eigen::Vector3d::UnitY()),
+              SE3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, -l1)), "hinge2", "link2",
+              Inertia(m2, Eigen::Vector3d(0, 0, -l2), Eigen::Matrix3d::Zero()));
   return b.build();
 }
 
@@ -42,7 +43,8 @@ inline Inertia random_inertia(std::mt19937& rng) {
   const Eigen::Matrix3d Rp = rpy_to_matrix(u(rng) * 3.0, u(rng) * 1.5, u(rng) * 3.0);
   const double m = pos(rng);
   const Eigen::Vector3d moments(d[1] + d[2], d[0] + d[2], d[0] + d[1]);  // triangle inequality by construction
-  return Inertia(m, Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.3, 0.05 * m * Rp * moments.asDiagonal() * Rp.transpose());
+  return Inertia(m, Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.3,
+                 0.05 * m * Rp * moments.asDiagonal() * Rp.transpose());
 }
 
 /// \brief A tree with every joint type: floating base, spherical (general and x-y-z axes), revolute about
@@ -51,7 +53,9 @@ inline Inertia random_inertia(std::mt19937& rng) {
 inline Model all_joints_tree(unsigned seed = 7, int depth = 3) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  auto placement = [&]() { return SE3(rpy_to_matrix(u(rng), u(rng), u(rng)), Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.4); };
+  auto placement = [&]() {
+    return SE3(rpy_to_matrix(u(rng), u(rng), u(rng)), Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.4);
+  };
   auto axis = [&]() { return Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized(); };
   ModelBuilder b("all_joints_tree");
   const int base = b.add_joint(0, JointModel::floating(), SE3::Identity(), "root_joint", "base", random_inertia(rng));
@@ -61,10 +65,18 @@ inline Model all_joints_tree(unsigned seed = 7, int depth = 3) {
       const std::string s = std::to_string(arm) + "_" + std::to_string(k);
       JointModel j;
       switch (k % 4) {
-        case 0: j = arm == 0 ? JointModel::spherical() : JointModel::spherical(rpy_to_matrix(u(rng), u(rng), u(rng))); break;
-        case 1: j = JointModel::revolute(axis()); break;
-        case 2: j = JointModel::prismatic(axis()); break;
-        default: j = JointModel::revolute(Eigen::Vector3d::UnitZ()); break;
+        case 0:
+          j = arm == 0 ? JointModel::spherical() : JointModel::spherical(rpy_to_matrix(u(rng), u(rng), u(rng)));
+          break;
+        case 1:
+          j = JointModel::revolute(axis());
+          break;
+        case 2:
+          j = JointModel::prismatic(axis());
+          break;
+        default:
+          j = JointModel::revolute(Eigen::Vector3d::UnitZ());
+          break;
       }
       parent = b.add_joint(parent, j, placement(), "joint" + s, "body" + s, random_inertia(rng));
     }

@@ -29,11 +29,11 @@ namespace mcmotion {
 namespace urdf {
 
 struct LoadOptions {
-  bool floating_base = true;               ///< give the root link a floating base (else weld it)
+  bool floating_base = true;  ///< give the root link a floating base (else weld it)
   std::string root_joint_name = "root_joint";
-  bool fuse_euler_chains = true;           ///< rebuild spherical / floating joints from their chains
-  double fuse_mass_threshold = 0.0;        ///< intermediate links up to this mass may be fused (merged
-                                           ///< into the chain's last body); 0 keeps the import exact
+  bool fuse_euler_chains = true;     ///< rebuild spherical / floating joints from their chains
+  double fuse_mass_threshold = 0.0;  ///< intermediate links up to this mass may be fused (merged
+                                     ///< into the chain's last body); 0 keeps the import exact
 };
 
 namespace detail {
@@ -45,7 +45,8 @@ inline double parse_double(const char* s, const std::string& what) {
   char* end = nullptr;
   const double x = std::strtod(s, &end);
   while (end && (*end == ' ' || *end == '\t' || *end == '\n' || *end == '\r')) ++end;
-  if (end == s || (end && *end != '\0') || !std::isfinite(x)) fail(what + ": not a finite number '" + std::string(s) + "'");
+  if (end == s || (end && *end != '\0') || !std::isfinite(x))
+    fail(what + ": not a finite number '" + std::string(s) + "'");
   return x;
 }
 
@@ -169,19 +170,22 @@ class TreeBuilder {
     for (const Link& l : links_)
       if (l.parent_joint < 0) roots.push_back(l.name);
     if (roots.empty()) fail("no root link: the joints form a cycle");
-    if (roots.size() > 1) fail("several root links ('" + roots[0] + "', '" + roots[1] + "'): the links are not one tree");
+    if (roots.size() > 1)
+      fail("several root links ('" + roots[0] + "', '" + roots[1] + "'): the links are not one tree");
     const int root = link_index_.at(roots[0]);
     std::vector<bool> seen(links_.size(), false);
     mark(root, seen);
     for (std::size_t i = 0; i < links_.size(); ++i)
-      if (!seen[i]) fail("link '" + links_[i].name + "' is not connected to the root '" + roots[0] + "' (the joints form a cycle)");
+      if (!seen[i])
+        fail("link '" + links_[i].name + "' is not connected to the root '" + roots[0] + "' (the joints form a cycle)");
 
     const Link& r = links_[root];
     if (r.name == "world") {
       if (scalar_value(r.inertia.mass) > 0.0) fail("link 'world' has mass");
       children(root, 0, SE3::Identity());
     } else if (opt_.floating_base) {
-      const int b = builder_.add_joint(0, JointModel::floating(), SE3::Identity(), opt_.root_joint_name, r.name, r.inertia);
+      const int b =
+          builder_.add_joint(0, JointModel::floating(), SE3::Identity(), opt_.root_joint_name, r.name, r.inertia);
       children(root, b, SE3::Identity());
     } else {
       builder_.add_fixed_body(0, SE3::Identity(), r.name, r.inertia);
@@ -366,18 +370,20 @@ inline void write_link(std::ostream& os, const std::string& name, const Inertia*
     return;
   }
   const Eigen::Matrix3d& J = I->inertia;
-  os << "  <link name=\"" << name << "\">\n    <inertial>\n      <origin xyz=\"" << vec(I->lever) << "\" rpy=\"0 0 0\"/>\n"
-     << "      <mass value=\"" << num(I->mass) << "\"/>\n      <inertia ixx=\"" << num(J(0, 0)) << "\" ixy=\"" << num(J(0, 1))
-     << "\" ixz=\"" << num(J(0, 2)) << "\" iyy=\"" << num(J(1, 1)) << "\" iyz=\"" << num(J(1, 2)) << "\" izz=\""
-     << num(J(2, 2)) << "\"/>\n    </inertial>\n  </link>\n";
+  os << "  <link name=\"" << name << "\">\n    <inertial>\n      <origin xyz=\"" << vec(I->lever)
+     << "\" rpy=\"0 0 0\"/>\n"
+     << "      <mass value=\"" << num(I->mass) << "\"/>\n      <inertia ixx=\"" << num(J(0, 0)) << "\" ixy=\""
+     << num(J(0, 1)) << "\" ixz=\"" << num(J(0, 2)) << "\" iyy=\"" << num(J(1, 1)) << "\" iyz=\"" << num(J(1, 2))
+     << "\" izz=\"" << num(J(2, 2)) << "\"/>\n    </inertial>\n  </link>\n";
 }
 inline void write_joint(std::ostream& os, const std::string& name, const char* type, const std::string& parent,
-                        const std::string& child, const SE3& M, const Eigen::Vector3d& axis, const Model& model, int k) {
+                        const std::string& child, const SE3& M, const Eigen::Vector3d& axis, const Model& model,
+                        int k) {
   std::string t = type;
   const double lo = k >= 0 ? model.lower_position_limit()[k] : 0, up = k >= 0 ? model.upper_position_limit()[k] : 0;
   if (t == "revolute" && !(std::isfinite(lo) && std::isfinite(up))) t = "continuous";
-  os << "  <joint name=\"" << name << "\" type=\"" << t << "\">\n    <parent link=\"" << parent << "\"/>\n    <child link=\""
-     << child << "\"/>\n    " << origin(M) << "\n";
+  os << "  <joint name=\"" << name << "\" type=\"" << t << "\">\n    <parent link=\"" << parent
+     << "\"/>\n    <child link=\"" << child << "\"/>\n    " << origin(M) << "\n";
   if (t != "fixed") {
     os << "    <axis xyz=\"" << vec(axis) << "\"/>\n";
     std::string lim;
@@ -412,7 +418,8 @@ inline std::string to_string(const Model& model) {
       const std::string child = last ? model.body_name(i) : model.joint_name(i) + "_link" + std::to_string(k + 1);
       if (!last) detail::write_link(os, child, nullptr);
       const bool translation = jm.type == JointType::Floating && k < 3;
-      const Eigen::Vector3d axis = translation ? Eigen::Vector3d::Unit(k) : Eigen::Vector3d(jm.axes.col(k - (jm.nv - 3)));
+      const Eigen::Vector3d axis =
+          translation ? Eigen::Vector3d::Unit(k) : Eigen::Vector3d(jm.axes.col(k - (jm.nv - 3)));
       detail::write_joint(os, model.coordinate_name(jm.idx_v + k), translation ? "prismatic" : "revolute", prev, child,
                           k == 0 ? model.joint_placement(i) : SE3::Identity(), axis, model, jm.idx_v + k);
       prev = child;
@@ -421,8 +428,8 @@ inline std::string to_string(const Model& model) {
   for (const auto& f : model.frames()) {
     if (f.type == FrameType::Body) continue;
     detail::write_link(os, f.name, nullptr);
-    detail::write_joint(os, f.name + "_fixed", "fixed", link_name(f.body), f.name, f.body_T_frame, Eigen::Vector3d::UnitX(),
-                        model, -1);
+    detail::write_joint(os, f.name + "_fixed", "fixed", link_name(f.body), f.name, f.body_T_frame,
+                        Eigen::Vector3d::UnitX(), model, -1);
   }
   os << "</robot>\n";
   return os.str();

@@ -20,28 +20,28 @@ namespace mcmotion {
 namespace nlp {
 
 struct CertifyOptions {
-  int pieces_per_span = 4;  ///< interpolation pieces per knot span
-  int max_depth = 24;       ///< Bernstein halvings of a piece (the hull gap falls 4x per halving)
-  double gap = 1e-9;        ///< the row maximum and minimum are bounded to within this (rows' units)
+  int pieces_per_span = 4;           ///< interpolation pieces per knot span
+  int max_depth = 24;                ///< Bernstein halvings of a piece (the hull gap falls 4x per halving)
+  double gap = 1e-9;                 ///< the row maximum and minimum are bounded to within this (rows' units)
   bool optimization_bounds = false;  ///< against the optimization bounds (with margins), not the true limits
 };
 
 /// One term's worst row over the whole motion.
 struct CertifiedTerm {
   std::string term, row;
-  double s0 = 0.0, s1 = 0.0;      ///< piece where the bound is reached
+  double s0 = 0.0, s1 = 0.0;        ///< piece where the bound is reached
   double lower = 0.0, upper = 0.0;  ///< limits (check_bounds)
-  double low = 0.0, high = 0.0;   ///< certified enclosure of the row on that piece (error included)
-  double excess = 0.0;            ///< max(lower − low, high − upper, 0): no instant of the motion violates more
-  double margin = 0.0;            ///< min(low − lower, upper − high) for an inequality (< 0: −excess); 0 for an equality
-  double error = 0.0;             ///< interpolation error of the term on its worst piece (included above)
+  double low = 0.0, high = 0.0;     ///< certified enclosure of the row on that piece (error included)
+  double excess = 0.0;              ///< max(lower − low, high − upper, 0): no instant of the motion violates more
+  double margin = 0.0;  ///< min(low − lower, upper − high) for an inequality (< 0: −excess); 0 for an equality
+  double error = 0.0;   ///< interpolation error of the term on its worst piece (included above)
 };
 
 struct Certificate {
   std::vector<CertifiedTerm> terms;  ///< one per term checked over the motion, in the problem's order
   double max_excess = 0.0;
-  std::string worst;                 ///< term and row of max_excess
-  double max_error = 0.0;            ///< largest interpolation error of any row
+  std::string worst;       ///< term and row of max_excess
+  double max_error = 0.0;  ///< largest interpolation error of any row
   int pieces = 0;
   std::vector<std::string> failures;  ///< times where the force distribution failed (no certificate)
 
@@ -58,13 +58,12 @@ struct Certificate {
     if (!worst.empty()) os << " (" << worst << ")";
     os << ", interpolation error <= " << max_error;
     for (const auto& t : terms)
-      os << "\n  " << t.term << ": " << t.row << " in [" << t.low << ", " << t.high << "] on s in [" << t.s0 << ", " << t.s1
-         << "], limits [" << t.lower << ", " << t.upper << "], excess " << t.excess;
+      os << "\n  " << t.term << ": " << t.row << " in [" << t.low << ", " << t.high << "] on s in [" << t.s0 << ", "
+         << t.s1 << "], limits [" << t.lower << ", " << t.upper << "], excess " << t.excess;
     for (const auto& f : failures) os << "\n  failure: " << f;
     return os.str();
   }
 };
-
 
 /// \brief Bounds every row of every term that holds over the motion (the terms the fine-grid report checks
 /// between samples, end conditions excluded) at every instant of the motion at x.
@@ -109,21 +108,33 @@ inline Certificate certify_constraints(const MotionProblem& p, const Eigen::Vect
       for (std::size_t t = 0; t < nt; ++t) {
         // Only terms imposed at every point of the piece (not an end condition, not a term tied to some times).
         const auto present = [t](const PointValues& v) { return v.terms[t].size() != 0; };
-        if (!std::all_of(at_nodes.begin(), at_nodes.end(), present) || !std::all_of(between.begin(), between.end(), present)) continue;
+        if (!std::all_of(at_nodes.begin(), at_nodes.end(), present) ||
+            !std::all_of(between.begin(), between.end(), present))
+          continue;
         for (int row = 0; row < p.terms()[t]->dim(); ++row) {
           Eigen::VectorXd y(K + 1);
           for (int n = 0; n <= K; ++n) y[n] = at_nodes[n].terms[t][row];
           const Eigen::VectorXd mono = to_monomial * y, bern = to_bernstein * y;
           double error = 0.0;
-          for (std::size_t m = 0; m < checks.size(); ++m) error = std::max(error, std::abs(horner(mono, checks[m]) - between[m].terms[t][row]));
+          for (std::size_t m = 0; m < checks.size(); ++m)
+            error = std::max(error, std::abs(horner(mono, checks[m]) - between[m].terms[t][row]));
           const double high = bernstein_maximum(bern, o.max_depth, o.gap) + error;
           const double low = -bernstein_maximum(-bern, o.max_depth, o.gap) - error;
           // Signed: > 0 violates; an equality row's is its |residual| bound, an inequality's the closest approach.
           const double signed_excess = std::max(high - hi[t][row], lo[t][row] - low);
           out.max_error = std::max(out.max_error, error);
           if (!seen[t] || signed_excess > key[t] || !(signed_excess == signed_excess)) {
-            worst[t] = CertifiedTerm{p.terms()[t]->name(), p.terms()[t]->row_label(row), s0, s1, lo[t][row], hi[t][row], low, high,
-                                     std::max(signed_excess, 0.0), lo[t][row] == hi[t][row] ? 0.0 : -signed_excess, error};
+            worst[t] = CertifiedTerm{p.terms()[t]->name(),
+                                     p.terms()[t]->row_label(row),
+                                     s0,
+                                     s1,
+                                     lo[t][row],
+                                     hi[t][row],
+                                     low,
+                                     high,
+                                     std::max(signed_excess, 0.0),
+                                     lo[t][row] == hi[t][row] ? 0.0 : -signed_excess,
+                                     error};
             key[t] = signed_excess;
             seen[t] = true;
           }

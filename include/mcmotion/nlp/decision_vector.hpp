@@ -42,14 +42,16 @@ class DecisionVector {
  public:
   using VectorX = Eigen::VectorXd;
 
-  DecisionVector(int n_coordinates, const KnotVector& knots, const std::vector<CoordinateConditions>& boundary, int n_contacts,
-                 const DecisionSettings& s)
+  DecisionVector(int n_coordinates, const KnotVector& knots, const std::vector<CoordinateConditions>& boundary,
+                 int n_contacts, const DecisionSettings& s)
       : knots_(knots), param_(n_coordinates, knots, boundary), n_contacts_(n_contacts), settings_(s) {
     if (s.beta_control_points < 1) throw std::invalid_argument("motion problem: beta_control_points must be >= 1");
-    if (!(s.duration_min > 0.0) || s.duration_max < s.duration_min) throw std::invalid_argument("motion problem: bad duration bounds");
+    if (!(s.duration_min > 0.0) || s.duration_max < s.duration_min)
+      throw std::invalid_argument("motion problem: bad duration bounds");
     n_beta_ctrl_ = s.optimize_beta ? s.beta_control_points : 1;
     if (n_beta_ctrl_ > 1) {
-      beta_knots_ = std::make_shared<KnotVector>(KnotVector::clamped_uniform(std::min(3, n_beta_ctrl_ - 1), n_beta_ctrl_));
+      beta_knots_ =
+          std::make_shared<KnotVector>(KnotVector::clamped_uniform(std::min(3, n_beta_ctrl_ - 1), n_beta_ctrl_));
       for (int i = beta_knots_->degree() + 1; i < beta_knots_->n_ctrl(); ++i) beta_breaks_.push_back((*beta_knots_)[i]);
     }
     n_control_vars_ = param_.n_free();
@@ -105,7 +107,8 @@ class DecisionVector {
     if (n_beta_ && beta.size() == n_beta_) x.segment(n_control_vars_, n_beta_) = beta;
     else if (n_beta_ && beta.size() == n_contacts_)
       for (int c = 0; c < n_contacts_; ++c) x.segment(beta_index(c), n_beta_ctrl_).setConstant(beta[c]);
-    else if (n_beta_) throw std::invalid_argument("motion problem: pack: beta must have one value per contact or per β variable");
+    else if (n_beta_)
+      throw std::invalid_argument("motion problem: pack: beta must have one value per contact or per β variable");
     x[duration_index()] = T;
     return x;
   }

@@ -1,8 +1,8 @@
 #pragma once
 /// \file
-/// \brief Pieces of the motion for the whole-interval constraints (docs/interval.md): the motion is cut into pieces (each knot span, or a part of
-/// it); on a piece [s0, s1] with centre s_c and radius r, s = s_c + r τ with τ ∈ [−1, 1], and the spline
-/// gives q, q̇ = q'(s)/T and q̈ = q''(s)/T² as polynomials in τ. Their Taylor coefficients
+/// \brief Pieces of the motion for the whole-interval constraints (docs/interval.md): the motion is cut into pieces
+/// (each knot span, or a part of it); on a piece [s0, s1] with centre s_c and radius r, s = s_c + r τ with τ ∈ [−1, 1],
+/// and the spline gives q, q̇ = q'(s)/T and q̈ = q''(s)/T² as polynomials in τ. Their Taylor coefficients
 ///   q_m = Σ_i b_i^{(m)}(s_c) P_i r^m / m!,  (q̇)_m = Σ_i b_i^{(m+1)}(s_c) P_i r^m / (m! T),
 ///   (q̈)_m = Σ_i b_i^{(m+2)}(s_c) P_i r^m / (m! T²)
 /// seed a Taylor-scalar run of the pipeline; every constraint comes out as a polynomial in τ, and its
@@ -34,7 +34,8 @@ struct IntervalPiece {
 /// \brief Taylor table of a spline basis on the piece with centre `center` and radius `radius`:
 /// out(m, i) = b_{first+i}^{(m+k)}(center) radius^m / m!, m = 0..order, i = 0..degree (the coefficient of
 /// control point first+i in the order-m Taylor coefficient of the k-th s-derivative). Returns `first`.
-inline int basis_taylor_table(const KnotVector& knots, double center, double radius, int order, int k, Eigen::MatrixXd& out) {
+inline int basis_taylor_table(const KnotVector& knots, double center, double radius, int order, int k,
+                              Eigen::MatrixXd& out) {
   const int K = knots.degree();
   BasisValues<double> b;
   basis_derivatives(knots, center, K, b);
@@ -50,8 +51,8 @@ inline int basis_taylor_table(const KnotVector& knots, double center, double rad
 /// \brief Pieces [s0, s1] (each inside one knot span) with their Taylor coefficient tables up to `order`.
 inline IntervalPiece make_piece(const KnotVector& knots, int span, double s0, double s1, int order) {
   if (!(s1 > s0) || s0 < knots[span] || s1 > knots[span + 1])
-    throw std::invalid_argument("interval piece: [" + std::to_string(s0) + ", " + std::to_string(s1) + "] is not inside knot span " +
-                                std::to_string(span));
+    throw std::invalid_argument("interval piece: [" + std::to_string(s0) + ", " + std::to_string(s1) +
+                                "] is not inside knot span " + std::to_string(span));
   IntervalPiece p;
   p.span = span;
   p.s0 = s0;
@@ -62,7 +63,8 @@ inline IntervalPiece make_piece(const KnotVector& knots, int span, double s0, do
 
 /// \brief Knot span `span` cut into `n` equal pieces, and also at every `breaks` value inside it (the
 /// interior knots of another spline, e.g. a time-varying β, so that it too is one polynomial per piece).
-inline std::vector<IntervalPiece> split_span(const KnotVector& knots, int span, int n, const std::vector<double>& breaks, int order) {
+inline std::vector<IntervalPiece> split_span(const KnotVector& knots, int span, int n,
+                                             const std::vector<double>& breaks, int order) {
   if (n < 1) throw std::invalid_argument("interval pieces: need at least one piece per knot span");
   const double lo = knots[span], hi = knots[span + 1];
   std::vector<double> at;
@@ -88,8 +90,9 @@ enum class IntervalPolynomial {
 
 /// \brief Taylor coefficients (values) of q, q̇, q̈ on a piece from the control points P (nv x n) and T.
 template <typename TS>
-inline void piece_series(const IntervalPiece& p, const Eigen::MatrixXd& P, double T, Eigen::Matrix<TS, Eigen::Dynamic, 1>& q,
-                         Eigen::Matrix<TS, Eigen::Dynamic, 1>& v, Eigen::Matrix<TS, Eigen::Dynamic, 1>& a) {
+inline void piece_series(const IntervalPiece& p, const Eigen::MatrixXd& P, double T,
+                         Eigen::Matrix<TS, Eigen::Dynamic, 1>& q, Eigen::Matrix<TS, Eigen::Dynamic, 1>& v,
+                         Eigen::Matrix<TS, Eigen::Dynamic, 1>& a) {
   constexpr int N = TS::order;
   using C = typename TS::Coefficient;
   const int nv = static_cast<int>(P.rows()), K1 = static_cast<int>(p.G[0].cols());

@@ -62,7 +62,8 @@ class IntervalRows {
 
   IntervalRows(const DecisionVector& X, const IntervalSettings& s) : settings_(s) {
     if (s.pieces_per_span < 1) throw std::invalid_argument("motion problem: interval_pieces must be >= 1");
-    if (!(s.equality_tolerance >= 0.0)) throw std::invalid_argument("motion problem: interval_equality_tolerance must be >= 0");
+    if (!(s.equality_tolerance >= 0.0))
+      throw std::invalid_argument("motion problem: interval_equality_tolerance must be >= 0");
     bernstein_ = taylor_to_bernstein_matrix(kIntervalOrder);
     cheb_monomial_ = interpolation_to_monomial_matrix(chebyshev_nodes(kIntervalOrder));
     cheb_bernstein_ = bernstein_ * cheb_monomial_;
@@ -104,7 +105,8 @@ class IntervalRows {
 
   /// \brief Halves every piece for which `split` is true (up to `max_per_span` pieces per knot span);
   /// returns how many were split; `parent` as in set_spans.
-  int halve(const KnotVector& knots, const std::function<bool(int piece)>& split, int max_per_span, std::vector<int>* parent = nullptr) {
+  int halve(const KnotVector& knots, const std::function<bool(int piece)>& split, int max_per_span,
+            std::vector<int>* parent = nullptr) {
     std::map<int, int> per_span;
     for (const auto& pc : pieces_) ++per_span[pc.span];
     std::vector<IntervalPiece> refined;
@@ -143,7 +145,8 @@ class IntervalRows {
           const int v = X.parameterization().variable(j, first + i);
           if (v >= 0) seeds[DecisionVector::local_column(vars, v)].points.push_back({j, i});
         }
-      for (int c = 0; c < X.n_beta_variables(); ++c) seeds[DecisionVector::local_column(vars, X.beta_index(0) + c)].beta = c;
+      for (int c = 0; c < X.n_beta_variables(); ++c)
+        seeds[DecisionVector::local_column(vars, X.beta_index(0) + c)].beta = c;
       seeds[DecisionVector::local_column(vars, X.duration_index())].duration = true;
       seeds_[p] = std::move(seeds);
       if (settings_.polynomial == IntervalPolynomial::Chebyshev) {
@@ -158,7 +161,8 @@ class IntervalRows {
           B(0, 0) = 1.0;
         } else {
           Eigen::MatrixXd local;
-          const int f = basis_taylor_table(*X.beta_knots(), pieces_[p].center(), pieces_[p].radius(), kIntervalOrder, 0, local);
+          const int f =
+              basis_taylor_table(*X.beta_knots(), pieces_[p].center(), pieces_[p].radius(), kIntervalOrder, 0, local);
           B.middleCols(f, local.cols()) = local;
         }
       }
@@ -166,8 +170,8 @@ class IntervalRows {
   }
 
   /// \brief Bernstein coefficients of every interval row of piece p into g (and its Jacobian block into jac).
-  void evaluate(int p, const ProblemParts& pp, const Motion& m, bool derivatives, SamplePipeline::Workspace& sws, Workspace& ws,
-                Eigen::VectorXd& g, Eigen::VectorXd& jac) const {
+  void evaluate(int p, const ProblemParts& pp, const Motion& m, bool derivatives, SamplePipeline::Workspace& sws,
+                Workspace& ws, Eigen::VectorXd& g, Eigen::VectorXd& jac) const {
     constexpr int N1 = kIntervalOrder + 1;
     const RowLayout& L = pp.layout;
     const int nloc = static_cast<int>(L.piece_vars[p].size()), nrows = L.piece_rows;
@@ -180,7 +184,8 @@ class IntervalRows {
         ws.row_dX.resize(N1, nloc);
         for (int n = 0; n < N1; ++n) ws.row_dX.row(n) = ws.node_dX[n].row(r);
         // Rows r*N1 + i of the piece, each nloc entries in the Jacobian: one row-major N1 x nloc block.
-        Eigen::Map<RowMajor>(jac.data() + L.piece_nnz0[p] + r * N1 * nloc, N1, nloc).noalias() = cheb_bernstein_ * ws.row_dX;
+        Eigen::Map<RowMajor>(jac.data() + L.piece_nnz0[p] + r * N1 * nloc, N1, nloc).noalias() =
+            cheb_bernstein_ * ws.row_dX;
       }
       return;
     }
@@ -221,7 +226,8 @@ class IntervalRows {
     Workspace ws(pp.pipeline);
     const double inf = std::numeric_limits<double>::infinity();
     for (int p = 0; p < static_cast<int>(pieces_.size()); ++p) {
-      PieceTruncation tr{p, pieces_[p].s0, pieces_[p].s1, 0.0, "", std::vector<double>(pp.terms.constraints.size(), 0.0)};
+      PieceTruncation tr{
+          p, pieces_[p].s0, pieces_[p].s1, 0.0, "", std::vector<double>(pp.terms.constraints.size(), 0.0)};
       Eigen::MatrixXd C;
       if (!monomials(p, pp, m, sws, ws, C, tr.where)) {
         tr.error = inf;
@@ -262,7 +268,8 @@ class IntervalRows {
   bool taylor_rows(int p, const ProblemParts& pp, const Motion& m, int z0, bool seeded, Workspace& ws) const {
     const IntervalPiece& pc = pieces_[p];
     const double T = m.T;
-    const int nbc = pp.X.n_beta_control_points(), nc = pp.pipeline.distribution().n_contacts(), nv = pp.pipeline.model().nv();
+    const int nbc = pp.X.n_beta_control_points(), nc = pp.pipeline.distribution().n_contacts(),
+              nv = pp.pipeline.model().nv();
     if (z0 == 0) piece_series(pc, m.P, T, ws.qt0, ws.vt0, ws.at0);
     ws.qt = ws.qt0;
     ws.vt = ws.vt0;
@@ -295,7 +302,8 @@ class IntervalRows {
     const auto& model = pp.pipeline.model_taylor();
     const auto& fd = pp.pipeline.distribution_taylor();
     if (!fd.compute(model, ws.data_t, ws.qt, ws.vt, ws.at, ws.betat, ws.targets_t, ws.fdd_t)) return false;
-    const SampleView<TaylorJet> view{model, ws.data_t, fd, ws.fdd_t, ws.qt, ws.vt, ws.at, pc.center(), -1, false, false};
+    const SampleView<TaylorJet> view{model, ws.data_t,   fd, ws.fdd_t, ws.qt, ws.vt,
+                                     ws.at, pc.center(), -1, false,    false};
     ws.yt.resize(pp.layout.piece_rows);
     constraint_rows(pp.terms, pp.layout.interval_terms, view, ws.yt);
     return true;
@@ -303,13 +311,14 @@ class IntervalRows {
 
   /// Chebyshev pieces: the interval rows (ws.Y, rows x nodes) and their derivatives (ws.node_dX) at the
   /// piece's nodes, by the sample pipeline.
-  void chebyshev_node_rows(int p, const ProblemParts& pp, const Motion& m, bool derivatives, SamplePipeline::Workspace& sws,
-                           Workspace& ws) const {
+  void chebyshev_node_rows(int p, const ProblemParts& pp, const Motion& m, bool derivatives,
+                           SamplePipeline::Workspace& sws, Workspace& ws) const {
     const auto& nodes = nodes_[p];
     ws.Y.resize(pp.layout.piece_rows, static_cast<Eigen::Index>(nodes.size()));
     ws.node_dX.resize(nodes.size());
     for (std::size_t n = 0; n < nodes.size(); ++n) {
-      const PointRequest r{nodes[n], -1, false, false, pp.layout.interval_terms, false, pp.layout.piece_vars[p], derivatives};
+      const PointRequest r{nodes[n],   -1, false, false, pp.layout.interval_terms, false, pp.layout.piece_vars[p],
+                           derivatives};
       pp.pipeline.rows(r, m, pp.terms, pp.X, sws);
       ws.Y.col(static_cast<Eigen::Index>(n)) = sws.y;
       if (derivatives) ws.node_dX[n] = sws.dX;
@@ -318,8 +327,8 @@ class IntervalRows {
 
   /// Monomial coefficients in τ (rows x (kIntervalOrder + 1)) of the interval rows on piece p; false with
   /// the reason when the force distribution fails there.
-  bool monomials(int p, const ProblemParts& pp, const Motion& m, SamplePipeline::Workspace& sws, Workspace& ws, Eigen::MatrixXd& C,
-                 std::string& error) const {
+  bool monomials(int p, const ProblemParts& pp, const Motion& m, SamplePipeline::Workspace& sws, Workspace& ws,
+                 Eigen::MatrixXd& C, std::string& error) const {
     const int nrows = pp.layout.piece_rows;
     C.resize(nrows, kIntervalOrder + 1);
     if (settings_.polynomial == IntervalPolynomial::Chebyshev) {
@@ -343,18 +352,18 @@ class IntervalRows {
 
   IntervalSettings settings_;
   std::vector<IntervalPiece> pieces_;
-  std::set<int> spans_;                          ///< knot spans covered by pieces
-  Eigen::MatrixXd bernstein_;                    ///< monomial -> Bernstein coefficients on [−1, 1]
+  std::set<int> spans_;                             ///< knot spans covered by pieces
+  Eigen::MatrixXd bernstein_;                       ///< monomial -> Bernstein coefficients on [−1, 1]
   Eigen::MatrixXd cheb_monomial_, cheb_bernstein_;  ///< node values -> monomial / Bernstein coefficients
   std::vector<std::vector<Seed>> seeds_;
-  std::vector<Eigen::MatrixXd> beta_tables_;     ///< Taylor pieces: β(s) over a contact's β control points
-  std::vector<std::vector<Point>> nodes_;        ///< Chebyshev pieces: their nodes as points
+  std::vector<Eigen::MatrixXd> beta_tables_;  ///< Taylor pieces: β(s) over a contact's β control points
+  std::vector<std::vector<Point>> nodes_;     ///< Chebyshev pieces: their nodes as points
 };
 
 /// \brief Knot spans where some interval row comes within `margin(term)` of its bounds (or beyond) at
 /// `points` + 1 times per span, or where the pipeline fails; a negative margin leaves the term out.
-inline std::set<int> near_active_spans(const KnotVector& knots, const TermSet& terms, const TermValue& margin, int points,
-                                       const std::function<PointValues(double)>& values) {
+inline std::set<int> near_active_spans(const KnotVector& knots, const TermSet& terms, const TermValue& margin,
+                                       int points, const std::function<PointValues(double)>& values) {
   std::vector<double> mg(terms.constraints.size());
   for (std::size_t t = 0; t < terms.constraints.size(); ++t) mg[t] = margin(terms.constraints[t]->name());
   std::set<int> out;

@@ -26,19 +26,32 @@ constexpr double kIpoptInfinity = 2e19;
 namespace detail {
 inline std::string status_name(Ipopt::SolverReturn s) {
   switch (s) {
-    case Ipopt::SUCCESS: return "converged";
-    case Ipopt::STOP_AT_ACCEPTABLE_POINT: return "acceptable";
-    case Ipopt::MAXITER_EXCEEDED: return "maximum iterations reached";
-    case Ipopt::CPUTIME_EXCEEDED: return "time limit reached";
-    case Ipopt::STOP_AT_TINY_STEP: return "stopped at a tiny step";
-    case Ipopt::LOCAL_INFEASIBILITY: return "locally infeasible";
-    case Ipopt::USER_REQUESTED_STOP: return "stopped by the callback";
-    case Ipopt::DIVERGING_ITERATES: return "diverging iterates";
-    case Ipopt::RESTORATION_FAILURE: return "restoration failed";
-    case Ipopt::ERROR_IN_STEP_COMPUTATION: return "error in step computation";
-    case Ipopt::INVALID_NUMBER_DETECTED: return "invalid number detected";
-    case Ipopt::INTERNAL_ERROR: return "Ipopt internal error";
-    default: return "Ipopt failure (" + std::to_string(static_cast<int>(s)) + ")";
+    case Ipopt::SUCCESS:
+      return "converged";
+    case Ipopt::STOP_AT_ACCEPTABLE_POINT:
+      return "acceptable";
+    case Ipopt::MAXITER_EXCEEDED:
+      return "maximum iterations reached";
+    case Ipopt::CPUTIME_EXCEEDED:
+      return "time limit reached";
+    case Ipopt::STOP_AT_TINY_STEP:
+      return "stopped at a tiny step";
+    case Ipopt::LOCAL_INFEASIBILITY:
+      return "locally infeasible";
+    case Ipopt::USER_REQUESTED_STOP:
+      return "stopped by the callback";
+    case Ipopt::DIVERGING_ITERATES:
+      return "diverging iterates";
+    case Ipopt::RESTORATION_FAILURE:
+      return "restoration failed";
+    case Ipopt::ERROR_IN_STEP_COMPUTATION:
+      return "error in step computation";
+    case Ipopt::INVALID_NUMBER_DETECTED:
+      return "invalid number detected";
+    case Ipopt::INTERNAL_ERROR:
+      return "Ipopt internal error";
+    default:
+      return "Ipopt failure (" + std::to_string(static_cast<int>(s)) + ")";
   }
 }
 
@@ -48,7 +61,8 @@ class MotionTNLP : public Ipopt::TNLP {
       : p_(p), x0_(x0), o_(o), warm_(warm), stall_(o.stall_iterations, o.stall_relative_change, o.stall_violation) {
     start_ = std::chrono::steady_clock::now();
   }
-  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h, IndexStyleEnum& style) override {
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
+                    IndexStyleEnum& style) override {
     n = p_.n_variables();
     m = p_.n_constraints();
     nnz_jac = p_.jacobian_nnz();
@@ -56,7 +70,8 @@ class MotionTNLP : public Ipopt::TNLP {
     style = C_STYLE;
     return true;
   }
-  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* xl, Ipopt::Number* xu, Ipopt::Index m, Ipopt::Number* gl, Ipopt::Number* gu) override {
+  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* xl, Ipopt::Number* xu, Ipopt::Index m, Ipopt::Number* gl,
+                       Ipopt::Number* gu) override {
     Eigen::VectorXd lo, hi;
     p_.variable_bounds(lo, hi);
     Eigen::Map<Eigen::VectorXd>(xl, n) = lo.cwiseMax(-kIpoptInfinity);
@@ -66,8 +81,8 @@ class MotionTNLP : public Ipopt::TNLP {
     Eigen::Map<Eigen::VectorXd>(gu, m) = hi.cwiseMin(kIpoptInfinity);
     return true;
   }
-  bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z, Ipopt::Number* zl, Ipopt::Number* zu, Ipopt::Index m,
-                          bool init_lambda, Ipopt::Number* lambda) override {
+  bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z, Ipopt::Number* zl,
+                          Ipopt::Number* zu, Ipopt::Index m, bool init_lambda, Ipopt::Number* lambda) override {
     if (init_x) Eigen::Map<Eigen::VectorXd>(x, n) = x0_;
     if (init_z || init_lambda) {
       if (!warm_ || warm_->z_lower.size() != n || warm_->lambda.size() != m) return false;
@@ -96,8 +111,8 @@ class MotionTNLP : public Ipopt::TNLP {
       Eigen::Map<Eigen::VectorXd>(g, m) = gv;
     });
   }
-  bool eval_jac_g(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Index nele, Ipopt::Index* iRow, Ipopt::Index* jCol,
-                  Ipopt::Number* values) override {
+  bool eval_jac_g(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Index nele, Ipopt::Index* iRow,
+                  Ipopt::Index* jCol, Ipopt::Number* values) override {
     if (!values) {
       std::vector<int> r, c;
       p_.jacobian_structure(r, c);
@@ -113,17 +128,18 @@ class MotionTNLP : public Ipopt::TNLP {
       Eigen::Map<Eigen::VectorXd>(values, nele) = v;
     });
   }
-  bool intermediate_callback(Ipopt::AlgorithmMode mode, Ipopt::Index iter, Ipopt::Number obj, Ipopt::Number inf_pr, Ipopt::Number inf_du,
-                             Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Index,
-                             const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Ipopt::Index iter, Ipopt::Number obj, Ipopt::Number inf_pr,
+                             Ipopt::Number inf_du, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
+                             Ipopt::Number, Ipopt::Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
     iterations_ = iter;
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     if (o_.callback && !o_.callback(IterationInfo{iter, obj, inf_pr, inf_du, t})) return false;
     return !stall_.update(mode == Ipopt::RegularMode, obj, inf_pr);
   }
-  void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number* zl, const Ipopt::Number* zu,
-                         Ipopt::Index m, const Ipopt::Number* g, const Ipopt::Number* lambda, Ipopt::Number obj, const Ipopt::IpoptData*,
-                         Ipopt::IpoptCalculatedQuantities*) override {
+  void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number* zl,
+                         const Ipopt::Number* zu, Ipopt::Index m, const Ipopt::Number* g, const Ipopt::Number* lambda,
+                         Ipopt::Number obj, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     result_.z_lower = Eigen::Map<const Eigen::VectorXd>(zl, n);
     result_.z_upper = Eigen::Map<const Eigen::VectorXd>(zu, n);
     result_.lambda = Eigen::Map<const Eigen::VectorXd>(lambda, m);
@@ -165,7 +181,8 @@ class MotionTNLP : public Ipopt::TNLP {
 inline SolveResult solve(MotionProblem& problem, const Eigen::VectorXd& x0, const SolverOptions& options = {},
                          const SolveResult* warm = nullptr) {
   if (x0.size() != problem.n_variables()) throw std::invalid_argument("solve: x0 has the wrong size");
-  static_cast<void>(StallRule(options.stall_iterations, options.stall_relative_change, options.stall_violation));  // throws on bad values
+  static_cast<void>(StallRule(options.stall_iterations, options.stall_relative_change,
+                              options.stall_violation));  // throws on bad values
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetStringValue("sb", "yes");
   app->Options()->SetIntegerValue("print_level", options.print_level);
@@ -183,16 +200,20 @@ inline SolveResult solve(MotionProblem& problem, const Eigen::VectorXd& x0, cons
     app->Options()->SetStringValue("mu_strategy", "monotone");
   }
   auto set = [](bool ok, const std::string& k) {
-    if (!ok) throw std::invalid_argument("solve: Ipopt rejected option '" + k + "' (unknown name, wrong type or out of range)");
+    if (!ok)
+      throw std::invalid_argument("solve: Ipopt rejected option '" + k +
+                                  "' (unknown name, wrong type or out of range)");
   };
   for (const auto& [k, v] : options.string_options) set(app->Options()->SetStringValue(k, v), k);
   for (const auto& [k, v] : options.numeric_options) set(app->Options()->SetNumericValue(k, v), k);
-  for (const auto& [k, v] : options.integer_options) {  // an integer for a real option (e.g. "bound_push": 1) is that real
+  for (const auto& [k, v] :
+       options.integer_options) {  // an integer for a real option (e.g. "bound_push": 1) is that real
     const Ipopt::SmartPtr<const Ipopt::RegisteredOption> reg = app->RegOptions()->GetOption(k);
     const bool real = Ipopt::IsValid(reg) && reg->Type() == Ipopt::OT_Number;
     set(real ? app->Options()->SetNumericValue(k, static_cast<double>(v)) : app->Options()->SetIntegerValue(k, v), k);
   }
-  if (app->Initialize() != Ipopt::Solve_Succeeded) throw std::runtime_error("solve: Ipopt failed to initialize (bad option?)");
+  if (app->Initialize() != Ipopt::Solve_Succeeded)
+    throw std::runtime_error("solve: Ipopt failed to initialize (bad option?)");
   detail::MotionTNLP* raw = new detail::MotionTNLP(problem, x0, options, warm);
   Ipopt::SmartPtr<Ipopt::TNLP> nlp = raw;
   const auto t0 = std::chrono::steady_clock::now();

@@ -38,7 +38,9 @@ struct MotionProblemSettings {
   IntervalPolynomial interval_polynomial = IntervalPolynomial::Taylor;
   double interval_equality_tolerance = 1e-3;  ///< |residual| bound of an equality row in interval mode
 
-  DecisionSettings decision() const { return {optimize_beta, beta_min, beta_max, beta_control_points, duration_min, duration_max}; }
+  DecisionSettings decision() const {
+    return {optimize_beta, beta_min, beta_max, beta_control_points, duration_min, duration_max};
+  }
   IntervalSettings interval() const { return {interval_pieces, interval_polynomial, interval_equality_tolerance}; }
 };
 
@@ -54,11 +56,13 @@ class MotionProblem {
 
   /// \param constant_torque coordinates held at `targets` by the force distribution (eq. 7)
   /// \param boundary per-coordinate end conditions (fixed / tied control points); empty for none
-  MotionProblem(const Model& model, std::vector<Contact> contacts, std::vector<std::string> constant_torque, Eigen::VectorXd targets,
-                MotionProblemSettings settings, std::vector<CoordinateConditions> boundary = {})
-      : settings_(checked(settings)), pipeline_(model, std::move(contacts), std::move(constant_torque), std::move(targets)),
-        X_(model.nv(), KnotVector::clamped_uniform(settings.degree, settings.n_ctrl), boundary, pipeline_.distribution().n_contacts(),
-           settings.decision()),
+  MotionProblem(const Model& model, std::vector<Contact> contacts, std::vector<std::string> constant_torque,
+                Eigen::VectorXd targets, MotionProblemSettings settings,
+                std::vector<CoordinateConditions> boundary = {})
+      : settings_(checked(settings)),
+        pipeline_(model, std::move(contacts), std::move(constant_torque), std::move(targets)),
+        X_(model.nv(), KnotVector::clamped_uniform(settings.degree, settings.n_ctrl), boundary,
+           pipeline_.distribution().n_contacts(), settings.decision()),
         grid_(X_, settings.nodes_per_span), interval_(X_, settings.interval()) {
     if (settings.velocity_limits) velocity_rows_ = velocity_bounds(X_.knots(), model.velocity_limit());
   }
@@ -112,7 +116,9 @@ class MotionProblem {
   double duration(const VectorX& x) const { return X_.duration(x); }
   VectorX beta(const VectorX& x) const { return X_.beta(x); }
   VectorX beta_at(const VectorX& x, double s) const { return X_.beta_at(x, s); }
-  SplineTrajectory trajectory(const VectorX& x) const { return SplineTrajectory(X_.knots(), control_points(x), duration(x)); }
+  SplineTrajectory trajectory(const VectorX& x) const {
+    return SplineTrajectory(X_.knots(), control_points(x), duration(x));
+  }
   VectorX pack(const Eigen::MatrixXd& P, const VectorX& beta, double T) const { return X_.pack(P, beta, T); }
   /// \brief Bounds of X (±inf where free).
   void variable_bounds(VectorX& lo, VectorX& hi) const { X_.bounds(model(), lo, hi); }
@@ -188,7 +194,8 @@ class MotionProblem {
   /// \brief Knot spans where some interval row comes within `margin` of its bounds (or beyond), on
   /// `points` + 1 times per span: where rows over pieces matter. Bounds are the optimization bounds.
   std::set<int> near_active_spans(const VectorX& x, double margin, int points = 20) const {
-    return near_active_spans(x, [margin](const std::string&) { return margin; }, points);
+    return near_active_spans(
+        x, [margin](const std::string&) { return margin; }, points);
   }
   /// \brief The same with a margin per term (in its rows' units); a negative margin leaves the term out.
   std::set<int> near_active_spans(const VectorX& x, const TermValue& margin, int points = 20) const {
@@ -197,13 +204,16 @@ class MotionProblem {
   /// \brief Halves every piece whose truncation exceeds `tolerance` (up to `max_per_span` pieces per knot
   /// span); returns how many were split. The rows change: re-solve from x afterwards.
   int refine_intervals(const VectorX& x, double tolerance, int max_per_span = 16, std::vector<int>* parent = nullptr) {
-    return refine_intervals(x, [tolerance](const std::string&) { return tolerance; }, max_per_span, parent);
+    return refine_intervals(
+        x, [tolerance](const std::string&) { return tolerance; }, max_per_span, parent);
   }
   /// \brief The same with a tolerance per term (in its rows' units).
-  int refine_intervals(const VectorX& x, const TermValue& tolerance, int max_per_span = 16, std::vector<int>* parent = nullptr) {
+  int refine_intervals(const VectorX& x, const TermValue& tolerance, int max_per_span = 16,
+                       std::vector<int>* parent = nullptr) {
     const auto tr = interval_truncation(x);
     const int split = interval_.halve(
-        X_.knots(), [&](int p) { return p < static_cast<int>(tr.size()) && !within(tr[p], tolerance); }, max_per_span, parent);
+        X_.knots(), [&](int p) { return p < static_cast<int>(tr.size()) && !within(tr[p], tolerance); }, max_per_span,
+        parent);
     if (split) layout_valid_ = false;
     return split;
   }
@@ -223,7 +233,8 @@ class MotionProblem {
 
   void build_layout() {
     if (layout_valid_) return;
-    layout_ = RowLayout::build(terms_, grid_, interval_.pieces(), interval_.spans(), X_, velocity_rows_, settings_.interval_equality_tolerance);
+    layout_ = RowLayout::build(terms_, grid_, interval_.pieces(), interval_.spans(), X_, velocity_rows_,
+                               settings_.interval_equality_tolerance);
     interval_.prepare(layout_, X_);
     g_.setZero(layout_.n_rows);
     jac_.setZero(static_cast<Eigen::Index>(layout_.jac_rows.size()));
@@ -248,14 +259,16 @@ class MotionProblem {
     const ProblemParts pp = parts();
     const int ns = n_samples(), np = static_cast<int>(layout_.piece_row0.size());
     const int nthreads = std::min(settings_.threads, ns + np);
-    while (static_cast<int>(workspaces_.size()) < nthreads) workspaces_.push_back(std::make_unique<Workspace>(pipeline_));
+    while (static_cast<int>(workspaces_.size()) < nthreads)
+      workspaces_.push_back(std::make_unique<Workspace>(pipeline_));
     std::vector<VectorX> sample_cost(ns), sample_cost_grad(ns);
     std::vector<std::string> errors(nthreads);
     auto work = [&](int tid) {
       try {
         for (int k = tid; k < ns + np; k += nthreads) {
           if (k < ns) evaluate_sample(k, m, derivatives, workspaces_[tid]->sample, sample_cost[k], sample_cost_grad[k]);
-          else interval_.evaluate(k - ns, pp, m, derivatives, workspaces_[tid]->sample, workspaces_[tid]->piece, g_, jac_);
+          else
+            interval_.evaluate(k - ns, pp, m, derivatives, workspaces_[tid]->sample, workspaces_[tid]->piece, g_, jac_);
         }
       } catch (const std::exception& e) {
         errors[tid] = e.what();
@@ -279,7 +292,8 @@ class MotionProblem {
     for (int k = 0; k < ns; ++k) {
       integrand_values_ += sample_cost[k];
       if (derivatives)
-        for (std::size_t i = 0; i < layout_.sample_vars[k].size(); ++i) grad_[layout_.sample_vars[k][i]] += sample_cost_grad[k][i];
+        for (std::size_t i = 0; i < layout_.sample_vars[k].size(); ++i)
+          grad_[layout_.sample_vars[k][i]] += sample_cost_grad[k][i];
     }
     cost_terms_.clear();
     for (std::size_t t = 0; t < terms_.integrands.size(); ++t)
@@ -303,21 +317,25 @@ class MotionProblem {
     // Linear rows: A [p; T] with p the control points flattened coordinate-major.
     if (velocity_rows_.A.rows()) {
       VectorX z(param.n_coordinates() * param.n_ctrl() + 1);
-      for (int j = 0; j < param.n_coordinates(); ++j) z.segment(j * param.n_ctrl(), param.n_ctrl()) = m.P.row(j).transpose();
+      for (int j = 0; j < param.n_coordinates(); ++j)
+        z.segment(j * param.n_ctrl(), param.n_ctrl()) = m.P.row(j).transpose();
       z[z.size() - 1] = m.T;
       g_.tail(velocity_rows_.A.rows()) = velocity_rows_.A * z;
       if (derivatives)
-        for (std::size_t e = 0; e < layout_.linear_entries.size(); ++e) jac_[layout_.linear_nnz0 + static_cast<int>(e)] = layout_.linear_entries[e];
+        for (std::size_t e = 0; e < layout_.linear_entries.size(); ++e)
+          jac_[layout_.linear_nnz0 + static_cast<int>(e)] = layout_.linear_entries[e];
     }
     cached_ok_ = true;
   }
 
   /// Sample k's rows into g (and its Jacobian block); its cost T w_k L and gradient into cost, cost_grad.
-  void evaluate_sample(int k, const Motion& m, bool derivatives, SamplePipeline::Workspace& ws, VectorX& cost, VectorX& cost_grad) {
+  void evaluate_sample(int k, const Motion& m, bool derivatives, SamplePipeline::Workspace& ws, VectorX& cost,
+                       VectorX& cost_grad) {
     const Point& pt = grid_.points[k];
     const int rows = layout_.sample_rows[k];
     const std::vector<int>& vars = layout_.sample_vars[k];
-    pipeline_.rows(PointRequest{pt, k, grid_.first(k), grid_.last(k), layout_.sample_terms[k], true, vars, derivatives}, m, terms_, X_, ws);
+    pipeline_.rows(PointRequest{pt, k, grid_.first(k), grid_.last(k), layout_.sample_terms[k], true, vars, derivatives},
+                   m, terms_, X_, ws);
     g_.segment(layout_.sample_row0[k], rows) = ws.y.head(rows);
     cost = m.T * pt.w * ws.integrand;
     if (!derivatives) return;

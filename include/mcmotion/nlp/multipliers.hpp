@@ -19,7 +19,8 @@ namespace nlp {
 /// \brief A warm start for another problem from a solution `from` of a problem with rows `from_keys`
 /// (MotionProblem::row_keys): x and the bound multipliers as they are, each constraint multiplier of the
 /// row with the same key in `to_keys`, 0 for a row `from` did not have.
-inline SolveResult carry_multipliers(const SolveResult& from, const std::vector<std::string>& from_keys, const std::vector<std::string>& to_keys) {
+inline SolveResult carry_multipliers(const SolveResult& from, const std::vector<std::string>& from_keys,
+                                     const std::vector<std::string>& to_keys) {
   if (from.lambda.size() != static_cast<Eigen::Index>(from_keys.size()))
     throw std::invalid_argument("carry_multipliers: the keys do not match the solution's constraint multipliers");
   std::map<std::string, double> by_key;
@@ -38,7 +39,8 @@ inline SolveResult carry_multipliers(const SolveResult& from, const std::vector<
 /// Grid rows and linear rows keep theirs; the rows of a halved piece start from half of their parent's;
 /// new rows from 0. Without multipliers in `from` (another size), the constraint multipliers are 0.
 inline SolveResult carry_through_refinement(const SolveResult& from, const std::vector<RowInfo>& old_rows,
-                                            const std::vector<RowInfo>& new_rows, const std::vector<int>& parent, int n_linear) {
+                                            const std::vector<RowInfo>& new_rows, const std::vector<int>& parent,
+                                            int n_linear) {
   using Key = std::tuple<int, int, int, int, int>;  // term, sample, row, piece, coefficient
   const bool have = from.lambda.size() == static_cast<Eigen::Index>(old_rows.size()) + n_linear;
   std::map<Key, double> old;

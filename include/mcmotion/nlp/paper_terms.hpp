@@ -16,11 +16,11 @@ namespace nlp {
 
 struct PaperTerms {
   double torque_weight = 1e-2, jerk_weight = 1e-5, duration_weight = 4.0;  ///< eq. 14's a, b, c
-  double unilateral_epsilon = 1.0;   ///< N, minimum normal force
+  double unilateral_epsilon = 1.0;                                         ///< N, minimum normal force
   double friction_scale = 0.0;       ///< N, scale of the friction rows (0: the model's weight)
   double torque_limit_margin = 0.0;  ///< samples keep |Γ| ≤ (1 − margin) · limit (between samples: see the report)
-  bool placement_every_node = false; ///< contact placement at every Gauss node (else the middle one of each span)
-  bool placement_at_ends = false;    ///< also at s = 0 and s = 1 (leave off when the end postures are fixed)
+  bool placement_every_node = false;  ///< contact placement at every Gauss node (else the middle one of each span)
+  bool placement_at_ends = false;     ///< also at s = 0 and s = 1 (leave off when the end postures are fixed)
   /// > 0: at the other Gauss nodes the placement residuals stay within ±this (m, rad): ContactPlacementBand
   double placement_band = 0.0;
   Evaluation evaluation = Evaluation::Grid;  ///< how the friction and torque-limit terms are imposed
@@ -44,21 +44,26 @@ inline void add_paper_terms(MotionProblem& p, const PaperTerms& s) {
   p.add_integrand(std::make_shared<TorqueSquaredIntegrand>(actuated_coordinates, s.torque_weight));
   p.add_trajectory_cost(std::make_shared<JerkCost>(p.knots(), s.jerk_weight));
   p.add_trajectory_cost(std::make_shared<DurationCost>(s.duration_weight));
-  p.add_constraint(std::make_shared<ContactPlacementConstraint>(p.contacts(), s.placement_every_node, s.placement_at_ends));
+  p.add_constraint(
+      std::make_shared<ContactPlacementConstraint>(p.contacts(), s.placement_every_node, s.placement_at_ends));
   if (s.placement_band > 0.0 && !s.placement_every_node && p.settings().nodes_per_span > 1)
     p.add_constraint(std::make_shared<ContactPlacementBand>(p.contacts(), s.placement_band));
   const double weight = scalar_value(model.total_mass()) * model.gravity().linear.norm();
-  p.add_constraint(std::make_shared<FrictionConstraint>(fd, s.unilateral_epsilon, s.friction_scale > 0.0 ? s.friction_scale : std::max(weight, 1e-12)),
+  p.add_constraint(std::make_shared<FrictionConstraint>(
+                       fd, s.unilateral_epsilon, s.friction_scale > 0.0 ? s.friction_scale : std::max(weight, 1e-12)),
                    s.evaluation);
   const std::vector<int> limited = fd.torque_limited_coordinates(model);
-  if (!limited.empty()) p.add_constraint(std::make_shared<TorqueLimitConstraint>(model, limited, s.torque_limit_margin), s.evaluation);
+  if (!limited.empty())
+    p.add_constraint(std::make_shared<TorqueLimitConstraint>(model, limited, s.torque_limit_margin), s.evaluation);
 }
 
 /// \brief A MotionProblem with the paper's terms (arguments as MotionProblem's).
-inline MotionProblem make_paper_problem(const Model& model, std::vector<Contact> contacts, std::vector<std::string> constant_torque,
-                                        Eigen::VectorXd targets, const PaperProblemSettings& settings,
+inline MotionProblem make_paper_problem(const Model& model, std::vector<Contact> contacts,
+                                        std::vector<std::string> constant_torque, Eigen::VectorXd targets,
+                                        const PaperProblemSettings& settings,
                                         std::vector<CoordinateConditions> boundary = {}) {
-  MotionProblem p(model, std::move(contacts), std::move(constant_torque), std::move(targets), settings, std::move(boundary));
+  MotionProblem p(model, std::move(contacts), std::move(constant_torque), std::move(targets), settings,
+                  std::move(boundary));
   add_paper_terms(p, settings);
   return p;
 }

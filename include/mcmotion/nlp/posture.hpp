@@ -31,10 +31,10 @@ struct StaticBalance {
 
 struct PostureOptions {
   int max_iterations = 200;
-  double tolerance = 1e-10;        ///< on the largest residual
-  double regularization = 1e-3;    ///< weight of |q - q_reference|^2 (scaled by min(1, |r|^2))
+  double tolerance = 1e-10;      ///< on the largest residual
+  double regularization = 1e-3;  ///< weight of |q - q_reference|^2 (scaled by min(1, |r|^2))
   bool respect_limits = true;
-  std::vector<std::string> fixed;  ///< coordinates that must not move
+  std::vector<std::string> fixed;        ///< coordinates that must not move
   std::optional<StaticBalance> balance;  ///< also held at rest by the supports (hinge rows, see StaticBalance)
 };
 
@@ -51,7 +51,8 @@ struct PostureResult {
 inline PostureResult solve_posture(const Model& model, const std::vector<Contact>& targets, const Eigen::VectorXd& q0,
                                    const Eigen::VectorXd& q_reference, const PostureOptions& opt = {}) {
   const int nv = model.nv();
-  if (q0.size() != nv || q_reference.size() != nv) throw std::invalid_argument("solve_posture: q0 or q_reference has the wrong size");
+  if (q0.size() != nv || q_reference.size() != nv)
+    throw std::invalid_argument("solve_posture: q0 or q_reference has the wrong size");
   if (targets.empty()) throw std::invalid_argument("solve_posture: no target");
   std::vector<bool> movable(nv, true);
   for (const auto& f : opt.fixed) movable[model.idx_v(f)] = false;
@@ -79,7 +80,8 @@ inline PostureResult solve_posture(const Model& model, const std::vector<Contact
     beta = b.beta.size() ? b.beta : Eigen::VectorXd::Ones(fd->n_contacts());
     gamma_e = b.targets.size() ? b.targets : Eigen::VectorXd::Zero(fd->n_constant_torque());
     if (beta.size() != fd->n_contacts() || gamma_e.size() != fd->n_constant_torque())
-      throw std::invalid_argument("solve_posture: balance needs one beta per contact and one target per constant-torque joint");
+      throw std::invalid_argument(
+          "solve_posture: balance needs one beta per contact and one target per constant-torque joint");
     scale = b.force_scale > 0.0 ? b.force_scale : model.total_mass() * model.gravity().linear.norm();
     if (b.torque_limits) limited = fd->torque_limited_coordinates(model);
     nr += 2 * fd->n_points() + static_cast<int>(limited.size());
@@ -113,7 +115,9 @@ inline PostureResult solve_posture(const Model& model, const std::vector<Contact
       r[k++] = hinge(S(lim) - (dd->tau[j] < S(0) ? S(-dd->tau[j]) : dd->tau[j])) / lim;
     }
   };
-  auto residual = [&](const Eigen::VectorXd& q, Eigen::VectorXd& r) { stack(model, d, q, targets, fd.get(), fdd.get(), r); };
+  auto residual = [&](const Eigen::VectorXd& q, Eigen::VectorXd& r) {
+    stack(model, d, q, targets, fd.get(), fdd.get(), r);
+  };
   auto jacobian = [&](const Eigen::VectorXd& q, Eigen::MatrixXd& J) {
     Eigen::Matrix<Jet, Eigen::Dynamic, 1> qj(nv), rj(nr);
     for (int c0 = 0; c0 < nv; c0 += kJetWidth) {
@@ -135,7 +139,9 @@ inline PostureResult solve_posture(const Model& model, const std::vector<Contact
   Eigen::MatrixXd J(nr, nv);
   // The pull towards q_reference fades with the residual, so that the targets are met exactly.
   double w = opt.regularization;
-  auto merit = [&](const Eigen::VectorXd& q, const Eigen::VectorXd& rr) { return rr.squaredNorm() + w * (q - q_reference).squaredNorm(); };
+  auto merit = [&](const Eigen::VectorXd& q, const Eigen::VectorXd& rr) {
+    return rr.squaredNorm() + w * (q - q_reference).squaredNorm();
+  };
   residual(res.q, r);
   double lambda = 1e-3;
   for (res.iterations = 0; res.iterations < opt.max_iterations; ++res.iterations) {
@@ -184,9 +190,11 @@ inline PostureResult solve_posture(const Model& model, const std::vector<Contact
   res.max_residual = r.cwiseAbs().maxCoeff();
   res.converged = res.max_residual < std::max(opt.tolerance, 1e-8);
   if (!res.converged)
-    res.message = std::string(r.head(n_place).cwiseAbs().maxCoeff() >= std::max(opt.tolerance, 1e-8) ? "targets not reached"
-                                                                                                     : "not statically balanced") +
-                  ": largest residual " + std::to_string(res.max_residual) + " after " + std::to_string(res.iterations) +
+    res.message = std::string(r.head(n_place).cwiseAbs().maxCoeff() >= std::max(opt.tolerance, 1e-8)
+                                  ? "targets not reached"
+                                  : "not statically balanced") +
+                  ": largest residual " + std::to_string(res.max_residual) + " after " +
+                  std::to_string(res.iterations) +
                   " iterations (limits, unreachable targets or no balanced posture nearby)";
   return res;
 }

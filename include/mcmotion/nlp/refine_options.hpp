@@ -20,7 +20,9 @@ struct RefineOptions {
   /// beside torques in N·m. A negative focus margin for a term: its rows never call for pieces.
   std::map<std::string, double> term_truncation_tolerance, term_focus_margin;
 
-  double truncation_for(const std::string& term) const { return lookup(term_truncation_tolerance, term, truncation_tolerance); }
+  double truncation_for(const std::string& term) const {
+    return lookup(term_truncation_tolerance, term, truncation_tolerance);
+  }
   double focus_for(const std::string& term) const { return lookup(term_focus_margin, term, focus_margin); }
   /// The two as callables for MotionProblem (they refer to these options: use them while the options live).
   TermValue truncation() const {

@@ -14,7 +14,7 @@ namespace nlp {
 
 struct ConstraintEntry {
   std::string term, row;
-  double s = 0.0;          ///< normalized time
+  double s = 0.0;  ///< normalized time
   double value = 0.0, lower = 0.0, upper = 0.0;
   double violation = 0.0;  ///< > 0 when outside the bounds
 };
@@ -25,15 +25,15 @@ struct ConstraintReport {
   double max_violation = 0.0;
   std::string worst_term;
   int grid_points = 0;
-  std::vector<std::string> failures;    ///< times where the force distribution failed
+  std::vector<std::string> failures;  ///< times where the force distribution failed
 
   std::string summary() const {
     std::ostringstream os;
     os << "max violation " << max_violation << " on " << grid_points << " points";
     if (!worst_term.empty()) os << " (" << worst_term << ")";
     for (const auto& e : worst)
-      os << "\n  " << e.term << ": worst " << e.row << " at s = " << e.s << ": value " << e.value << " in [" << e.lower << ", "
-         << e.upper << "], violation " << e.violation;
+      os << "\n  " << e.term << ": worst " << e.row << " at s = " << e.s << ": value " << e.value << " in [" << e.lower
+         << ", " << e.upper << "], violation " << e.violation;
     for (const auto& f : failures) os << "\n  failure: " << f;
     return os.str();
   }
@@ -70,7 +70,8 @@ inline ConstraintReport check_constraints(const MotionProblem& p, const Eigen::V
           seen[t] = true;
         }
         if (v > -active_tolerance && active_seen.insert({static_cast<int>(t), r}).second)
-          rep.active.push_back(ConstraintEntry{p.terms()[t]->name(), p.terms()[t]->row_label(r), s, val[r], lo[r], hi[r], std::max(v, 0.0)});
+          rep.active.push_back(ConstraintEntry{p.terms()[t]->name(), p.terms()[t]->row_label(r), s, val[r], lo[r],
+                                               hi[r], std::max(v, 0.0)});
       }
     }
   }

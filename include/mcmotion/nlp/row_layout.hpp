@@ -48,7 +48,7 @@ struct RowLayout {
   // Samples
   std::vector<std::vector<int>> sample_terms;  ///< per sample: the terms with grid rows there
   std::vector<int> sample_rows, sample_row0, sample_nnz0;
-  std::vector<std::vector<int>> sample_vars;   ///< local variables of each sample
+  std::vector<std::vector<int>> sample_vars;  ///< local variables of each sample
   // Pieces
   std::vector<int> interval_terms;  ///< terms imposed over pieces
   int piece_rows = 0;               ///< interval rows per piece before the Bernstein expansion
@@ -98,8 +98,9 @@ struct RowLayout {
       for (int k = 1; k + 1 < ns; ++k) everywhere = everywhere && terms.constraints[t]->active(grid.info(k));
       everywhere = everywhere || terms.constraints[t]->holds_everywhere();
       if (!everywhere)
-        throw std::invalid_argument("motion problem: term '" + terms.constraints[t]->name() +
-                                    "' is imposed at some samples only (e.g. an end posture); it has no interval evaluation");
+        throw std::invalid_argument(
+            "motion problem: term '" + terms.constraints[t]->name() +
+            "' is imposed at some samples only (e.g. an end posture); it has no interval evaluation");
       L.interval_terms.push_back(t);
     }
     for (int t : L.interval_terms) L.piece_rows += terms.constraints[t]->dim();
@@ -174,9 +175,9 @@ struct RowLayout {
     std::vector<std::string> out;
     out.reserve(static_cast<std::size_t>(n_rows));
     for (const auto& ri : rows)
-      out.push_back(std::to_string(ri.term) + " " + terms.constraints[ri.term]->name() + " | " + std::to_string(ri.sample) + " " +
-                    std::to_string(ri.piece) + " " + std::to_string(ri.coefficient) + " | " +
-                    terms.constraints[ri.term]->row_label(ri.row));
+      out.push_back(std::to_string(ri.term) + " " + terms.constraints[ri.term]->name() + " | " +
+                    std::to_string(ri.sample) + " " + std::to_string(ri.piece) + " " + std::to_string(ri.coefficient) +
+                    " | " + terms.constraints[ri.term]->row_label(ri.row));
     for (int i = 0; i < n_linear_rows(); ++i) out.push_back("linear | " + std::to_string(i));
     return out;
   }

@@ -23,7 +23,8 @@ struct SampleGrid {
     points.push_back(make_point(X, 0.0));
     for (int sp : knots.spans()) {
       const double lo = knots[sp], h = knots[sp + 1] - lo;
-      for (int k = 0; k < gl.nodes.size(); ++k) points.push_back(make_point(X, lo + h * gl.nodes[k], h * gl.weights[k], k));
+      for (int k = 0; k < gl.nodes.size(); ++k)
+        points.push_back(make_point(X, lo + h * gl.nodes[k], h * gl.weights[k], k));
     }
     points.push_back(make_point(X, 1.0));
     for (const auto& p : points) span.push_back(knots.span(p.s));

@@ -106,10 +106,12 @@ class SamplePipeline {
   };
 
   /// \param constant_torque coordinates held at `targets` by the force distribution (eq. 7)
-  SamplePipeline(const Model& model, std::vector<Contact> contacts, std::vector<std::string> constant_torque, Eigen::VectorXd targets)
+  SamplePipeline(const Model& model, std::vector<Contact> contacts, std::vector<std::string> constant_torque,
+                 Eigen::VectorXd targets)
       : model_(model), model_j_(model.cast<Jet>()), model_t_(model.cast<TaylorJet>()), contacts_(std::move(contacts)),
         constant_(std::move(constant_torque)), targets_(std::move(targets)), distribution_(model, contacts_, constant_),
-        distribution_j_(model_j_, cast_contacts<Jet>(contacts_), constant_), distribution_t_(model_t_, cast_contacts<TaylorJet>(contacts_), constant_) {
+        distribution_j_(model_j_, cast_contacts<Jet>(contacts_), constant_),
+        distribution_t_(model_t_, cast_contacts<TaylorJet>(contacts_), constant_) {
     if (targets_.size() != distribution_.n_constant_torque())
       throw std::invalid_argument("motion problem: " + std::to_string(targets_.size()) + " target torques for " +
                                   std::to_string(distribution_.n_constant_torque()) + " constant-torque joints");
@@ -124,7 +126,8 @@ class SamplePipeline {
 
   /// \brief The rows of `r.terms` at a point: values into ws.y (with `with_cost`, the integrand sum as
   /// the last row and the weighted integrands in ws.integrand); with derivatives, ws.dX = ∂y/∂(r.vars).
-  void rows(const PointRequest& r, const Motion& m, const TermSet& terms, const DecisionVector& X, Workspace& ws) const {
+  void rows(const PointRequest& r, const Motion& m, const TermSet& terms, const DecisionVector& X,
+            Workspace& ws) const {
     const Point& pt = r.point;
     const Eigen::VectorXd bt = X.beta_of(m.beta, pt.beta_weights);  // β of each contact at this point
     spline_state(pt, m, ws.q, ws.v, ws.a);
@@ -132,12 +135,15 @@ class SamplePipeline {
     for (int t : r.terms) rows += terms.constraints[t]->dim();
     const int nrows = rows + (r.with_cost ? 1 : 0);
     const auto where = [&] {
-      return (r.sample >= 0 ? "sample " + std::to_string(r.sample) : std::string("point")) + " (s = " + std::to_string(pt.s) + "): ";
+      return (r.sample >= 0 ? "sample " + std::to_string(r.sample) : std::string("point")) +
+             " (s = " + std::to_string(pt.s) + "): ";
     };
-    if (!distribution_.compute(model_, ws.data, ws.q, ws.v, ws.a, bt, targets_, ws.fdd)) throw EvaluationError(where() + ws.fdd.message);
+    if (!distribution_.compute(model_, ws.data, ws.q, ws.v, ws.a, bt, targets_, ws.fdd))
+      throw EvaluationError(where() + ws.fdd.message);
     ws.y.resize(nrows);
     {
-      const SampleView<double> view{model_, ws.data, distribution_, ws.fdd, ws.q, ws.v, ws.a, pt.s, r.sample, r.first, r.last};
+      const SampleView<double> view{model_, ws.data, distribution_, ws.fdd,  ws.q,  ws.v,
+                                    ws.a,   pt.s,    r.sample,      r.first, r.last};
       constraint_rows(terms, r.terms, view, ws.y);
       if (r.with_cost) ws.y[rows] = integrand_sum(terms, view, &ws.integrand);
     }
@@ -179,8 +185,8 @@ class SamplePipeline {
   /// (rnea_derivatives.hpp): each direction seeds D with its column of ∂D/∂q, ∂D/∂q̇ or M, so the Jet passes
   /// never run the RNEA, and chunks without q directions take the kinematics from the double pass.
   template <typename Where>
-  void differentiate(const PointRequest& r, const Eigen::VectorXd& bt, int nrows, int rows, const TermSet& terms, Workspace& ws,
-                     const Where& where) const {
+  void differentiate(const PointRequest& r, const Eigen::VectorXd& bt, int nrows, int rows, const TermSet& terms,
+                     Workspace& ws, const Where& where) const {
     const int nv = model_.nv(), nc = distribution_.n_contacts();
     compute_rnea_derivatives(model_, ws.data, ws.q, ws.v, ws.a, ws.rd);
     const int nz = 3 * nv + nc;
@@ -219,11 +225,13 @@ class SamplePipeline {
       }
       // Ω was checked by the double solve at this point; the Jet passes skip the test.
       const bool moves_beta = z0 + kJetWidth > 3 * nv;
-      const bool ok = z0 < nv || moves_beta
-                          ? distribution_j_.solve_from_effects(model_j_, ws.data_j, ws.Dj, ws.betaj, ws.targets_j, ws.fdd_j, false)
-                          : distribution_j_.solve_along_dynamics(model_j_, ws.data_j, ws.Dj, ws.betaj, ws.fdd, ws.fdd_j);
+      const bool ok =
+          z0 < nv || moves_beta
+              ? distribution_j_.solve_from_effects(model_j_, ws.data_j, ws.Dj, ws.betaj, ws.targets_j, ws.fdd_j, false)
+              : distribution_j_.solve_along_dynamics(model_j_, ws.data_j, ws.Dj, ws.betaj, ws.fdd, ws.fdd_j);
       if (!ok) throw EvaluationError(where() + ws.fdd_j.message);
-      const SampleView<Jet> view{model_j_, ws.data_j, distribution_j_, ws.fdd_j, ws.qj, ws.vj, ws.aj, r.point.s, r.sample, r.first, r.last};
+      const SampleView<Jet> view{model_j_, ws.data_j, distribution_j_, ws.fdd_j, ws.qj, ws.vj,
+                                 ws.aj,    r.point.s, r.sample,        r.first,  r.last};
       constraint_rows(terms, r.terms, view, ws.yj);
       if (r.with_cost) ws.yj[rows] = integrand_sum(terms, view);
       for (int d = 0; d < kJetWidth && z0 + d < nz; ++d)
@@ -232,7 +240,8 @@ class SamplePipeline {
   }
 
   /// ws.dX = ∂y/∂X (local columns) from ws.dy (the chain rule of the file comment).
-  void chain_to_decision_vector(const PointRequest& r, const Motion& m, const DecisionVector& X, int nrows, Workspace& ws) const {
+  void chain_to_decision_vector(const PointRequest& r, const Motion& m, const DecisionVector& X, int nrows,
+                                Workspace& ws) const {
     const int nv = model_.nv(), nc = distribution_.n_contacts(), K1 = static_cast<int>(r.point.basis.d.cols());
     const BasisValues<double>& b = r.point.basis;
     const double T = m.T;
@@ -241,14 +250,16 @@ class SamplePipeline {
       for (int i = 0; i < K1; ++i) {
         const int v = X.parameterization().variable(j, b.first + i);
         if (v < 0) continue;
-        ws.dX.col(DecisionVector::local_column(r.vars, v)) +=
-            ws.dy.col(j) * b.d(0, i) + ws.dy.col(nv + j) * (b.d(1, i) / T) + ws.dy.col(2 * nv + j) * (b.d(2, i) / (T * T));
+        ws.dX.col(DecisionVector::local_column(r.vars, v)) += ws.dy.col(j) * b.d(0, i) +
+                                                              ws.dy.col(nv + j) * (b.d(1, i) / T) +
+                                                              ws.dy.col(2 * nv + j) * (b.d(2, i) / (T * T));
       }
     if (X.n_beta_variables())
       for (int c = 0; c < nc; ++c)
         for (int i = 0; i < X.n_beta_control_points(); ++i)
           if (r.point.beta_weights[i] != 0.0)
-            ws.dX.col(DecisionVector::local_column(r.vars, X.beta_index(c, i))) += r.point.beta_weights[i] * ws.dy.col(3 * nv + c);
+            ws.dX.col(DecisionVector::local_column(r.vars, X.beta_index(c, i))) +=
+                r.point.beta_weights[i] * ws.dy.col(3 * nv + c);
     ws.dX.col(DecisionVector::local_column(r.vars, X.duration_index())) -=
         (ws.dy.middleCols(nv, nv) * ws.v + 2.0 * ws.dy.middleCols(2 * nv, nv) * ws.a) / T;
   }

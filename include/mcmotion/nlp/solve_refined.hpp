@@ -51,7 +51,8 @@ inline SolveResult solve_refined(MotionProblem& problem, const Eigen::VectorXd& 
     }
     if (!changed) changed = problem.refine_intervals(r.x, refine.truncation(), 16, &parent) > 0;
     if (!changed) break;
-    const SolveResult start = carry_through_refinement(r, old_rows, problem.row_info(), parent, problem.n_linear_rows());
+    const SolveResult start =
+        carry_through_refinement(r, old_rows, problem.row_info(), parent, problem.n_linear_rows());
     const int rounds = r.refinements + 1, iterations = r.iterations;
     const double seconds = r.seconds;
     r = solve(problem, r.x, options, have ? &start : nullptr);
@@ -73,7 +74,8 @@ inline SolveResult solve_refined(MotionProblem& problem, const Eigen::VectorXd& 
   if (refine.focus_margin >= 0.0) {
     int missing = 0;
     for (int sp : problem.near_active_spans(r.x, refine.focus())) missing += !problem.interval_spans().count(sp);
-    if (missing) r.interval_gaps += (above ? "; " : "") + std::to_string(missing) + " nearly active knot span(s) without pieces";
+    if (missing)
+      r.interval_gaps += (above ? "; " : "") + std::to_string(missing) + " nearly active knot span(s) without pieces";
   }
   return r;
 }

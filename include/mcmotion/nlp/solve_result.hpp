@@ -43,10 +43,10 @@ struct SolveResult {
   double seconds = 0.0;
   double cost = 0.0;
   std::vector<NamedValue> cost_terms;  ///< MotionProblem::cost_terms at x
-  double max_violation = 0.0;  ///< at the returned X on the optimization samples
-  double max_truncation = 0.0; ///< interval mode: largest truncation of the interval rows at X (solve_refined)
+  double max_violation = 0.0;          ///< at the returned X on the optimization samples
+  double max_truncation = 0.0;         ///< interval mode: largest truncation of the interval rows at X (solve_refined)
   std::map<std::string, double> term_truncation;  ///< the same per interval term, in its rows' units
-  int refinements = 0;         ///< interval mode: re-solves after splitting pieces (solve_refined)
+  int refinements = 0;                            ///< interval mode: re-solves after splitting pieces (solve_refined)
   /// interval mode (solve_refined): empty when every piece's truncation is within the tolerance and every
   /// knot span where an interval row is nearly active has pieces; otherwise what is left uncovered (the
   /// refinement rounds ran out)

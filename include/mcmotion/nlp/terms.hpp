@@ -54,8 +54,8 @@ struct SampleView {
   const ForceDistributionTpl<Scalar>& distribution;
   const ForceDistributionDataTpl<Scalar>& forces;  ///< forces and Γ (forces.tau)
   const VectorX &q, &v, &a;
-  double s;     ///< normalized time of the sample
-  int sample;   ///< its index
+  double s;          ///< normalized time of the sample
+  int sample;        ///< its index
   bool first, last;  ///< s = 0, s = 1
 };
 
@@ -64,7 +64,7 @@ struct SampleInfo {
   double s;
   int index;
   bool first, last;
-  int node;            ///< index of the Gauss node within its knot span (-1 at the ends)
+  int node;  ///< index of the Gauss node within its knot span (-1 at the ends)
   int nodes_per_span;
 };
 
@@ -93,7 +93,8 @@ class ConstraintTerm {
   virtual void calc(const SampleView<double>& view, Eigen::Ref<Eigen::VectorXd> out) const = 0;
   virtual void calc(const SampleView<Jet>& view, Eigen::Ref<Eigen::Matrix<Jet, Eigen::Dynamic, 1>> out) const = 0;
   /// On a piece: `view` holds Taylor polynomials in τ (view.s is the piece centre).
-  virtual void calc(const SampleView<TaylorJet>& view, Eigen::Ref<Eigen::Matrix<TaylorJet, Eigen::Dynamic, 1>> out) const = 0;
+  virtual void calc(const SampleView<TaylorJet>& view,
+                    Eigen::Ref<Eigen::Matrix<TaylorJet, Eigen::Dynamic, 1>> out) const = 0;
 };
 
 /// \brief Implements both calc overloads from `template <typename S> void compute(view, out) const`.
@@ -106,7 +107,8 @@ class ConstraintTermT : public ConstraintTerm {
   void calc(const SampleView<Jet>& view, Eigen::Ref<Eigen::Matrix<Jet, Eigen::Dynamic, 1>> out) const final {
     static_cast<const Derived*>(this)->compute(view, out);
   }
-  void calc(const SampleView<TaylorJet>& view, Eigen::Ref<Eigen::Matrix<TaylorJet, Eigen::Dynamic, 1>> out) const final {
+  void calc(const SampleView<TaylorJet>& view,
+            Eigen::Ref<Eigen::Matrix<TaylorJet, Eigen::Dynamic, 1>> out) const final {
     static_cast<const Derived*>(this)->compute(view, out);
   }
 };
@@ -132,7 +134,8 @@ class IntegrandTermT : public IntegrandTerm {
 /// \brief Σ_j Γ_j² over the given coordinates (eq. 14's first term, weight a).
 class TorqueSquaredIntegrand : public IntegrandTermT<TorqueSquaredIntegrand> {
  public:
-  TorqueSquaredIntegrand(std::vector<int> coordinates, double weight) : coords_(std::move(coordinates)), weight_(weight) {}
+  TorqueSquaredIntegrand(std::vector<int> coordinates, double weight)
+      : coords_(std::move(coordinates)), weight_(weight) {}
   std::string name() const override { return "torque_squared"; }
   double weight() const override { return weight_; }
   template <typename S>
@@ -150,7 +153,9 @@ class TorqueSquaredIntegrand : public IntegrandTermT<TorqueSquaredIntegrand> {
 /// \brief Σ_i |F_i|² over the point forces of the given contacts (e.g. to penalize hand loads).
 class ContactForceSquaredIntegrand : public IntegrandTermT<ContactForceSquaredIntegrand> {
  public:
-  ContactForceSquaredIntegrand(const ForceDistribution& fd, const std::vector<std::string>& contact_names, double weight) : weight_(weight) {
+  ContactForceSquaredIntegrand(const ForceDistribution& fd, const std::vector<std::string>& contact_names,
+                               double weight)
+      : weight_(weight) {
     for (const auto& n : contact_names) {
       bool found = false;
       for (int i = 0; i < fd.n_points(); ++i)
@@ -226,8 +231,10 @@ class ContactPlacementConstraint : public ConstraintTermT<ContactPlacementConstr
 /// chains free to drift between samples; exact rows at every node over-determine the spline.
 class ContactPlacementBand : public ContactPlacementConstraint {
  public:
-  ContactPlacementBand(std::vector<Contact> contacts, double tolerance) : ContactPlacementConstraint(std::move(contacts)), tolerance_(tolerance) {
-    if (!(tolerance > 0.0) || !std::isfinite(tolerance)) throw std::invalid_argument("contact placement band: tolerance must be positive");
+  ContactPlacementBand(std::vector<Contact> contacts, double tolerance)
+      : ContactPlacementConstraint(std::move(contacts)), tolerance_(tolerance) {
+    if (!(tolerance > 0.0) || !std::isfinite(tolerance))
+      throw std::invalid_argument("contact placement band: tolerance must be positive");
   }
   std::string name() const override { return "contact_placement_band"; }
   bool check_everywhere() const override { return false; }  // contact_placement reports the residuals everywhere
@@ -273,8 +280,9 @@ class FrictionConstraint : public ConstraintTermT<FrictionConstraint> {
   void compute(const SampleView<S>& v, Out& out) const {
     const double inv = 1.0 / scale_;
     for (std::size_t i = 0; i < mu_.size(); ++i) {
-      out[2 * i] = cone_ == Cone::Smooth ? friction_cone_smooth<S>(v.forces.forces[i], S(mu_[i]), S(1e-3 * scale_)) * inv
-                                         : friction_cone<S>(v.forces.forces[i], S(mu_[i])) * (inv * inv);
+      out[2 * i] = cone_ == Cone::Smooth
+                       ? friction_cone_smooth<S>(v.forces.forces[i], S(mu_[i]), S(1e-3 * scale_)) * inv
+                       : friction_cone<S>(v.forces.forces[i], S(mu_[i])) * (inv * inv);
       out[2 * i + 1] = unilaterality<S>(v.forces.forces[i], S(epsilon_)) * inv;
     }
   }
@@ -290,8 +298,10 @@ class FrictionConstraint : public ConstraintTermT<FrictionConstraint> {
 /// its true limit between the samples too (the report checks the true limit).
 class TorqueLimitConstraint : public ConstraintTermT<TorqueLimitConstraint> {
  public:
-  TorqueLimitConstraint(const Model& model, std::vector<int> coordinates, double margin = 0.0) : coords_(std::move(coordinates)) {
-    if (!(margin >= 0.0 && margin < 1.0)) throw std::invalid_argument("torque limit constraint: margin must be in [0, 1)");
+  TorqueLimitConstraint(const Model& model, std::vector<int> coordinates, double margin = 0.0)
+      : coords_(std::move(coordinates)) {
+    if (!(margin >= 0.0 && margin < 1.0))
+      throw std::invalid_argument("torque limit constraint: margin must be in [0, 1)");
     for (int k : coords_) {
       limit_.push_back((1.0 - margin) * model.effort_limit()[k]);
       true_limit_.push_back(model.effort_limit()[k]);
@@ -367,7 +377,8 @@ class FramePlacementConstraint : public ConstraintTermT<FramePlacementConstraint
 class CenterOfMassConstraint : public ConstraintTermT<CenterOfMassConstraint> {
  public:
   CenterOfMassConstraint(const Eigen::Vector3d& lower, const Eigen::Vector3d& upper) : lo_(lower), hi_(upper) {
-    if ((lower.array() > upper.array()).any()) throw std::invalid_argument("centre-of-mass constraint: lower above upper");
+    if ((lower.array() > upper.array()).any())
+      throw std::invalid_argument("centre-of-mass constraint: lower above upper");
   }
   std::string name() const override { return "center_of_mass"; }
   int dim() const override { return 3; }

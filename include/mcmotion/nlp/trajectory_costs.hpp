@@ -22,7 +22,8 @@ class TrajectoryCost {
   virtual double value(const Eigen::MatrixXd& P, double T, Eigen::MatrixXd* dP, double* dT) const = 0;
 };
 
-/// \brief ∫₀ᵀ Σ_j q⃛_j² dt = T⁻⁵ Σ_j p_jᵀ G p_j with the exact Gram matrix G of the third derivatives (eq. 14, weight b).
+/// \brief ∫₀ᵀ Σ_j q⃛_j² dt = T⁻⁵ Σ_j p_jᵀ G p_j with the exact Gram matrix G of the third derivatives (eq. 14, weight
+/// b).
 class JerkCost : public TrajectoryCost {
  public:
   JerkCost(const KnotVector& knots, double weight) : gram_(derivative_gram_matrix(knots, 3)), weight_(weight) {}

@@ -36,8 +36,12 @@ struct ForceTpl {
     return r;
   }
 
-  MCMOTION_INLINE ForceTpl operator+(const ForceTpl& o) const { return ForceTpl(linear + o.linear, angular + o.angular); }
-  MCMOTION_INLINE ForceTpl operator-(const ForceTpl& o) const { return ForceTpl(linear - o.linear, angular - o.angular); }
+  MCMOTION_INLINE ForceTpl operator+(const ForceTpl& o) const {
+    return ForceTpl(linear + o.linear, angular + o.angular);
+  }
+  MCMOTION_INLINE ForceTpl operator-(const ForceTpl& o) const {
+    return ForceTpl(linear - o.linear, angular - o.angular);
+  }
   MCMOTION_INLINE ForceTpl operator-() const { return ForceTpl(-linear, -angular); }
   MCMOTION_INLINE ForceTpl& operator+=(const ForceTpl& o) {
     linear += o.linear;

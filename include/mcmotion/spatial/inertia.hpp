@@ -91,8 +91,7 @@ inline void check_inertia(const Inertia& I, const std::string& what) {
                                 std::to_string(e.minCoeff()) + ")");
   if (e[0] + e[1] < e[2] - tol)
     throw std::invalid_argument(what + ": principal moments violate the triangle inequality");
-  if (I.mass == 0.0 && e.maxCoeff() > tol)
-    throw std::invalid_argument(what + ": rotational inertia without mass");
+  if (I.mass == 0.0 && e.maxCoeff() > tol) throw std::invalid_argument(what + ": rotational inertia without mass");
 }
 
 }  // namespace mcmotion

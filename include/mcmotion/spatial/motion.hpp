@@ -37,8 +37,12 @@ struct MotionTpl {
     return r;
   }
 
-  MCMOTION_INLINE MotionTpl operator+(const MotionTpl& o) const { return MotionTpl(linear + o.linear, angular + o.angular); }
-  MCMOTION_INLINE MotionTpl operator-(const MotionTpl& o) const { return MotionTpl(linear - o.linear, angular - o.angular); }
+  MCMOTION_INLINE MotionTpl operator+(const MotionTpl& o) const {
+    return MotionTpl(linear + o.linear, angular + o.angular);
+  }
+  MCMOTION_INLINE MotionTpl operator-(const MotionTpl& o) const {
+    return MotionTpl(linear - o.linear, angular - o.angular);
+  }
   MCMOTION_INLINE MotionTpl operator-() const { return MotionTpl(-linear, -angular); }
   MCMOTION_INLINE MotionTpl& operator+=(const MotionTpl& o) {
     linear += o.linear;
@@ -76,9 +80,7 @@ struct MotionTpl {
   MotionTpl<NewScalar> cast() const {
     return MotionTpl<NewScalar>(linear.template cast<NewScalar>(), angular.template cast<NewScalar>());
   }
-  bool isApprox(const MotionTpl& o, double prec = 1e-12) const {
-    return toVector().isApprox(o.toVector(), prec);
-  }
+  bool isApprox(const MotionTpl& o, double prec = 1e-12) const { return toVector().isApprox(o.toVector(), prec); }
 };
 
 using Motion = MotionTpl<double>;

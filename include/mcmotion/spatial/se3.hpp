@@ -30,7 +30,9 @@ struct SE3Tpl {
   }
 
   /// a_T_b * b_T_c = a_T_c
-  MCMOTION_INLINE SE3Tpl operator*(const SE3Tpl& o) const { return SE3Tpl(rotation * o.rotation, rotation * o.translation + translation); }
+  MCMOTION_INLINE SE3Tpl operator*(const SE3Tpl& o) const {
+    return SE3Tpl(rotation * o.rotation, rotation * o.translation + translation);
+  }
   SE3Tpl inverse() const {
     const Matrix3 Rt = rotation.transpose();
     return SE3Tpl(Rt, -(Rt * translation));
@@ -79,7 +81,8 @@ struct SE3Tpl {
     return SE3Tpl<NewScalar>(rotation.template cast<NewScalar>(), translation.template cast<NewScalar>());
   }
   bool isApprox(const SE3Tpl& o, double prec = 1e-12) const {
-    return rotation.isApprox(o.rotation, prec) && (translation - o.translation).norm() <= prec * (1.0 + scalar_value(translation.norm()));
+    return rotation.isApprox(o.rotation, prec) &&
+           (translation - o.translation).norm() <= prec * (1.0 + scalar_value(translation.norm()));
   }
 };
 

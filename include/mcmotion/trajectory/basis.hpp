@@ -14,7 +14,8 @@ namespace mcmotion {
 /// \brief The K+1 nonzero basis functions at s and their derivatives up to `order` (rows = order).
 template <typename Scalar>
 struct BasisValues {
-  using Table = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor, kMaxSplineDegree + 1, kMaxSplineDegree + 1>;
+  using Table = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor, kMaxSplineDegree + 1,
+                              kMaxSplineDegree + 1>;
   int first = 0;  ///< index of the first nonzero basis function (= span - degree)
   Table d;        ///< d(k, j) = d^k b_{first + j} / ds^k
 };
@@ -24,7 +25,8 @@ template <typename Scalar>
 inline void basis_derivatives(const KnotVector& knots, const Scalar& s, int order, BasisValues<Scalar>& out) {
   const int p = knots.degree();
   if (order < 0) throw std::invalid_argument("basis_derivatives: negative derivative order");
-  if (order > kMaxSplineDegree) throw std::invalid_argument("basis_derivatives: derivative order above the maximum degree");
+  if (order > kMaxSplineDegree)
+    throw std::invalid_argument("basis_derivatives: derivative order above the maximum degree");
   const int span = knots.span(s);
   out.first = span - p;
   out.d.setZero(order + 1, p + 1);

@@ -29,7 +29,8 @@ struct CoordinateConditions {
 class ControlPointParameterization {
  public:
   /// \param conditions one entry per coordinate (or empty: no condition anywhere)
-  ControlPointParameterization(int n_coordinates, const KnotVector& knots, const std::vector<CoordinateConditions>& conditions)
+  ControlPointParameterization(int n_coordinates, const KnotVector& knots,
+                               const std::vector<CoordinateConditions>& conditions)
       : n_(n_coordinates), m_(knots.n_ctrl()), var_(n_coordinates * knots.n_ctrl(), -1),
         fixed_(Eigen::VectorXd::Zero(n_coordinates * knots.n_ctrl())) {
     if (!conditions.empty() && static_cast<int>(conditions.size()) != n_)
@@ -48,7 +49,9 @@ class ControlPointParameterization {
           throw std::invalid_argument("boundary conditions of coordinate " + std::to_string(j) +
                                       ": zero acceleration needs zero velocity");
         const int tied = c.zero_acceleration ? 3 : (c.zero_velocity ? 2 : 1);
-        if (tied > m_) throw std::invalid_argument("boundary conditions of coordinate " + std::to_string(j) + ": too few control points");
+        if (tied > m_)
+          throw std::invalid_argument("boundary conditions of coordinate " + std::to_string(j) +
+                                      ": too few control points");
         auto idx = [&](int k) { return at_start ? k : m_ - 1 - k; };
         for (int k = 1; k < tied; ++k) root[find(idx(k))] = find(idx(0));
         if (c.position) {
@@ -65,8 +68,9 @@ class ControlPointParameterization {
         const int r = find(pc.index);
         auto it = value.find(r);
         if (it != value.end() && it->second != pc.value)
-          throw std::invalid_argument("boundary conditions of coordinate " + std::to_string(j) +
-                                      ": contradictory positions at the two ends (too few control points to satisfy both)");
+          throw std::invalid_argument(
+              "boundary conditions of coordinate " + std::to_string(j) +
+              ": contradictory positions at the two ends (too few control points to satisfy both)");
         value[r] = pc.value;
       }
       std::map<int, int> group_var;
@@ -93,9 +97,12 @@ class ControlPointParameterization {
 
   /// \brief Control points (n x m) from the decision vector x (size n_free()).
   template <typename Derived>
-  Eigen::Matrix<typename Derived::Scalar, Eigen::Dynamic, Eigen::Dynamic> control_points(const Eigen::MatrixBase<Derived>& x) const {
+  Eigen::Matrix<typename Derived::Scalar, Eigen::Dynamic, Eigen::Dynamic> control_points(
+      const Eigen::MatrixBase<Derived>& x) const {
     using Scalar = typename Derived::Scalar;
-    if (x.size() != n_free_) throw std::invalid_argument("parameterization: x has size " + std::to_string(x.size()) + ", expected " + std::to_string(n_free_));
+    if (x.size() != n_free_)
+      throw std::invalid_argument("parameterization: x has size " + std::to_string(x.size()) + ", expected " +
+                                  std::to_string(n_free_));
     Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> P(n_, m_);
     for (int j = 0; j < n_; ++j)
       for (int i = 0; i < m_; ++i) {

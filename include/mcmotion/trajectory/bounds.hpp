@@ -29,9 +29,9 @@ namespace mcmotion {
 struct SplineLinearBounds {
   Eigen::SparseMatrix<double, Eigen::RowMajor> A;
   Eigen::VectorXd lower, upper;
-  int duration_power = 1;        ///< the last column multiplies T^duration_power
-  std::vector<int> coordinate;   ///< coordinate of each row
-  std::vector<int> index;        ///< derivative control point of each row
+  int duration_power = 1;       ///< the last column multiplies T^duration_power
+  std::vector<int> coordinate;  ///< coordinate of each row
+  std::vector<int> index;       ///< derivative control point of each row
 };
 
 namespace detail {

@@ -4,8 +4,8 @@
 
 #include <Eigen/QR>
 
-#include "mcmotion/trajectory/boundary_conditions.hpp"
 #include "mcmotion/trajectory/basis.hpp"
+#include "mcmotion/trajectory/boundary_conditions.hpp"
 
 namespace mcmotion {
 
@@ -25,7 +25,8 @@ inline Eigen::MatrixXd collocation_matrix(const KnotVector& t, const Eigen::Vect
 inline Eigen::VectorXd fit_free_control_points(const ControlPointParameterization& param, const KnotVector& t,
                                                const Eigen::VectorXd& s, const Eigen::MatrixXd& Y) {
   const int n = param.n_coordinates(), m = param.n_ctrl();
-  if (Y.rows() != n || Y.cols() != s.size()) throw std::invalid_argument("spline fit: Y must be n x (number of samples)");
+  if (Y.rows() != n || Y.cols() != s.size())
+    throw std::invalid_argument("spline fit: Y must be n x (number of samples)");
   if (!Y.allFinite()) throw std::invalid_argument("spline fit: non-finite waypoint");
   const Eigen::MatrixXd B = collocation_matrix(t, s);
   Eigen::VectorXd x = Eigen::VectorXd::Zero(param.n_free());
@@ -48,8 +49,8 @@ inline Eigen::VectorXd fit_free_control_points(const ControlPointParameterizatio
       if (param.variable(j, i) >= 0) A.col(col[param.variable(j, i)]) += B.col(i);
     Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
     if (qr.rank() < static_cast<int>(vars.size()))
-      throw std::invalid_argument("spline fit: the samples do not determine the control points of coordinate " + std::to_string(j) +
-                                  " (add samples in every knot span)");
+      throw std::invalid_argument("spline fit: the samples do not determine the control points of coordinate " +
+                                  std::to_string(j) + " (add samples in every knot span)");
     const Eigen::VectorXd sol = qr.solve(rhs);
     for (std::size_t k = 0; k < vars.size(); ++k) x[vars[k]] = sol[k];
   }

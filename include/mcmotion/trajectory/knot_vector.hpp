@@ -33,7 +33,8 @@ class KnotVector {
     check_degree(degree);
     std::vector<double> t(degree + 1, 0.0);
     for (double x : interior) {
-      if (!(x > 0.0 && x < 1.0)) throw std::invalid_argument("knot vector: interior knot " + std::to_string(x) + " not in (0, 1)");
+      if (!(x > 0.0 && x < 1.0))
+        throw std::invalid_argument("knot vector: interior knot " + std::to_string(x) + " not in (0, 1)");
       t.push_back(x);
     }
     t.insert(t.end(), degree + 1, 1.0);
@@ -44,7 +45,8 @@ class KnotVector {
   KnotVector(int degree, std::vector<double> knots) : degree_(degree), t_(std::move(knots)) {
     check_degree(degree);
     const int n = static_cast<int>(t_.size());
-    if (n < 2 * (degree + 1)) throw std::invalid_argument("knot vector: too few knots for degree " + std::to_string(degree));
+    if (n < 2 * (degree + 1))
+      throw std::invalid_argument("knot vector: too few knots for degree " + std::to_string(degree));
     for (int i = 0; i + 1 < n; ++i) {
       if (!std::isfinite(t_[i]) || t_[i + 1] < t_[i])
         throw std::invalid_argument("knot vector: knots are not nondecreasing at index " + std::to_string(i));
@@ -67,7 +69,8 @@ class KnotVector {
   template <typename Scalar>
   int span(const Scalar& s_) const {
     const double s = scalar_value(s_);
-    if (!(s >= 0.0 && s <= 1.0)) throw std::invalid_argument("spline: normalized time " + std::to_string(s) + " outside [0, 1]");
+    if (!(s >= 0.0 && s <= 1.0))
+      throw std::invalid_argument("spline: normalized time " + std::to_string(s) + " outside [0, 1]");
     const int last = n_ctrl() - 1;  // span of s = 1
     if (s >= t_[last + 1]) return last;
     int lo = degree_, hi = last + 1;  // t_lo <= s < t_hi
@@ -89,7 +92,8 @@ class KnotVector {
  private:
   static void check_degree(int degree) {
     if (degree < 1 || degree > kMaxSplineDegree)
-      throw std::invalid_argument("spline: degree " + std::to_string(degree) + " not in [1, " + std::to_string(kMaxSplineDegree) + "]");
+      throw std::invalid_argument("spline: degree " + std::to_string(degree) + " not in [1, " +
+                                  std::to_string(kMaxSplineDegree) + "]");
   }
   static void check_count(int degree, int n_ctrl) {
     if (n_ctrl < degree + 1)

@@ -19,7 +19,8 @@ inline Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> span_power_coeffici
   if (P.cols() != t.n_ctrl()) throw std::invalid_argument("span_power_coefficients: wrong number of control points");
   BasisValues<Scalar> b;
   basis_derivatives(t, Scalar(t[span]), K, b);  // right-hand derivatives at the span start
-  Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> C = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>::Zero(P.rows(), K + 1);
+  Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> C =
+      Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>::Zero(P.rows(), K + 1);
   double fact = 1.0;
   for (int k = 0; k <= K; ++k) {
     if (k > 0) fact *= k;
@@ -33,7 +34,8 @@ template <typename Scalar>
 inline Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> power_to_bernstein(
     const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& C, double h) {
   const int K = static_cast<int>(C.cols()) - 1;
-  Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> B = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>::Zero(C.rows(), K + 1);
+  Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> B =
+      Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>::Zero(C.rows(), K + 1);
   double hk = 1.0;
   for (int k = 0; k <= K; ++k, hk *= h)
     for (int j = k; j <= K; ++j) B.col(j) += C.col(k) * Scalar(hk * binomial(j, k) / binomial(K, k));

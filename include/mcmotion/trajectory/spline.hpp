@@ -20,8 +20,8 @@ class SplineTrajectoryTpl {
   SplineTrajectoryTpl(KnotVector knots, MatrixX control_points, Scalar duration)
       : knots_(std::move(knots)), P_(std::move(control_points)), T_(duration) {
     if (P_.cols() != knots_.n_ctrl())
-      throw std::invalid_argument("spline: " + std::to_string(P_.cols()) + " control points per coordinate, the knots need " +
-                                  std::to_string(knots_.n_ctrl()));
+      throw std::invalid_argument("spline: " + std::to_string(P_.cols()) +
+                                  " control points per coordinate, the knots need " + std::to_string(knots_.n_ctrl()));
     check_duration(T_);
   }
 
