@@ -300,6 +300,7 @@ class MotionProblem {
       cost_terms_.push_back({terms_.integrands[t]->name(), integrand_values_[static_cast<Eigen::Index>(t)]});
     cost_ = integrand_values_.sum();
     const ControlPointParameterization& param = X_.parameterization();
+    double grad_T = 0.0;  // the costs' T derivatives, summed before they join the integrands' (rounding as one term)
     for (const auto& tc : terms_.trajectory_costs) {
       Eigen::MatrixXd dP;
       double dT = 0.0;
@@ -312,8 +313,9 @@ class MotionProblem {
           const int v = param.variable(j, i);
           if (v >= 0) grad_[v] += w * dP(j, i);
         }
-      grad_[X_.duration_index()] += w * dT;
+      grad_T += w * dT;
     }
+    if (derivatives) grad_[X_.duration_index()] += grad_T;
     // Linear rows: A [p; T] with p the control points flattened coordinate-major.
     if (velocity_rows_.A.rows()) {
       VectorX z(param.n_coordinates() * param.n_ctrl() + 1);
