@@ -169,6 +169,32 @@ TEST(MotionProblem, PlanarExampleConvergesAndSatisfiesItsConstraints) {
   EXPECT_NEAR(again.cost, r.cost, 1e-6 * std::abs(r.cost));
 }
 
+// The solve profile: every row counted once, by term; our evaluation time within the solve's; Ipopt's timers.
+TEST(MotionProblem, SolveProfileAccountsForTheRowsAndTheTime) {
+  Eigen::Vector3d qa, qb;
+  nlp::MotionProblem p = planar::problem(2.0, small_settings(), &qa, &qb);
+  const nlp::SolveResult r = nlp::solve(p, planar::initial_guess(p, qa, qb));
+  ASSERT_TRUE(r.success) << r.status;
+  const nlp::SolveProfile& pr = r.profile;
+  EXPECT_EQ(pr.iterations, r.iterations);
+  EXPECT_EQ(pr.variables, p.n_variables());
+  EXPECT_EQ(pr.equality_rows + pr.inequality_rows, p.n_constraints());
+  int rows = 0;
+  for (const auto& [term, n] : pr.rows_per_term) rows += n;
+  EXPECT_EQ(rows, p.n_constraints());
+  EXPECT_EQ(pr.rows_per_term.at("friction"), 2 * p.n_samples());  // cone and unilaterality at every sample
+  EXPECT_EQ(pr.jacobian_nonzeros, p.jacobian_nnz());
+  // Placement rows are the only equalities: 2 per span (x, z at the middle node).
+  EXPECT_EQ(pr.equality_rows, pr.rows_per_term.at("contact_placement"));
+  EXPECT_GE(pr.f.calls, r.iterations);
+  EXPECT_GE(pr.jacobian.calls, r.iterations);
+  EXPECT_EQ(pr.hessian.calls, 0);
+  EXPECT_GT(pr.evaluation_seconds(), 0.0);
+  EXPECT_LE(pr.evaluation_seconds(), pr.total_seconds);
+  EXPECT_GT(pr.search_direction_seconds, 0.0);
+  EXPECT_LE(pr.search_direction_seconds, pr.total_seconds);
+}
+
 TEST(MotionProblem, StalledObjectiveAcceptanceStopsAtTheOptimumNotBefore) {
   Eigen::Vector3d qa, qb;
   nlp::MotionProblem p = planar::problem(2.0, small_settings(), &qa, &qb);

@@ -41,6 +41,7 @@ struct ScenarioResult {
   double whole_motion_excess = 0.0, whole_motion_error = 0.0;
   std::string whole_motion_worst, certificate;
   std::map<std::string, double> whole_motion_terms;
+  mcmotion::nlp::SolveProfile profile;  ///< where the solve time went (every attempt), the problem's size
 };
 
 inline nlohmann::json optional_json(const std::optional<double>& v) {
@@ -51,6 +52,31 @@ inline nlohmann::json optional_json(const std::optional<double>& v) {
 inline double cost_torque(const ScenarioResult& r) { return mcmotion::nlp::cost_term(r.cost_terms, "torque_squared"); }
 inline double cost_jerk(const ScenarioResult& r) { return mcmotion::nlp::cost_term(r.cost_terms, "jerk"); }
 inline double cost_duration(const ScenarioResult& r) { return mcmotion::nlp::cost_term(r.cost_terms, "duration"); }
+
+/// A solve profile as JSON: sizes, our evaluations per callback (calls, s), Ipopt's work (s).
+inline nlohmann::json profile_json(const mcmotion::nlp::SolveProfile& p) {
+  const auto cb = [](const mcmotion::nlp::CallbackTime& t) {
+    return nlohmann::json{{"calls", t.calls}, {"seconds", t.seconds}};
+  };
+  return {{"variables", p.variables},
+          {"equality_rows", p.equality_rows},
+          {"inequality_rows", p.inequality_rows},
+          {"rows_per_term", p.rows_per_term},
+          {"jacobian_nonzeros", p.jacobian_nonzeros},
+          {"hessian_nonzeros", p.hessian_nonzeros},
+          {"iterations", p.iterations},
+          {"total_seconds", p.total_seconds},
+          {"evaluation_seconds", p.evaluation_seconds()},
+          {"solver_seconds", p.solver_seconds()},
+          {"f", cb(p.f)},
+          {"gradient", cb(p.gradient)},
+          {"constraints", cb(p.constraints)},
+          {"jacobian", cb(p.jacobian)},
+          {"hessian", cb(p.hessian)},
+          {"ipopt_search_direction_seconds", p.search_direction_seconds},
+          {"ipopt_factorization_seconds", p.factorization_seconds},
+          {"ipopt_backsolve_seconds", p.backsolve_seconds}};
+}
 
 /// Every cost term by name (the paper's three, and any other term a formulation adds).
 inline nlohmann::json cost_terms_json(const ScenarioResult& r) {
@@ -94,7 +120,8 @@ inline nlohmann::json result_json(const ScenarioResult& r) {
             {"terms", r.whole_motion_terms},
             {"interpolation_error", r.whole_motion_error},
             {"report", r.certificate}}},
-          {"beta", std::vector<double>(r.beta.data(), r.beta.data() + r.beta.size())}};
+          {"beta", std::vector<double>(r.beta.data(), r.beta.data() + r.beta.size())},
+          {"profile", profile_json(r.profile)}};
 }
 
 /// Index of the contact called `name` (build_contacts names them); throws if there is none.

@@ -93,6 +93,7 @@ inline mcmotion::nlp::SolveResult solve_with_retries(const Config& cfg, const Sc
     out.iterations += res.iterations;
     out.cost = res.cost;
     out.cost_terms = res.cost_terms;
+    out.profile.add(res.profile);
     measure_solution(sp, sc, res.x, out);
     out.success = res.success && out.max_violation <= cfg.acceptable_violation &&
                   out.whole_motion_excess <= cfg.acceptable_violation;
@@ -181,6 +182,16 @@ inline void print_table(const std::vector<ScenarioResult>& rs) {
                 r.name.c_str(), knee, r.duration, r.peak_leading, 100 * r.peak_leading / bw, r.peak_trailing,
                 100 * r.peak_trailing / bw, cost_torque(r), cost_jerk(r), cost_duration(r), r.max_violation,
                 r.whole_motion_excess, r.iterations, r.solve_time, r.status.c_str());
+  }
+  // Where the time went (nlp::SolveProfile): our evaluations vs Ipopt's own work, and the problem's size.
+  std::printf("\n%-5s %6s %8s %8s %8s %8s %8s %8s %8s %8s %5s %6s %6s %9s\n", "scen", "iter", "solve s", "f s",
+              "grad s", "g s", "jac s", "ipopt s", "KKT s", "fact s", "n", "m_eq", "m_ineq", "jac nnz");
+  for (const auto& r : rs) {
+    const auto& p = r.profile;
+    std::printf("%-5s %6d %8.1f %8.2f %8.2f %8.2f %8.2f %8.1f %8.1f %8.1f %5d %6d %6d %9lld\n", r.name.c_str(),
+                p.iterations, p.total_seconds, p.f.seconds, p.gradient.seconds, p.constraints.seconds,
+                p.jacobian.seconds, p.solver_seconds(), p.search_direction_seconds, p.factorization_seconds,
+                p.variables, p.equality_rows, p.inequality_rows, p.jacobian_nonzeros);
   }
 }
 

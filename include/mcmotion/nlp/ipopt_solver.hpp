@@ -7,6 +7,7 @@
 /// acceptance (stall_rule.hpp).
 
 #include <IpIpoptApplication.hpp>
+#include <IpIpoptData.hpp>
 #include <IpTNLP.hpp>
 #include <algorithm>
 #include <chrono>
@@ -95,17 +96,17 @@ class MotionTNLP : public Ipopt::TNLP {
     return true;
   }
   bool eval_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number& f) override {
-    return guard([&] { f = p_.cost(Eigen::Map<const Eigen::VectorXd>(x, n)); });
+    return guard(result_.profile.f, [&] { f = p_.cost(Eigen::Map<const Eigen::VectorXd>(x, n)); });
   }
   bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number* g) override {
-    return guard([&] {
+    return guard(result_.profile.gradient, [&] {
       Eigen::VectorXd grad;
       p_.cost_gradient(Eigen::Map<const Eigen::VectorXd>(x, n), grad);
       Eigen::Map<Eigen::VectorXd>(g, n) = grad;
     });
   }
   bool eval_g(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Index m, Ipopt::Number* g) override {
-    return guard([&] {
+    return guard(result_.profile.constraints, [&] {
       Eigen::VectorXd gv;
       p_.constraints(Eigen::Map<const Eigen::VectorXd>(x, n), gv);
       Eigen::Map<Eigen::VectorXd>(g, m) = gv;
@@ -122,7 +123,7 @@ class MotionTNLP : public Ipopt::TNLP {
       }
       return true;
     }
-    return guard([&] {
+    return guard(result_.profile.jacobian, [&] {
       Eigen::VectorXd v;
       p_.constraint_jacobian(Eigen::Map<const Eigen::VectorXd>(x, n), v);
       Eigen::Map<Eigen::VectorXd>(values, nele) = v;
@@ -139,7 +140,14 @@ class MotionTNLP : public Ipopt::TNLP {
   }
   void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number* zl,
                          const Ipopt::Number* zu, Ipopt::Index m, const Ipopt::Number* g, const Ipopt::Number* lambda,
-                         Ipopt::Number obj, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+                         Ipopt::Number obj, const Ipopt::IpoptData* ip_data,
+                         Ipopt::IpoptCalculatedQuantities*) override {
+    if (ip_data) {  // Ipopt's own timers (TimingStats has no const accessor)
+      Ipopt::TimingStatistics& ts = const_cast<Ipopt::IpoptData*>(ip_data)->TimingStats();
+      result_.profile.search_direction_seconds = ts.ComputeSearchDirection().TotalWallclockTime();
+      result_.profile.factorization_seconds = ts.LinearSystemFactorization().TotalWallclockTime();
+      result_.profile.backsolve_seconds = ts.LinearSystemBackSolve().TotalWallclockTime();
+    }
     result_.z_lower = Eigen::Map<const Eigen::VectorXd>(zl, n);
     result_.z_upper = Eigen::Map<const Eigen::VectorXd>(zu, n);
     result_.lambda = Eigen::Map<const Eigen::VectorXd>(lambda, m);
@@ -158,14 +166,19 @@ class MotionTNLP : public Ipopt::TNLP {
   int iterations_ = 0;
 
  private:
+  /// Runs an evaluation, timed into `time`; an EvaluationError makes Ipopt cut the step back.
   template <typename F>
-  bool guard(F f) {
+  bool guard(CallbackTime& time, F f) {
+    const auto t0 = std::chrono::steady_clock::now();
+    bool ok = true;
     try {
       f();
-      return true;
     } catch (const EvaluationError&) {
-      return false;  // Ipopt cuts the step back
+      ok = false;
     }
+    ++time.calls;
+    time.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return ok;
   }
   MotionProblem& p_;
   Eigen::VectorXd x0_;
@@ -175,6 +188,20 @@ class MotionTNLP : public Ipopt::TNLP {
   StallRule stall_;
 };
 }  // namespace detail
+
+/// \brief The problem's size into a profile: variables, equality and inequality rows, rows per term, nonzeros.
+inline void describe(MotionProblem& problem, SolveProfile& profile) {
+  Eigen::VectorXd lo, hi;
+  problem.constraint_bounds(lo, hi);
+  profile.variables = problem.n_variables();
+  profile.equality_rows = static_cast<int>((lo.array() == hi.array()).count());
+  profile.inequality_rows = static_cast<int>(lo.size()) - profile.equality_rows;
+  profile.jacobian_nonzeros = problem.jacobian_nnz();
+  profile.hessian_nonzeros = 0;  // limited-memory Hessian
+  profile.rows_per_term.clear();
+  for (const auto& ri : problem.row_info()) ++profile.rows_per_term[problem.terms()[ri.term]->name()];
+  if (problem.n_linear_rows()) profile.rows_per_term["linear"] = problem.n_linear_rows();
+}
 
 /// \brief Solves the problem from x0. Warm start: pass a previous result as `warm` (its multipliers are
 /// used and Ipopt starts with a small barrier parameter), x0 may then be its x.
@@ -221,6 +248,9 @@ inline SolveResult solve(MotionProblem& problem, const Eigen::VectorXd& x0, cons
   SolveResult r = raw->result_;
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.iterations = raw->iterations_;
+  r.profile.iterations = r.iterations;
+  r.profile.total_seconds = r.seconds;
+  describe(problem, r.profile);
   if (r.x.size() == 0) {  // Ipopt stopped before finalize (e.g. invalid option or failing start)
     r.x = x0;
     r.status = "Ipopt returned " + std::to_string(static_cast<int>(st));

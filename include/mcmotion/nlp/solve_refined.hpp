@@ -55,7 +55,10 @@ inline SolveResult solve_refined(MotionProblem& problem, const Eigen::VectorXd& 
         carry_through_refinement(r, old_rows, problem.row_info(), parent, problem.n_linear_rows());
     const int rounds = r.refinements + 1, iterations = r.iterations;
     const double seconds = r.seconds;
+    SolveProfile profile = r.profile;
     r = solve(problem, r.x, options, have ? &start : nullptr);
+    profile.add(r.profile);
+    r.profile = profile;
     r.refinements = rounds;
     r.seconds += seconds;
     r.iterations += iterations;

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "mcmotion/nlp/solve_profile.hpp"
 #include "mcmotion/nlp/term_set.hpp"
 
 namespace mcmotion {
@@ -53,6 +54,7 @@ struct SolveResult {
   std::string interval_gaps;
   Eigen::VectorXd x;
   Eigen::VectorXd z_lower, z_upper, lambda;  ///< multipliers (bounds, constraints), for warm starts
+  SolveProfile profile;                      ///< where the time went, the problem's size
 };
 
 /// The value of the cost term called `name` (0 when there is none).

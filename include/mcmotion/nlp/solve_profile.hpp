@@ -1,0 +1,58 @@
+#pragma once
+/// \file
+/// \brief Where a solve's time goes and how large the problem is: our evaluations (f, ∇f, g, Jacobian,
+/// Hessian: calls and wall time per Ipopt callback), Ipopt's own work (the rest of the wall time, with
+/// its search-direction, factorization and back-solve timers), iterations and the problem's size (rows
+/// per term, Jacobian and Hessian nonzeros). Filled by nlp::solve; summed over re-solves by solve_refined.
+
+#include <map>
+#include <string>
+
+namespace mcmotion {
+namespace nlp {
+
+/// One Ipopt callback: how often it ran and its wall time.
+struct CallbackTime {
+  int calls = 0;
+  double seconds = 0.0;
+  void add(const CallbackTime& o) { calls += o.calls, seconds += o.seconds; }
+};
+
+struct SolveProfile {
+  // The problem (of the last solve)
+  int variables = 0;
+  int equality_rows = 0, inequality_rows = 0;
+  long long jacobian_nonzeros = 0, hessian_nonzeros = 0;
+  std::map<std::string, int> rows_per_term;  ///< constraint rows of each term by name; "linear": the velocity rows
+  // Our evaluations
+  CallbackTime f, gradient, constraints, jacobian, hessian;
+  // The whole solve and Ipopt's timers (wall seconds)
+  int iterations = 0;
+  double total_seconds = 0.0;             ///< Ipopt's OptimizeTNLP, evaluations included
+  double search_direction_seconds = 0.0;  ///< Ipopt: ComputeSearchDirection (the KKT system: factorizations, solves)
+  double factorization_seconds = 0.0;     ///< Ipopt: linear-solver factorizations
+  double backsolve_seconds = 0.0;         ///< Ipopt: linear-solver back-solves
+
+  double evaluation_seconds() const {
+    return f.seconds + gradient.seconds + constraints.seconds + jacobian.seconds + hessian.seconds;
+  }
+  /// Ipopt's own work: the wall time outside our callbacks.
+  double solver_seconds() const { return total_seconds - evaluation_seconds(); }
+
+  /// Adds another solve's times and counts (a re-solve of the same problem); the size becomes the other's.
+  void add(const SolveProfile& o) {
+    f.add(o.f), gradient.add(o.gradient), constraints.add(o.constraints), jacobian.add(o.jacobian),
+        hessian.add(o.hessian);
+    iterations += o.iterations;
+    total_seconds += o.total_seconds;
+    search_direction_seconds += o.search_direction_seconds;
+    factorization_seconds += o.factorization_seconds;
+    backsolve_seconds += o.backsolve_seconds;
+    variables = o.variables, equality_rows = o.equality_rows, inequality_rows = o.inequality_rows;
+    jacobian_nonzeros = o.jacobian_nonzeros, hessian_nonzeros = o.hessian_nonzeros;
+    rows_per_term = o.rows_per_term;
+  }
+};
+
+}  // namespace nlp
+}  // namespace mcmotion
