@@ -67,6 +67,18 @@ void BM_EvaluateWithDerivatives(benchmark::State& st) {
   st.counters["nnz"] = f.p.jacobian_nnz();
   st.counters["pieces"] = f.p.has_interval_terms() ? static_cast<double>(f.p.pieces().size()) : 0.0;
 }
+/// The exact Hessian of the Lagrangian (nlp/sample_hessian.hpp) with unit multipliers: its own first-order
+/// pass included, so compare it with BM_EvaluateWithDerivatives (values + first derivatives) of the same run.
+void BM_LagrangianHessian(benchmark::State& st) {
+  Fixture f(static_cast<int>(st.range(0)));
+  const Eigen::VectorXd lambda = Eigen::VectorXd::Ones(f.p.n_constraints());
+  Eigen::VectorXd h;
+  for (auto _ : st) {
+    f.p.lagrangian_hessian(f.x0, 1.0, lambda, h);
+    benchmark::DoNotOptimize(h.data());
+  }
+  st.counters["nnz"] = f.p.hessian_nnz();
+}
 void BM_FineGridReport(benchmark::State& st) {
   Fixture f(1);
   for (auto _ : st) benchmark::DoNotOptimize(nlp::check_constraints(f.p, f.x0).max_violation);
@@ -90,3 +102,4 @@ BENCHMARK(BM_EvaluateWithDerivatives)
     ->Args({1, 1})
     ->Args({1, 2})
     ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LagrangianHessian)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);

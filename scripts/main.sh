@@ -6,9 +6,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 out="${1:-results}"
 [ $# -gt 0 ] && shift
-bash scripts/build.sh --target mcmotion-spt
+# -march=native for the study: the exact Hessian's Taylor-Jet passes are 11x faster with the machine's
+# vector units (benchmarks/README.md); the tests keep the portable build in ./build.
+MCMOTION_BUILD_DIR=build-main MCMOTION_CMAKE_ARGS="-DMCMOTION_NATIVE=ON" bash scripts/build.sh --target mcmotion-spt
 status=0
-./build/examples/mcmotion-spt --config examples/spt/spt_paper.json --output "$out" "$@" || status=$?
+./build-main/examples/mcmotion-spt --config examples/spt/spt_paper.json --output "$out" "$@" || status=$?
 if [ "$status" -le 1 ]; then
   # Debian's interpreter: python3-matplotlib is installed for it (another python3 may come first in PATH).
   /usr/bin/python3 examples/spt/plot_spt.py "$out"

@@ -7,35 +7,15 @@
 #include <set>
 #include <sstream>
 
-#include "../examples/planar_transfer.hpp"
-#include "../examples/seated_humanoid.hpp"
 #include "nlp_checks.hpp"
+#include "nlp_fixtures.hpp"
 
 using namespace mcmotion;
 
 namespace {
-nlp::PaperProblemSettings small_settings() {
-  nlp::PaperProblemSettings s;
-  s.degree = 5;
-  s.n_ctrl = 9;
-  return s;
-}
-
-const human::HumanModel& humanoid() {
-  static const human::HumanModel h = seated::model();
-  return h;
-}
-
-// The seated humanoid with four contacts (examples/seated_humanoid.hpp), small spline.
-nlp::PaperProblemSettings humanoid_settings(int threads = 1) {
-  nlp::PaperProblemSettings s;
-  s.degree = 5;
-  s.n_ctrl = 7;
-  s.nodes_per_span = 2;
-  s.threads = threads;
-  s.placement_band = 0.01;  // band rows at node 0 of each span, exact rows at node 1
-  return s;
-}
+using test::humanoid;
+using test::humanoid_settings;
+using test::small_settings;
 
 nlp::MotionProblem humanoid_problem(int threads, Eigen::VectorXd& x0) {
   const human::HumanModel& h = humanoid();
@@ -188,7 +168,9 @@ TEST(MotionProblem, SolveProfileAccountsForTheRowsAndTheTime) {
   EXPECT_EQ(pr.equality_rows, pr.rows_per_term.at("contact_placement"));
   EXPECT_GE(pr.f.calls, r.iterations);
   EXPECT_GE(pr.jacobian.calls, r.iterations);
-  EXPECT_EQ(pr.hessian.calls, 0);
+  EXPECT_EQ(pr.hessian_approximation, "exact");  // the default (Auto) on grid rows
+  EXPECT_GE(pr.hessian.calls, r.iterations);
+  EXPECT_EQ(pr.hessian_nonzeros, p.hessian_nnz());
   EXPECT_GT(pr.evaluation_seconds(), 0.0);
   EXPECT_LE(pr.evaluation_seconds(), pr.total_seconds);
   EXPECT_GT(pr.search_direction_seconds, 0.0);
@@ -200,6 +182,7 @@ TEST(MotionProblem, StalledObjectiveAcceptanceStopsAtTheOptimumNotBefore) {
   nlp::MotionProblem p = planar::problem(2.0, small_settings(), &qa, &qb);
   const Eigen::VectorXd x0 = planar::initial_guess(p, qa, qb);
   nlp::SolverOptions tight;  // Ipopt's own tests cannot stop it: tol and acceptable_tol out of reach
+  tight.hessian = nlp::HessianMode::LimitedMemory;  // the flapping multipliers the rule was made for
   tight.tolerance = 1e-14;
   tight.acceptable_tolerance = 1e-14;
   tight.max_iterations = 400;

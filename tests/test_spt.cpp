@@ -155,6 +155,12 @@ TEST(SptConfig, RejectsBadInput) {
                std::invalid_argument);
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"solver": {"retry_from_guess": "sometimes"}})")),
                std::invalid_argument);
+  EXPECT_THROW(spt::config_from_json(json::parse(R"({"solver": {"hessian": "bfgs"}})")), std::invalid_argument);
+  EXPECT_THROW(spt::config_from_json(json::parse(R"({"solver": {"hessian": 1}})")), std::exception);
+  for (const char* h : {"exact", "limited-memory", "auto"}) {  // read and written back
+    const spt::Config c = spt::config_from_json(json{{"solver", {{"hessian", h}}}});
+    EXPECT_EQ(spt::config_to_json(c)["solver"]["hessian"], h);
+  }
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"constraints": {"truncation_tolerance": 0}})")),
                std::invalid_argument);
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"contacts": {"hand_points": "fingertips"}})")),

@@ -10,8 +10,8 @@ int main(int argc, char** argv) {
     std::string config;
     std::vector<std::string> only;
     std::optional<double> knee_torque, mass, height;
-    std::optional<int> threads, control_points, max_iterations, beta_control_points;
-    std::optional<std::string> evaluation, interval_polynomial;
+    std::optional<int> threads, control_points, max_iterations, beta_control_points, stall_iterations;
+    std::optional<std::string> evaluation, interval_polynomial, hessian;
     std::optional<double> torque_margin;
     bool no_warm_start = false;
   } opt;
@@ -29,6 +29,10 @@ int main(int argc, char** argv) {
   app.add_option("--beta-control-points", opt.beta_control_points,
                  "override: beta control points per contact (1: constant beta)");
   app.add_option("--max-iterations", opt.max_iterations, "override: Ipopt iteration limit");
+  app.add_option("--hessian", opt.hessian,
+                 "override: Hessian of the Lagrangian, \"auto\", \"exact\" or \"limited-memory\" (docs/nlp.md)");
+  app.add_option("--stall-iterations", opt.stall_iterations,
+                 "override: stalled-objective acceptance after N iterations (0: off, Ipopt's own tests only)");
   app.add_option("--evaluation", opt.evaluation,
                  "override: constraints between samples, \"grid\" or \"interval\" (docs/interval.md)");
   app.add_option("--interval-polynomial", opt.interval_polynomial,
@@ -52,6 +56,8 @@ int main(int argc, char** argv) {
     if (opt.control_points) cfg.problem.n_ctrl = *opt.control_points;
     if (opt.beta_control_points) cfg.problem.beta_control_points = *opt.beta_control_points;
     if (opt.max_iterations) cfg.solver.max_iterations = *opt.max_iterations;
+    if (opt.hessian) cfg.solver.hessian = spt::hessian_mode_from(*opt.hessian);
+    if (opt.stall_iterations) cfg.solver.stall_iterations = *opt.stall_iterations;
     if (opt.no_warm_start) cfg.warm_start = false;
     if (opt.evaluation) cfg.evaluation = *opt.evaluation;
     if (opt.torque_margin) cfg.problem.torque_limit_margin = *opt.torque_margin;

@@ -74,10 +74,11 @@ struct Config {
   /// of their limits, so that they stay within them between the samples), placement band, threads and
   /// the interval pieces. Defaults: study_problem().
   mcmotion::nlp::PaperProblemSettings problem = study_problem();
-  /// Ipopt: iterations, tolerances, further options by name (JSON strings, integers and reals; an integer
-  /// for a real option is that real; an option Ipopt rejects fails the scenario) and the stalled-objective
-  /// acceptance (nlp/stall_rule.hpp; 0 iterations: off). The handle grip's optima are reached but not
-  /// certified by Ipopt's tests (flapping multipliers, docs/spt.md). Defaults: study_solver().
+  /// Ipopt: the Hessian ("auto", "exact", "limited-memory"), iterations, tolerances, further options by name
+  /// (JSON strings, integers and reals; an integer for a real option is that real; an option Ipopt rejects
+  /// fails the scenario) and the stalled-objective acceptance (nlp/stall_rule.hpp; 0 iterations: off, the
+  /// default: with the exact Hessian every scenario meets Ipopt's own tests, docs/spt.md). Defaults:
+  /// study_solver().
   mcmotion::nlp::SolverOptions solver = study_solver();
   /// Interval-mode refinement (nlp/refine_options.hpp): truncation tolerance, rounds, focus margin and
   /// per-term overrides for rows in other units (the placement band's are m and rad). Defaults: study_refine().
@@ -120,7 +121,7 @@ struct Config {
   static mcmotion::nlp::SolverOptions study_solver() {
     mcmotion::nlp::SolverOptions s;
     s.max_iterations = 800;
-    s.stall_iterations = 30, s.stall_relative_change = 1e-5, s.stall_violation = 1e-6;
+    s.stall_iterations = 0, s.stall_relative_change = 1e-5, s.stall_violation = 1e-6;  // Ipopt's own tests
     return s;
   }
   static mcmotion::nlp::RefineOptions study_refine() {
@@ -197,6 +198,15 @@ inline mcmotion::nlp::IntervalPolynomial interval_polynomial_from(const std::str
       "spt config: constraints.interval_polynomial must be \"taylor\" or \"chebyshev\", not \"" + name + "\"");
 }
 
+/// "auto", "exact" or "limited-memory" (solver.hessian, --hessian; nlp::HessianMode).
+inline mcmotion::nlp::HessianMode hessian_mode_from(const std::string& name) {
+  if (name == "auto") return mcmotion::nlp::HessianMode::Auto;
+  if (name == "exact") return mcmotion::nlp::HessianMode::Exact;
+  if (name == "limited-memory") return mcmotion::nlp::HessianMode::LimitedMemory;
+  throw std::invalid_argument("spt config: solver.hessian must be \"auto\", \"exact\" or \"limited-memory\", not \"" +
+                              name + "\"");
+}
+
 namespace detail {
 using json = nlohmann::json;
 
@@ -227,6 +237,7 @@ void visit_keys(C& c, F&& f) {
   f("guess", "lift_height", c.lift_height);
   f("boundary", "rest_acceleration", c.rest_acceleration);
   f("solver", "max_iterations", c.solver.max_iterations), f("solver", "tolerance", c.solver.tolerance);
+  f("solver", "hessian", c.solver.hessian);
   f("solver", "acceptable_tolerance", c.solver.acceptable_tolerance), f("solver", "ipopt_options", c.solver);
   f("solver", "stall_iterations", c.solver.stall_iterations),
       f("solver", "stall_relative_change", c.solver.stall_relative_change);
@@ -274,6 +285,9 @@ inline void read(const json& e, const std::string& where, Placement& p) {
 inline void read(const json& j, const std::string&, mcmotion::nlp::IntervalPolynomial& value) {
   value = interval_polynomial_from(j.get<std::string>());
 }
+inline void read(const json& j, const std::string&, mcmotion::nlp::HessianMode& value) {
+  value = hessian_mode_from(j.get<std::string>());
+}
 /// solver.ipopt_options: JSON strings, integers and reals into the solver's typed option maps.
 inline void read(const json& j, const std::string& where, mcmotion::nlp::SolverOptions& so) {
   if (!j.is_object()) throw std::invalid_argument("spt config: " + where + " must be an object (name: value)");
@@ -296,6 +310,11 @@ inline json write(const Placement& p) {
 }
 inline json write(const mcmotion::nlp::IntervalPolynomial& v) {
   return v == mcmotion::nlp::IntervalPolynomial::Chebyshev ? "chebyshev" : "taylor";
+}
+inline json write(const mcmotion::nlp::HessianMode& v) {
+  return v == mcmotion::nlp::HessianMode::Exact  ? "exact"
+         : v == mcmotion::nlp::HessianMode::Auto ? "auto"
+                                                 : "limited-memory";
 }
 inline json write(const mcmotion::nlp::SolverOptions& so) {
   json j = json::object();

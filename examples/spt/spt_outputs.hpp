@@ -75,6 +75,7 @@ inline nlohmann::json profile_json(const mcmotion::nlp::SolveProfile& p) {
           {"hessian", cb(p.hessian)},
           {"ipopt_search_direction_seconds", p.search_direction_seconds},
           {"ipopt_factorization_seconds", p.factorization_seconds},
+          {"hessian_approximation", p.hessian_approximation},
           {"ipopt_backsolve_seconds", p.backsolve_seconds}};
 }
 

@@ -184,14 +184,14 @@ inline void print_table(const std::vector<ScenarioResult>& rs) {
                 r.whole_motion_excess, r.iterations, r.solve_time, r.status.c_str());
   }
   // Where the time went (nlp::SolveProfile): our evaluations vs Ipopt's own work, and the problem's size.
-  std::printf("\n%-5s %6s %8s %8s %8s %8s %8s %8s %8s %8s %5s %6s %6s %9s\n", "scen", "iter", "solve s", "f s",
-              "grad s", "g s", "jac s", "ipopt s", "KKT s", "fact s", "n", "m_eq", "m_ineq", "jac nnz");
+  std::printf("\n%-5s %6s %8s %8s %8s %8s %8s %8s %8s %8s %5s %6s %6s %9s %8s\n", "scen", "iter", "solve s", "f s",
+              "grad s", "g s", "jac s", "hess s", "ipopt s", "KKT s", "n", "m_eq", "m_ineq", "jac nnz", "hess nnz");
   for (const auto& r : rs) {
     const auto& p = r.profile;
-    std::printf("%-5s %6d %8.1f %8.2f %8.2f %8.2f %8.2f %8.1f %8.1f %8.1f %5d %6d %6d %9lld\n", r.name.c_str(),
+    std::printf("%-5s %6d %8.1f %8.2f %8.2f %8.2f %8.2f %8.1f %8.1f %8.1f %5d %6d %6d %9lld %8lld\n", r.name.c_str(),
                 p.iterations, p.total_seconds, p.f.seconds, p.gradient.seconds, p.constraints.seconds,
-                p.jacobian.seconds, p.solver_seconds(), p.search_direction_seconds, p.factorization_seconds,
-                p.variables, p.equality_rows, p.inequality_rows, p.jacobian_nonzeros);
+                p.jacobian.seconds, p.hessian.seconds, p.solver_seconds(), p.search_direction_seconds, p.variables,
+                p.equality_rows, p.inequality_rows, p.jacobian_nonzeros, p.hessian_nonzeros);
   }
 }
 

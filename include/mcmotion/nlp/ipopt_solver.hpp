@@ -1,10 +1,11 @@
 #pragma once
 /// \file
 /// \brief The Ipopt adapter: a thin TNLP that delegates to a MotionProblem, and `solve` (the only file
-/// including Ipopt, and the one place where ±inf bounds become Ipopt's ±2e19). MUMPS, limited-memory
-/// Hessian; user options pass through; warm start from any X and multipliers; one callback per iteration
+/// including Ipopt, and the one place where ±inf bounds become Ipopt's ±2e19). MUMPS; user options pass
+/// through; warm start from any X and multipliers; one callback per iteration
 /// (iteration, cost, infeasibilities, time) that can stop the solve; optional stalled-objective
-/// acceptance (stall_rule.hpp).
+/// acceptance (stall_rule.hpp). Hessian: Ipopt's limited-memory approximation or the exact one
+/// (SolverOptions::hessian, MotionProblem::lagrangian_hessian).
 
 #include <IpIpoptApplication.hpp>
 #include <IpIpoptData.hpp>
@@ -67,7 +68,7 @@ class MotionTNLP : public Ipopt::TNLP {
     n = p_.n_variables();
     m = p_.n_constraints();
     nnz_jac = p_.jacobian_nnz();
-    nnz_h = 0;
+    nnz_h = o_.hessian == HessianMode::Exact ? p_.hessian_nnz() : 0;
     style = C_STYLE;
     return true;
   }
@@ -126,6 +127,27 @@ class MotionTNLP : public Ipopt::TNLP {
     return guard(result_.profile.jacobian, [&] {
       Eigen::VectorXd v;
       p_.constraint_jacobian(Eigen::Map<const Eigen::VectorXd>(x, n), v);
+      Eigen::Map<Eigen::VectorXd>(values, nele) = v;
+    });
+  }
+  bool eval_h(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number obj_factor, Ipopt::Index m,
+              const Ipopt::Number* lambda, bool, Ipopt::Index nele, Ipopt::Index* iRow, Ipopt::Index* jCol,
+              Ipopt::Number* values) override {
+    if (o_.hessian != HessianMode::Exact) return false;
+    if (!values) {
+      std::vector<int> r, c;
+      p_.hessian_structure(r, c);
+      for (Ipopt::Index e = 0; e < nele; ++e) {
+        iRow[e] = r[e];
+        jCol[e] = c[e];
+      }
+      return true;
+    }
+    if (!x || !lambda) return false;
+    return guard(result_.profile.hessian, [&] {
+      Eigen::VectorXd v;
+      p_.lagrangian_hessian(Eigen::Map<const Eigen::VectorXd>(x, n), obj_factor,
+                            Eigen::Map<const Eigen::VectorXd>(lambda, m), v);
       Eigen::Map<Eigen::VectorXd>(values, nele) = v;
     });
   }
@@ -190,14 +212,14 @@ class MotionTNLP : public Ipopt::TNLP {
 }  // namespace detail
 
 /// \brief The problem's size into a profile: variables, equality and inequality rows, rows per term, nonzeros.
-inline void describe(MotionProblem& problem, SolveProfile& profile) {
+inline void describe(MotionProblem& problem, SolveProfile& profile, bool exact_hessian = false) {
   Eigen::VectorXd lo, hi;
   problem.constraint_bounds(lo, hi);
   profile.variables = problem.n_variables();
   profile.equality_rows = static_cast<int>((lo.array() == hi.array()).count());
   profile.inequality_rows = static_cast<int>(lo.size()) - profile.equality_rows;
   profile.jacobian_nonzeros = problem.jacobian_nnz();
-  profile.hessian_nonzeros = 0;  // limited-memory Hessian
+  profile.hessian_nonzeros = exact_hessian ? problem.hessian_nnz() : 0;
   profile.rows_per_term.clear();
   for (const auto& ri : problem.row_info()) ++profile.rows_per_term[problem.terms()[ri.term]->name()];
   if (problem.n_linear_rows()) profile.rows_per_term["linear"] = problem.n_linear_rows();
@@ -210,18 +232,25 @@ inline SolveResult solve(MotionProblem& problem, const Eigen::VectorXd& x0, cons
   if (x0.size() != problem.n_variables()) throw std::invalid_argument("solve: x0 has the wrong size");
   static_cast<void>(StallRule(options.stall_iterations, options.stall_relative_change,
                               options.stall_violation));  // throws on bad values
+  if (options.warm_start_mu && !(*options.warm_start_mu > 0.0 && std::isfinite(*options.warm_start_mu)))
+    throw std::invalid_argument("solve: warm_start_mu must be positive and finite");
+  // Second derivatives everywhere? Exact says which term has none before Ipopt starts; Auto falls back.
+  const std::string unavailable =
+      options.hessian == HessianMode::LimitedMemory ? std::string() : problem.exact_hessian_unavailable(x0);
+  if (options.hessian == HessianMode::Exact && !unavailable.empty()) throw std::invalid_argument(unavailable);
+  const bool exact = options.hessian != HessianMode::LimitedMemory && unavailable.empty();
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetStringValue("sb", "yes");
   app->Options()->SetIntegerValue("print_level", options.print_level);
   app->Options()->SetStringValue("linear_solver", "mumps");
-  app->Options()->SetStringValue("hessian_approximation", "limited-memory");
+  app->Options()->SetStringValue("hessian_approximation", exact ? "exact" : "limited-memory");
   app->Options()->SetIntegerValue("max_iter", options.max_iterations);
   app->Options()->SetNumericValue("tol", options.tolerance);
   app->Options()->SetNumericValue("acceptable_tol", options.acceptable_tolerance);
   app->Options()->SetStringValue("mu_strategy", "adaptive");
   if (warm && warm->lambda.size() == problem.n_constraints()) {
     app->Options()->SetStringValue("warm_start_init_point", "yes");
-    app->Options()->SetNumericValue("mu_init", 1e-6);
+    app->Options()->SetNumericValue("mu_init", options.warm_start_mu.value_or(exact ? 1e-2 : 1e-6));
     app->Options()->SetNumericValue("warm_start_bound_push", 1e-9);
     app->Options()->SetNumericValue("warm_start_mult_bound_push", 1e-9);
     app->Options()->SetStringValue("mu_strategy", "monotone");
@@ -241,16 +270,20 @@ inline SolveResult solve(MotionProblem& problem, const Eigen::VectorXd& x0, cons
   }
   if (app->Initialize() != Ipopt::Solve_Succeeded)
     throw std::runtime_error("solve: Ipopt failed to initialize (bad option?)");
-  detail::MotionTNLP* raw = new detail::MotionTNLP(problem, x0, options, warm);
+  SolverOptions used = options;
+  used.hessian = exact ? HessianMode::Exact : HessianMode::LimitedMemory;
+  detail::MotionTNLP* raw = new detail::MotionTNLP(problem, x0, used, warm);
   Ipopt::SmartPtr<Ipopt::TNLP> nlp = raw;
   const auto t0 = std::chrono::steady_clock::now();
   const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(nlp);
   SolveResult r = raw->result_;
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.iterations = raw->iterations_;
+  r.hessian = exact ? "exact" : unavailable.empty() ? "limited-memory" : "limited-memory: " + unavailable;
   r.profile.iterations = r.iterations;
   r.profile.total_seconds = r.seconds;
-  describe(problem, r.profile);
+  describe(problem, r.profile, exact);
+  r.profile.hessian_approximation = exact ? "exact" : "limited-memory";
   if (r.x.size() == 0) {  // Ipopt stopped before finalize (e.g. invalid option or failing start)
     r.x = x0;
     r.status = "Ipopt returned " + std::to_string(static_cast<int>(st));

@@ -13,9 +13,12 @@
 /// rows at the samples or over pieces, and the exact linear velocity bounds of the spline (convex hull,
 /// for all t). Joint position limits are bounds on the control points.
 
+#include <exception>
 #include <thread>
 
+#include "mcmotion/nlp/hessian_layout.hpp"
 #include "mcmotion/nlp/interval_rows.hpp"
+#include "mcmotion/nlp/sample_hessian.hpp"
 #include "mcmotion/trajectory/trajectory.hpp"
 
 namespace mcmotion {
@@ -60,7 +63,7 @@ class MotionProblem {
                 Eigen::VectorXd targets, MotionProblemSettings settings,
                 std::vector<CoordinateConditions> boundary = {})
       : settings_(checked(settings)),
-        pipeline_(model, std::move(contacts), std::move(constant_torque), std::move(targets)),
+        pipeline_(model, std::move(contacts), std::move(constant_torque), std::move(targets)), hessian_(pipeline_),
         X_(model.nv(), KnotVector::clamped_uniform(settings.degree, settings.n_ctrl), boundary,
            pipeline_.distribution().n_contacts(), settings.decision()),
         grid_(X_, settings.nodes_per_span), interval_(X_, settings.interval()) {
@@ -77,6 +80,7 @@ class MotionProblem {
   void add_trajectory_cost(std::shared_ptr<TrajectoryCost> term) {
     terms_.trajectory_costs.push_back(std::move(term));
     cached_x_.resize(0);
+    layout_valid_ = false;
   }
   /// \brief Adds a constraint term (call before solving), imposed at the samples or over the pieces.
   void add_constraint(std::shared_ptr<ConstraintTerm> term, Evaluation evaluation = Evaluation::Grid) {
@@ -143,6 +147,63 @@ class MotionProblem {
   const std::vector<RowInfo>& row_info() { return layout().rows; }
   int n_linear_rows() const { return static_cast<int>(velocity_rows_.A.rows()); }
   std::vector<std::string> row_keys() { return layout().keys(terms_); }
+
+  // The exact Hessian of the Lagrangian (sample_hessian.hpp, hessian_layout.hpp).
+  /// \brief Sparsity of σ∇²f + Σ λ_i ∇²g_i, lower triangle (row ≥ column), fixed. Throws
+  /// std::invalid_argument when the problem has rows over pieces (no second derivatives there).
+  void hessian_structure(std::vector<int>& rows, std::vector<int>& cols) {
+    rows = hessian_layout().rows;
+    cols = hessian_layout_.cols;
+  }
+  int hessian_nnz() { return hessian_layout().nnz(); }
+  /// \brief Empty if the exact Hessian is available (grid rows only; every term, integrand and trajectory
+  /// cost with second derivatives), else why not. Decided by one evaluation at x, kept until the formulation
+  /// changes; a point that cannot be evaluated decides nothing (empty, not kept).
+  std::string exact_hessian_unavailable(const VectorX& x) {
+    if (hessian_valid_ && second_order_checked_) return second_order_reason_;
+    try {
+      VectorX h;
+      lagrangian_hessian(x, 1.0, VectorX::Ones(n_constraints()), h);
+      second_order_reason_.clear();
+    } catch (const EvaluationError&) {
+      return {};
+    } catch (const std::invalid_argument& e) {
+      second_order_reason_ = e.what();
+    }
+    second_order_checked_ = hessian_valid_;  // false when the layout itself failed: checked again next time
+    return second_order_reason_;
+  }
+  /// \brief σ∇²f(x) + Σ λ_i ∇²g_i(x) in the order of hessian_structure. Throws EvaluationError if a point
+  /// fails, std::invalid_argument if a term, integrand or trajectory cost has no second derivatives.
+  void lagrangian_hessian(const VectorX& x, double sigma, const VectorX& lambda, VectorX& values) {
+    const HessianLayout& hl = hessian_layout();
+    if (x.size() != X_.size() || lambda.size() != layout_.n_rows)
+      throw std::invalid_argument("motion problem: lagrangian_hessian: x or lambda has the wrong size");
+    const Motion m = X_.unpack(x);
+    const int ns = n_samples();
+    std::vector<Eigen::MatrixXd> local(ns);
+    if (std::exception_ptr e =
+            for_each_point(ns, [&](int k, Workspace& w) { hessian_sample(k, m, sigma, lambda, w, local[k]); }))
+      std::rethrow_exception(e);
+    values.setZero(hl.nnz());
+    for (int k = 0; k < ns; ++k) {  // in sample order: independent of the thread count
+      const int n = static_cast<int>(local[k].rows());
+      int e = 0;
+      for (int a = 0; a < n; ++a)
+        for (int b = 0; b <= a; ++b) values[hl.sample_entries[k][e++]] += local[k](a, b);
+    }
+    std::vector<Eigen::Triplet<double>> entries;
+    for (std::size_t c = 0; c < terms_.trajectory_costs.size(); ++c) {
+      terms_.trajectory_costs[c]->hessian(m.P, m.T, entries);
+      if (entries.size() != hl.cost_entries[c].size())
+        throw std::logic_error("trajectory cost '" + terms_.trajectory_costs[c]->name() +
+                               "': hessian() changed its entries");
+      const double w = sigma * terms_.trajectory_costs[c]->weight();
+      for (std::size_t i = 0; i < entries.size(); ++i)
+        if (hl.cost_entries[c][i].first >= 0)
+          values[hl.cost_entries[c][i].first] += w * hl.cost_entries[c][i].second * entries[i].value();
+    }
+  }
 
   // Evaluation at X (cached for the last X). Each throws EvaluationError if a point fails.
   double cost(const VectorX& x) {
@@ -222,8 +283,59 @@ class MotionProblem {
   struct Workspace {
     SamplePipeline::Workspace sample;
     IntervalRows::Workspace piece;
-    explicit Workspace(const SamplePipeline& p) : sample(p), piece(p) {}
+    SampleHessian::Workspace hessian;
+    Workspace(const SamplePipeline& p, const SampleHessian& h) : sample(p), piece(p), hessian(p, h) {}
   };
+
+  /// Runs f(k, workspace) for k < n over the threads (point k on thread k mod threads); returns the
+  /// exception of the lowest thread that failed, if any.
+  template <typename F>
+  std::exception_ptr for_each_point(int n, F&& f) {
+    const int nthreads = std::max(1, std::min(settings_.threads, n));
+    while (static_cast<int>(workspaces_.size()) < nthreads)
+      workspaces_.push_back(std::make_unique<Workspace>(pipeline_, hessian_));
+    std::vector<std::exception_ptr> errors(nthreads);
+    auto work = [&](int tid) {
+      try {
+        for (int k = tid; k < n; k += nthreads) f(k, *workspaces_[tid]);
+      } catch (...) {
+        errors[tid] = std::current_exception();
+      }
+    };
+    if (nthreads == 1) {
+      work(0);
+    } else {
+      std::vector<std::thread> pool;
+      for (int t = 0; t < nthreads; ++t) pool.emplace_back(work, t);
+      for (auto& th : pool) th.join();
+    }
+    for (const auto& e : errors)
+      if (e) return e;
+    return nullptr;
+  }
+
+  const HessianLayout& hessian_layout() {
+    build_layout();
+    if (!hessian_valid_) {
+      second_order_checked_ = false;
+      hessian_layout_ = HessianLayout::build(layout_, terms_, X_);
+      hessian_valid_ = true;
+    }
+    return hessian_layout_;
+  }
+
+  /// Sample k's local Hessian of λ·(its rows) + σ·(its cost T w_k L).
+  void hessian_sample(int k, const Motion& m, double sigma, const VectorX& lambda, Workspace& w, Eigen::MatrixXd& out) {
+    const Point& pt = grid_.points[k];
+    const int rows = layout_.sample_rows[k];
+    const PointRequest r{pt,  k, grid_.first(k), grid_.last(k), layout_.sample_terms[k], true, layout_.sample_vars[k],
+                         true};
+    pipeline_.rows(r, m, terms_, X_, w.sample);
+    VectorX W(rows + 1);
+    W.head(rows) = lambda.segment(layout_.sample_row0[k], rows);
+    W[rows] = sigma * m.T * pt.w;
+    hessian_.compute(pipeline_, r, m, terms_, X_, W, sigma * pt.w, w.sample, w.hessian, out);
+  }
 
   static MotionProblemSettings checked(const MotionProblemSettings& s) {
     if (s.threads < 1) throw std::invalid_argument("motion problem: threads must be >= 1");
@@ -236,6 +348,7 @@ class MotionProblem {
     layout_ = RowLayout::build(terms_, grid_, interval_.pieces(), interval_.spans(), X_, velocity_rows_,
                                settings_.interval_equality_tolerance);
     interval_.prepare(layout_, X_);
+    hessian_valid_ = false;
     g_.setZero(layout_.n_rows);
     jac_.setZero(static_cast<Eigen::Index>(layout_.jac_rows.size()));
     grad_.setZero(X_.size());
@@ -258,34 +371,18 @@ class MotionProblem {
     const Motion m = X_.unpack(x);
     const ProblemParts pp = parts();
     const int ns = n_samples(), np = static_cast<int>(layout_.piece_row0.size());
-    const int nthreads = std::min(settings_.threads, ns + np);
-    while (static_cast<int>(workspaces_.size()) < nthreads)
-      workspaces_.push_back(std::make_unique<Workspace>(pipeline_));
     std::vector<VectorX> sample_cost(ns), sample_cost_grad(ns);
-    std::vector<std::string> errors(nthreads);
-    auto work = [&](int tid) {
+    if (std::exception_ptr e = for_each_point(ns + np, [&](int k, Workspace& w) {
+          if (k < ns) evaluate_sample(k, m, derivatives, w.sample, sample_cost[k], sample_cost_grad[k]);
+          else interval_.evaluate(k - ns, pp, m, derivatives, w.sample, w.piece, g_, jac_);
+        })) {
       try {
-        for (int k = tid; k < ns + np; k += nthreads) {
-          if (k < ns) evaluate_sample(k, m, derivatives, workspaces_[tid]->sample, sample_cost[k], sample_cost_grad[k]);
-          else
-            interval_.evaluate(k - ns, pp, m, derivatives, workspaces_[tid]->sample, workspaces_[tid]->piece, g_, jac_);
-        }
-      } catch (const std::exception& e) {
-        errors[tid] = e.what();
+        std::rethrow_exception(e);
+      } catch (const std::exception& ex) {
+        cached_error_ = ex.what();
       }
-    };
-    if (nthreads == 1) {
-      work(0);
-    } else {
-      std::vector<std::thread> pool;
-      for (int t = 0; t < nthreads; ++t) pool.emplace_back(work, t);
-      for (auto& th : pool) th.join();
+      throw EvaluationError(cached_error_);
     }
-    for (const auto& e : errors)
-      if (!e.empty()) {
-        cached_error_ = e;
-        throw EvaluationError(e);
-      }
     // Cost, summed in sample order (independent of the thread count).
     integrand_values_.setZero(static_cast<Eigen::Index>(terms_.integrands.size()));
     if (derivatives) grad_.setZero(X_.size());
@@ -350,13 +447,16 @@ class MotionProblem {
 
   MotionProblemSettings settings_;
   SamplePipeline pipeline_;
+  SampleHessian hessian_;
   DecisionVector X_;
   SampleGrid grid_;
   IntervalRows interval_;
   TermSet terms_;
   SplineLinearBounds velocity_rows_;
-  bool layout_valid_ = false;
+  bool layout_valid_ = false, hessian_valid_ = false, second_order_checked_ = false;
+  std::string second_order_reason_;
   RowLayout layout_;
+  HessianLayout hessian_layout_;
   // Evaluation cache
   VectorX cached_x_, g_, jac_, grad_, integrand_values_;
   bool cached_derivatives_ = false, cached_ok_ = false;

@@ -118,6 +118,8 @@ class SamplePipeline {
   }
 
   const Model& model() const { return model_; }
+  const ModelTpl<Jet>& model_jet() const { return model_j_; }
+  const std::vector<std::string>& constant_torque() const { return constant_; }
   const ModelTpl<TaylorJet>& model_taylor() const { return model_t_; }
   const ForceDistribution& distribution() const { return distribution_; }
   const ForceDistributionTpl<TaylorJet>& distribution_taylor() const { return distribution_t_; }

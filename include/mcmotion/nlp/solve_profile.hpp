@@ -24,6 +24,7 @@ struct SolveProfile {
   int equality_rows = 0, inequality_rows = 0;
   long long jacobian_nonzeros = 0, hessian_nonzeros = 0;
   std::map<std::string, int> rows_per_term;  ///< constraint rows of each term by name; "linear": the velocity rows
+  std::string hessian_approximation;         ///< Ipopt's: "exact" or "limited-memory"
   // Our evaluations
   CallbackTime f, gradient, constraints, jacobian, hessian;
   // The whole solve and Ipopt's timers (wall seconds)
@@ -51,6 +52,7 @@ struct SolveProfile {
     variables = o.variables, equality_rows = o.equality_rows, inequality_rows = o.inequality_rows;
     jacobian_nonzeros = o.jacobian_nonzeros, hessian_nonzeros = o.hessian_nonzeros;
     rows_per_term = o.rows_per_term;
+    hessian_approximation = o.hessian_approximation;
   }
 };
 

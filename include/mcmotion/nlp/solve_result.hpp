@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,8 +20,22 @@ struct IterationInfo {
   double cost, infeasibility, dual_infeasibility, seconds;
 };
 
+/// The Hessian of the Lagrangian Ipopt works with.
+enum class HessianMode {
+  Auto,  ///< Exact where the problem has second derivatives, else LimitedMemory (SolveResult::hessian says why)
+  LimitedMemory,  ///< Ipopt's L-BFGS approximation (no second derivatives needed)
+  Exact           ///< MotionProblem::lagrangian_hessian (eval_h); std::invalid_argument where a term has none
+};
+
 struct SolverOptions {
   int max_iterations = 500;
+  /// Default Auto, i.e. exact for grid rows and templated terms: on the SPT it converges in 40 iterations
+  /// where the limited-memory Hessian stalls after 515 (docs/nlp.md, "Exact Hessian").
+  HessianMode hessian = HessianMode::Auto;
+  /// Ipopt's μ at a warm start (with multipliers); unset: 1e-2 with the exact Hessian, 1e-6 with the
+  /// limited-memory one. Measured on SPT Sc7 warm-started from Sc1 (exact Hessian): 1e-6 → 76 iterations,
+  /// 1e-4 → 46, 1e-2 → 26, all to the same optimum (1e-7 relative); a cold start takes 48.
+  std::optional<double> warm_start_mu;
   double tolerance = 1e-6;
   double acceptable_tolerance = 1e-4;
   int print_level = 0;
@@ -42,6 +57,9 @@ struct SolveResult {
   bool success = false;  ///< converged, acceptable or stalled objective
   int iterations = 0;
   double seconds = 0.0;
+  /// "exact" or "limited-memory": the Hessian the solve used; with Auto's fallback, why (e.g. "limited-memory:
+  /// exact Hessian: rows over pieces ...")
+  std::string hessian;
   double cost = 0.0;
   std::vector<NamedValue> cost_terms;  ///< MotionProblem::cost_terms at x
   double max_violation = 0.0;          ///< at the returned X on the optimization samples

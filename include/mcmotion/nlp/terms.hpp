@@ -24,6 +24,11 @@ using Jet = ceres::Jet<double, kJetWidth>;
 /// exact on a piece) and its scalar: Taylor coefficients carrying Jet derivatives.
 constexpr int kIntervalOrder = 6;
 using TaylorJet = Taylor<Jet, kIntervalOrder>;
+/// Scalar of the second-order passes (sample_hessian.hpp): first order along one direction u whose value and
+/// slope are Jets over a chunk of directions, so x.c[1].v[j] is the mixed second derivative ∂²x/∂u∂z_j.
+/// (A nested ceres::Jet<Jet, N> would share the value part over N directions u, but ceres' explicit
+/// constructors reject the double constants of the library's templates.)
+using HessianJet = Taylor<Jet, 1>;
 
 /// How a constraint term is imposed: at the time samples (Grid) or over every piece of the motion through
 /// the Bernstein coefficients of its polynomial on the piece (Interval, docs/interval.md).
@@ -34,11 +39,13 @@ struct ContactCopies {
   Contact d;
   ContactTpl<Jet> j;
   ContactTpl<TaylorJet> t;
-  explicit ContactCopies(const Contact& c) : d(c), j(c.cast<Jet>()), t(c.cast<TaylorJet>()) {}
+  ContactTpl<HessianJet> h;
+  explicit ContactCopies(const Contact& c) : d(c), j(c.cast<Jet>()), t(c.cast<TaylorJet>()), h(c.cast<HessianJet>()) {}
   template <typename S>
   const ContactTpl<S>& get() const {
     if constexpr (std::is_same<S, double>::value) return d;
     else if constexpr (std::is_same<S, Jet>::value) return j;
+    else if constexpr (std::is_same<S, HessianJet>::value) return h;
     else return t;
   }
 };
@@ -95,6 +102,16 @@ class ConstraintTerm {
   /// On a piece: `view` holds Taylor polynomials in τ (view.s is the piece centre).
   virtual void calc(const SampleView<TaylorJet>& view,
                     Eigen::Ref<Eigen::Matrix<TaylorJet, Eigen::Dynamic, 1>> out) const = 0;
+  /// Second derivatives (the exact Hessian, sample_hessian.hpp). A term written directly against this
+  /// interface, without a `compute<Scalar>` template, has none: the Hessian path reports it by name.
+  virtual void calc(const SampleView<HessianJet>& view,
+                    Eigen::Ref<Eigen::Matrix<HessianJet, Eigen::Dynamic, 1>> out) const {
+    (void)view;
+    (void)out;
+    throw std::invalid_argument("constraint term '" + name() +
+                                "' has no second derivatives (it overrides calc without a compute<Scalar> template): "
+                                "use the limited-memory Hessian");
+  }
 };
 
 /// \brief Implements both calc overloads from `template <typename S> void compute(view, out) const`.
@@ -111,6 +128,10 @@ class ConstraintTermT : public ConstraintTerm {
             Eigen::Ref<Eigen::Matrix<TaylorJet, Eigen::Dynamic, 1>> out) const final {
     static_cast<const Derived*>(this)->compute(view, out);
   }
+  void calc(const SampleView<HessianJet>& view,
+            Eigen::Ref<Eigen::Matrix<HessianJet, Eigen::Dynamic, 1>> out) const final {
+    static_cast<const Derived*>(this)->compute(view, out);
+  }
 };
 
 /// \brief A cost integrand L(sample): the problem adds weight · ∫₀ᵀ L dt (Gauss–Legendre on each knot span).
@@ -121,6 +142,13 @@ class IntegrandTerm {
   virtual double weight() const = 0;
   virtual double calc(const SampleView<double>& view) const = 0;
   virtual Jet calc(const SampleView<Jet>& view) const = 0;
+  /// Second derivatives (see ConstraintTerm): none for an integrand without a compute<Scalar> template.
+  virtual HessianJet calc(const SampleView<HessianJet>& view) const {
+    (void)view;
+    throw std::invalid_argument("integrand '" + name() +
+                                "' has no second derivatives (it overrides calc without a compute<Scalar> template): "
+                                "use the limited-memory Hessian");
+  }
 };
 
 /// \brief Implements both calc overloads from `template <typename S> S compute(view) const`.
@@ -129,6 +157,9 @@ class IntegrandTermT : public IntegrandTerm {
  public:
   double calc(const SampleView<double>& view) const final { return static_cast<const Derived*>(this)->compute(view); }
   Jet calc(const SampleView<Jet>& view) const final { return static_cast<const Derived*>(this)->compute(view); }
+  HessianJet calc(const SampleView<HessianJet>& view) const final {
+    return static_cast<const Derived*>(this)->compute(view);
+  }
 };
 
 /// \brief Σ_j Γ_j² over the given coordinates (eq. 14's first term, weight a).
