@@ -118,11 +118,7 @@ class MotionTNLP : public Ipopt::TNLP {
     if (!values) {
       std::vector<int> r, c;
       p_.jacobian_structure(r, c);
-      for (Ipopt::Index e = 0; e < nele; ++e) {
-        iRow[e] = r[e];
-        jCol[e] = c[e];
-      }
-      return true;
+      return copy_structure(r, c, nele, iRow, jCol);
     }
     return guard(result_.profile.jacobian, [&] {
       Eigen::VectorXd v;
@@ -137,11 +133,7 @@ class MotionTNLP : public Ipopt::TNLP {
     if (!values) {
       std::vector<int> r, c;
       p_.hessian_structure(r, c);
-      for (Ipopt::Index e = 0; e < nele; ++e) {
-        iRow[e] = r[e];
-        jCol[e] = c[e];
-      }
-      return true;
+      return copy_structure(r, c, nele, iRow, jCol);
     }
     if (!x || !lambda) return false;
     return guard(result_.profile.hessian, [&] {
@@ -188,6 +180,14 @@ class MotionTNLP : public Ipopt::TNLP {
   int iterations_ = 0;
 
  private:
+  static bool copy_structure(const std::vector<int>& r, const std::vector<int>& c, Ipopt::Index nele,
+                             Ipopt::Index* iRow, Ipopt::Index* jCol) {
+    for (Ipopt::Index e = 0; e < nele; ++e) {
+      iRow[e] = r[e];
+      jCol[e] = c[e];
+    }
+    return true;
+  }
   /// Runs an evaluation, timed into `time`; an EvaluationError makes Ipopt cut the step back.
   template <typename F>
   bool guard(CallbackTime& time, F f) {
@@ -220,6 +220,7 @@ inline void describe(MotionProblem& problem, SolveProfile& profile, bool exact_h
   profile.inequality_rows = static_cast<int>(lo.size()) - profile.equality_rows;
   profile.jacobian_nonzeros = problem.jacobian_nnz();
   profile.hessian_nonzeros = exact_hessian ? problem.hessian_nnz() : 0;
+  profile.hessian_approximation = exact_hessian ? "exact" : "limited-memory";
   profile.rows_per_term.clear();
   for (const auto& ri : problem.row_info()) ++profile.rows_per_term[problem.terms()[ri.term]->name()];
   if (problem.n_linear_rows()) profile.rows_per_term["linear"] = problem.n_linear_rows();
@@ -283,7 +284,6 @@ inline SolveResult solve(MotionProblem& problem, const Eigen::VectorXd& x0, cons
   r.profile.iterations = r.iterations;
   r.profile.total_seconds = r.seconds;
   describe(problem, r.profile, exact);
-  r.profile.hessian_approximation = exact ? "exact" : "limited-memory";
   if (r.x.size() == 0) {  // Ipopt stopped before finalize (e.g. invalid option or failing start)
     r.x = x0;
     r.status = "Ipopt returned " + std::to_string(static_cast<int>(st));

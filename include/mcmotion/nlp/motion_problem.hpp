@@ -75,12 +75,13 @@ class MotionProblem {
   void add_integrand(std::shared_ptr<IntegrandTerm> term) {
     terms_.integrands.push_back(std::move(term));
     cached_x_.resize(0);
+    second_order_checked_ = false;  // it may have no second derivatives
   }
   /// \brief Adds a cost weight · c(P, T) (trajectory_costs.hpp).
   void add_trajectory_cost(std::shared_ptr<TrajectoryCost> term) {
     terms_.trajectory_costs.push_back(std::move(term));
     cached_x_.resize(0);
-    layout_valid_ = false;
+    hessian_valid_ = false;  // its entries join the Hessian's structure (the rows do not change)
   }
   /// \brief Adds a constraint term (call before solving), imposed at the samples or over the pieces.
   void add_constraint(std::shared_ptr<ConstraintTerm> term, Evaluation evaluation = Evaluation::Grid) {

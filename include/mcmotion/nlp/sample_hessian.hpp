@@ -47,7 +47,7 @@ class SampleHessian {
     VectorH q, v, a, D, beta, targets, y;
     VectorJ qj, vj, aj;
     Eigen::MatrixXd Hxi, Hpos, Hz, R, P;
-    Eigen::VectorXd gxi, gpos, gz;  ///< ∂φ/∂ξ (from the second-order passes), ∂φ/∂z
+    Eigen::VectorXd gxi, gpos, gz;  ///< ∂φ/∂ξ (from the second-order passes; gpos in pass order), ∂φ/∂z
     std::vector<std::vector<std::pair<int, double>>> columns;  ///< per local variable: (z, ∂z/∂x)
     Workspace(const SamplePipeline& p, const SampleHessian& h)
         : data(h.model_), data_fixed(h.model_), fdd(h.distribution_), fdd_fixed(h.distribution_), data_j(p.model_jet()),
@@ -98,8 +98,8 @@ class SampleHessian {
   void xi_hessian(const SamplePipeline& p, const PointRequest& r, const TermSet& terms, const Eigen::VectorXd& W,
                   const Eigen::VectorXd& bt, const SamplePipeline::Workspace& ws, Workspace& hw) const {
     const int nv = p.model().nv(), nxi = static_cast<int>(order_.size());
-    hw.Hxi.setZero(nxi, nxi);  // in positions of order_ first, permuted at the end
-    hw.gxi.setZero(nxi);
+    hw.Hpos.setZero(nxi, nxi);  // in positions of order_, permuted into Hxi at the end
+    hw.gpos.setZero(nxi);
     hw.y.resize(W.size());
     // Constant kinematics and effects of q, for the passes that do not move q.
     for (int b = 1; b < p.model().nbodies(); ++b) hw.data_fixed.oMi[b] = ws.data.oMi[b].cast<H>();
@@ -109,6 +109,7 @@ class SampleHessian {
       hw.fdd_fixed.rotations[i] = ws.fdd.rotations[i].cast<H>();
       hw.fdd_fixed.positions[i] = ws.fdd.positions[i].cast<H>();
     }
+    bool fixed_effects = false;  // hw.fdd holds them (solves do not change C, rotations, positions)
     const double nan = std::numeric_limits<double>::quiet_NaN();
     hw.v = VectorH::Constant(nv, H(nan));
     hw.a = VectorH::Constant(nv, H(nan));
@@ -132,10 +133,12 @@ class SampleHessian {
           seed_joint_jacobians_second_order<kJetWidth>(p.model(), ws.data, u >= 0 && order_[u] < nv ? order_[u] : -1,
                                                        inner, hw.data);
           distribution_.compute_effects(model_, hw.data, hw.fdd);
-        } else {
+          fixed_effects = false;
+        } else if (!fixed_effects) {
           hw.fdd.C = hw.fdd_fixed.C;
           hw.fdd.rotations = hw.fdd_fixed.rotations;
           hw.fdd.positions = hw.fdd_fixed.positions;
+          fixed_effects = true;
         }
         const DataTpl<H>& data = moves_q ? hw.data : hw.data_fixed;
         if (!distribution_.solve_from_effects(model_, data, hw.D, hw.beta, hw.targets, hw.fdd, false))
@@ -155,10 +158,8 @@ class SampleHessian {
       }
     }
     // Pairs within a chunk were computed from both sides, pairs across chunks once: keep the upper triangle.
-    hw.Hxi.triangularView<Eigen::StrictlyLower>() = hw.Hxi.transpose().triangularView<Eigen::StrictlyLower>();
-    hw.Hpos.swap(hw.Hxi);
+    hw.Hpos.triangularView<Eigen::StrictlyLower>() = hw.Hpos.transpose().triangularView<Eigen::StrictlyLower>();
     hw.Hxi.resize(nxi, nxi);
-    hw.gpos.swap(hw.gxi);
     hw.gxi.resize(nxi);
     for (int i = 0; i < nxi; ++i) {
       hw.gxi[order_[i]] = hw.gpos[i];
@@ -166,7 +167,7 @@ class SampleHessian {
     }
   }
 
-  /// The rows at `view` (outer direction at position u, inner chunk b0) into Hxi and gxi (positions).
+  /// The rows at `view` (outer direction at position u, inner chunk b0) into Hpos and gpos.
   void accumulate(const PointRequest& r, const TermSet& terms, const SampleView<H>& view, const Eigen::VectorXd& W,
                   int u, int b0, int width, Workspace& hw) const {
     const int rows = static_cast<int>(W.size()) - 1;
@@ -175,10 +176,10 @@ class SampleHessian {
     for (int i = 0; i < static_cast<int>(W.size()); ++i) {
       if (W[i] == 0.0) continue;
       const Jet& d = hw.y[i].c[1];
-      if (u >= b0 && u < b0 + width) hw.gxi[u] += W[i] * d.a;
+      if (u >= b0 && u < b0 + width) hw.gpos[u] += W[i] * d.a;
       for (int e = 0; e < width; ++e) {
         if (!std::isfinite(d.v[e])) throw std::invalid_argument(unsupported(r, terms, i, rows));
-        hw.Hxi(u, b0 + e) += W[i] * d.v[e];
+        hw.Hpos(u, b0 + e) += W[i] * d.v[e];
       }
     }
   }
