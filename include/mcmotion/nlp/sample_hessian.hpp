@@ -109,7 +109,6 @@ class SampleHessian {
       hw.fdd_fixed.rotations[i] = ws.fdd.rotations[i].cast<H>();
       hw.fdd_fixed.positions[i] = ws.fdd.positions[i].cast<H>();
     }
-    bool fixed_effects = false;  // hw.fdd holds them (solves do not change C, rotations, positions)
     const double nan = std::numeric_limits<double>::quiet_NaN();
     hw.v = VectorH::Constant(nv, H(nan));
     hw.a = VectorH::Constant(nv, H(nan));
@@ -133,12 +132,10 @@ class SampleHessian {
           seed_joint_jacobians_second_order<kJetWidth>(p.model(), ws.data, u >= 0 && order_[u] < nv ? order_[u] : -1,
                                                        inner, hw.data);
           distribution_.compute_effects(model_, hw.data, hw.fdd);
-          fixed_effects = false;
-        } else if (!fixed_effects) {
+        } else {
           hw.fdd.C = hw.fdd_fixed.C;
           hw.fdd.rotations = hw.fdd_fixed.rotations;
           hw.fdd.positions = hw.fdd_fixed.positions;
-          fixed_effects = true;
         }
         const DataTpl<H>& data = moves_q ? hw.data : hw.data_fixed;
         if (!distribution_.solve_from_effects(model_, data, hw.D, hw.beta, hw.targets, hw.fdd, false))
