@@ -6,6 +6,8 @@ option(MCMOTION_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MCMOTION_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
 option(MCMOTION_BUILD_EXAMPLES "Build the examples" ON)
 option(MCMOTION_NATIVE "Compile tests, examples and benchmarks with -march=native" OFF)
+option(MCMOTION_SANITIZE "Compile the project's binaries with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MCMOTION_BUILD_FUZZERS "Build the libFuzzer harnesses in fuzz/ (clang)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -30,9 +32,20 @@ target_link_libraries(mcmotion INTERFACE Eigen3::Eigen tinyxml2::tinyxml2 Thread
 # Flags for the project's own binaries (not propagated to users).
 add_library(mcmotion_build_flags INTERFACE)
 target_compile_options(mcmotion_build_flags INTERFACE -Wall -Wextra -Wpedantic)
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  # GoogleTest's typed-test macros take an empty variadic argument
+  target_compile_options(mcmotion_build_flags INTERFACE -Wno-gnu-zero-variadic-macro-arguments)
+endif()
 if(MCMOTION_NATIVE)
   # -Wno-maybe-uninitialized: false positives from GCC 12 inside its AVX-512 intrinsics headers.
   target_compile_options(mcmotion_build_flags INTERFACE -O3 -march=native -Wno-maybe-uninitialized)
+endif()
+
+if(MCMOTION_SANITIZE)
+  # -fno-sanitize-recover: the first report fails the test (scripts/sanitize.sh, docs/reliability.md)
+  set(mcmotion_sanitize_flags -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_compile_options(mcmotion_build_flags INTERFACE ${mcmotion_sanitize_flags})
+  target_link_options(mcmotion_build_flags INTERFACE ${mcmotion_sanitize_flags})
 endif()
 
 if(MCMOTION_BUILD_EXAMPLES)
@@ -44,6 +57,10 @@ if(MCMOTION_BUILD_TESTS)
 endif()
 if(MCMOTION_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(MCMOTION_BUILD_FUZZERS)
+  enable_testing()
+  add_subdirectory(fuzz)
 endif()
 
 include(mcmotionInstall)

@@ -1,20 +1,35 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The core and parser tests the sanitizer job builds (scripts/sanitize.sh): ctest label "sanitize".
+set(mcmotion_sanitizer_tests test_spatial test_joints test_kinematics test_dynamics test_closed_forms test_model
+    test_urdf test_urdf_hostile test_human test_contact test_trajectory_basis test_trajectory_spline)
+
 # One executable per translation unit keeps the Jet instantiations spread out (2-core machine).
 function(mcmotion_add_test name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE mcmotion::mcmotion mcmotion_build_flags GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${MCMOTION_CERES_JET_INCLUDE_DIR})
   target_compile_definitions(${name} PRIVATE MCMOTION_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  if(name IN_LIST mcmotion_sanitizer_tests)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS sanitize)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 foreach(t test_spatial test_joints test_dynamics test_dynamics_jet test_closed_forms test_kinematics
-          test_jet_derivatives test_rnea_derivatives test_urdf test_model test_no_alloc
+          test_jet_derivatives test_rnea_derivatives test_urdf test_urdf_hostile test_model test_no_alloc
           test_trajectory_basis test_trajectory_spline test_contact test_contact_jet test_human test_nlp test_row_layout test_posture test_taylor test_taylor_pipeline test_interval test_hessian)
   mcmotion_add_test(${t})
 endforeach()
+
+if(MCMOTION_SANITIZE)
+  # One target for the sanitizer job, so that its executables build in parallel (CMake's top-level
+  # Makefile builds the targets named on one command line one after the other).
+  add_custom_target(mcmotion_sanitizer_jobs)
+  add_dependencies(mcmotion_sanitizer_jobs ${mcmotion_sanitizer_tests})
+endif()
 
 # Install the library into a scratch prefix and build a downstream project with find_package.
 add_test(NAME install_and_find_package
@@ -38,6 +53,20 @@ if(TARGET mcmotion-spt)
   # The command line reports bad input with exit code 2 and a message, without crashing.
   add_test(NAME spt_cli_rejects_missing_config COMMAND mcmotion-spt --config ${CMAKE_CURRENT_BINARY_DIR}/no_such_file.json)
   set_tests_properties(spt_cli_rejects_missing_config PROPERTIES PASS_REGULAR_EXPRESSION "cannot open")
+  # Hostile command lines and configurations: exit 2, a message naming the file and key, nothing written;
+  # unwritable outputs: exit 3 with the results kept (tests/cli/spt_cli_hostile.sh).
+  add_test(NAME spt_cli_hostile_input
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/spt_cli_hostile.sh $<TARGET_FILE:mcmotion-spt>
+            ${CMAKE_CURRENT_BINARY_DIR}/spt_cli_hostile)
+  set_tests_properties(spt_cli_hostile_input PROPERTIES TIMEOUT 600)
   add_test(NAME spt_cli_rejects_unknown_scenario COMMAND mcmotion-spt -s Sc9 -o ${CMAKE_CURRENT_BINARY_DIR}/spt_cli)
   set_tests_properties(spt_cli_rejects_unknown_scenario PROPERTIES PASS_REGULAR_EXPRESSION "unknown scenario 'Sc9'")
+endif()
+
+# The exported URDF read by urdfdom (the parser ROS tools use), when it is installed (scripts/install_deps.sh).
+find_package(urdfdom CONFIG QUIET)
+if(urdfdom_FOUND AND nlohmann_json_FOUND)
+  mcmotion_add_test(test_urdf_urdfdom)
+  target_link_libraries(test_urdf_urdfdom PRIVATE urdfdom::urdfdom_model nlohmann_json::nlohmann_json)
+  target_include_directories(test_urdf_urdfdom PRIVATE ${PROJECT_SOURCE_DIR}/examples/spt)
 endif()

@@ -225,7 +225,7 @@ TEST(ForceDistribution, BadInputIsReported) {
 
 TEST(Friction, SmoothConeIsTheSecondOrderConeShiftedByDelta) {
   const double mu = 0.8, delta = 1e-3;
-  for (const Eigen::Vector3d F :
+  for (const Eigen::Vector3d& F :
        {Eigen::Vector3d(3, 4, 10), Eigen::Vector3d(6, 8, 10), Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(1, 0, -1)}) {
     const double exact = mu * F.z() - F.head<2>().norm();
     const double smooth = friction_cone_smooth<double>(F, mu, delta);

@@ -44,7 +44,7 @@ TEST(HumanModel, DegreesOfFreedomOfTableIIA) {
 }
 
 TEST(HumanModel, SegmentMassesAndLengthsFollowTheTable) {
-  for (const Subject& s : {Subject{75.0, 1.75, Sex::Male, {}, {}}, Subject{58.0, 1.62, Sex::Female, {}, {}}}) {
+  for (const Subject& s : {Subject{75.0, 1.75, Sex::Male, {}, {}, {}}, Subject{58.0, 1.62, Sex::Female, {}, {}, {}}}) {
     const HumanModel h = build_model(s);
     const auto& t = de_leva_table(s.sex);
     const double k = s.height / reference_subject(s.sex).height_m;
@@ -71,7 +71,7 @@ TEST(HumanModel, SegmentMassesAndLengthsFollowTheTable) {
 }
 
 TEST(HumanModel, StandingCentreOfMassAndPostures) {
-  for (const Subject& s : {Subject{75.0, 1.75, Sex::Male, {}, {}}, Subject{58.0, 1.62, Sex::Female, {}, {}}}) {
+  for (const Subject& s : {Subject{75.0, 1.75, Sex::Male, {}, {}, {}}, Subject{58.0, 1.62, Sex::Female, {}, {}, {}}}) {
     const HumanModel h = build_model(s);
     Data d(h.model);
     const Eigen::Vector3d c = center_of_mass(h.model, d, h.standing);
@@ -123,7 +123,7 @@ TEST(HumanModel, LeftRightSymmetry) {
 }
 
 TEST(HumanModel, UrdfExportLoadsBackWithTheSameDynamics) {
-  const HumanModel h = build_model(Subject{80.0, 1.80, Sex::Male, {}, {}});
+  const HumanModel h = build_model(Subject{80.0, 1.80, Sex::Male, {}, {}, {}});
   const Model back = urdf::load_from_string(urdf::to_string(h.model));
   ASSERT_EQ(back.nv(), h.model.nv());
   for (int k = 0; k < back.nv(); ++k) EXPECT_EQ(back.coordinate_name(k), h.model.coordinate_name(k));
@@ -147,16 +147,21 @@ TEST(HumanModel, LimitsAreAnatomical) {
     EXPECT_GE(m.upper_position_limit()[k], 0.0) << m.coordinate_name(k);
     EXPECT_GT(m.effort_limit()[k], 0.0);
   }
-  const HumanModel f = build_model(Subject{75.0, 1.75, Sex::Female, {}, {}});
+  const HumanModel f = build_model(Subject{75.0, 1.75, Sex::Female, {}, {}, {}});
   EXPECT_NEAR(f.model.effort_limit()[f.model.idx_v("l_knee")], 250.0 * 0.66, 1e-9);
 }
 
 TEST(HumanModel, BadInputIsRejected) {
-  EXPECT_THROW(build_model(Subject{0.0, 1.75, Sex::Male, {}, {}}), std::invalid_argument);
-  EXPECT_THROW(build_model(Subject{-70.0, 1.75, Sex::Male, {}, {}}), std::invalid_argument);
-  EXPECT_THROW(build_model(Subject{70.0, 0.0, Sex::Male, {}, {}}), std::invalid_argument);
-  EXPECT_THROW(build_model(Subject{std::nan(""), 1.75, Sex::Male, {}, {}}), std::invalid_argument);
-  EXPECT_THROW(build_model(Subject{70.0, std::nan(""), Sex::Male, {}, {}}), std::invalid_argument);
+  EXPECT_THROW(build_model(Subject{0.0, 1.75, Sex::Male, {}, {}, {}}), std::invalid_argument);
+  EXPECT_THROW(build_model(Subject{-70.0, 1.75, Sex::Male, {}, {}, {}}), std::invalid_argument);
+  EXPECT_THROW(build_model(Subject{70.0, 0.0, Sex::Male, {}, {}, {}}), std::invalid_argument);
+  EXPECT_THROW(build_model(Subject{std::nan(""), 1.75, Sex::Male, {}, {}, {}}), std::invalid_argument);
+  EXPECT_THROW(build_model(Subject{70.0, std::nan(""), Sex::Male, {}, {}, {}}), std::invalid_argument);
+  // Beyond every human (issue 20: --mass 3e9 was undefined behaviour in the model's name): clear errors.
+  EXPECT_THROW(build_model(Subject{3e9, 1.75, Sex::Male, {}, {}, {}}), std::invalid_argument);
+  EXPECT_THROW(build_model(Subject{INFINITY, 1.75, Sex::Male, {}, {}, {}}), std::invalid_argument);
+  EXPECT_THROW(build_model(Subject{75.0, 30.0, Sex::Male, {}, {}, {}}), std::invalid_argument);
+  EXPECT_NO_THROW(build_model(Subject{kMaxSubjectMass, kMaxSubjectHeight, Sex::Male, {}, {}, {}}));
   Subject s;
   s.length_override["tail"] = 0.3;
   try {

@@ -142,6 +142,49 @@ TEST(SptStudy, IntervalTorqueLimitsHoldBetweenSamplesWhereTheGridDoesNot) {
   EXPECT_LE(ic.excess("torque_limit"), 1e-4 + is.max_truncation + ic.max_error) << ic.summary();
 }
 
+// The configuration as text (issue 20): strict JSON, integers that are integers, names that are file
+// names; every error names the source and the key.
+TEST(SptConfig, HostileTextIsAClearError) {
+  auto error_of = [](const std::string& text) {
+    try {
+      spt::config_from_text(text, "cfg.json");
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  auto contains = [](const std::string& text, const std::string& fragment) {
+    return text.find(fragment) != std::string::npos;
+  };
+  EXPECT_PRED2(contains, error_of(R"({"scenarios": [{"name": "a", "name": "b"}]})"),
+               "cfg.json: duplicate key 'scenarios[].name'");
+  EXPECT_PRED2(contains, error_of(R"({"solver": {"ipopt_options": {"tol": 1, "tol": 2}}})"),
+               "duplicate key 'solver.ipopt_options.tol'");
+  EXPECT_PRED2(contains, error_of(R"({"subject": {}, "subject": {}})"), "duplicate key 'subject'");
+  EXPECT_PRED2(contains, error_of(R"({} [])"), "cfg.json: not valid JSON");
+  EXPECT_PRED2(contains, error_of(R"({"spline": {"degree": 5.9}})"), "cfg.json: spline.degree: must be an integer");
+  EXPECT_PRED2(contains, error_of(R"({"spline": {"degree": -4294967291}})"), "spline.degree: integer out of range");
+  EXPECT_PRED2(contains, error_of(R"({"spline": {"degree": true}})"), "spline.degree: must be an integer, not boolean");
+  EXPECT_PRED2(contains, error_of(R"({"solver": {"ipopt_options": {"max_iter": 3.5e10}}})"), "no error");  // a real
+  EXPECT_PRED2(contains, error_of(R"({"solver": {"ipopt_options": {"max_iter": 30000000000}}})"),
+               "solver.ipopt_options.max_iter: integer out of range");
+  EXPECT_PRED2(contains, error_of(R"({"subject": {"mass": "75"}})"), "subject.mass: must be a number, not string");
+  EXPECT_PRED2(contains, error_of(R"({"subject": {"mass": 1e999}})"), "cfg.json: not valid JSON");
+  EXPECT_PRED2(contains, error_of(R"({"scenarios": [{"name": "a/b"}]})"), "scenarios[0].name 'a/b'");
+  EXPECT_PRED2(contains, error_of(R"({"scenarios": [{"name": ".."}]})"), "scenarios[0].name '..'");
+  EXPECT_PRED2(contains, error_of("{\"scenarios\": [{\"name\": \"Sc\\u0001\"}]}"), "scenarios[0].name 'Sc\\x01'");
+  EXPECT_PRED2(contains, error_of(R"({"scenarios": {"name": "a"}})"), "scenarios: must be an array");
+  EXPECT_PRED2(contains, error_of(R"({"scenarios": [{"knee_torque": 3}]})"), "scenarios[0]: has no name");
+  EXPECT_PRED2(contains, error_of(R"({"constraints": {"interval_terms": "torque_limit"}})"),
+               "constraints.interval_terms: must be an array of strings");
+  EXPECT_PRED2(contains, error_of("{\"subject\": {\"sex\": \"m\xffle\"}}"), "not valid JSON");
+  EXPECT_PRED2(contains, error_of(R"({"spline": {"degree": 5.0}})"), "no error");  // an integral real is that integer
+  // What the study writes (config_used.json) reads back to the same configuration.
+  const spt::Config defaults;
+  const std::string written = spt::config_to_json(defaults).dump();
+  EXPECT_EQ(spt::config_to_json(spt::config_from_text(written, "config_used.json")).dump(), written);
+}
+
 TEST(SptConfig, RejectsBadInput) {
   using nlohmann::json;
   EXPECT_THROW(spt::config_from_json(json::parse(R"({"subjct": {}})")), std::invalid_argument);             // typo

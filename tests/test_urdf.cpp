@@ -156,8 +156,8 @@ TEST(Urdf, BadInputGetsClearErrors) {
                      "iyz=\"0\" izz=\"1\"/></inertial></link>"),
                "link 'n': rotational inertia is not positive definite");
   expect_error(robot("<link name=\"n\"><inertial><mass value=\"abc\"/></inertial></link>"),
-               "link 'n' mass: not a finite number");
-  expect_error(robot("<link name=\"n\"><inertial><mass value=\"nan\"/></inertial></link>"), "not a finite number");
+               "link 'n' mass: not a decimal number 'abc'");
+  expect_error(robot("<link name=\"n\"><inertial><mass value=\"nan\"/></inertial></link>"), "not a decimal number");
   expect_error(
       robot(link("a") + link("b") +
             "<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><origin xyz=\"0 1\"/></joint>"),

@@ -12,6 +12,10 @@ using Jet8 = ceres::Jet<double, 8>;
 
 inline std::string data_path(const std::string& f) { return std::string(MCMOTION_TEST_DATA_DIR) + "/" + f; }
 inline Model human38() { return urdf::load(data_path("human38.urdf")); }
+/// For EXPECT_PRED2(test::contains, text, fragment): the failure prints both.
+inline bool contains(const std::string& text, const std::string& fragment) {
+  return text.find(fragment) != std::string::npos;
+}
 
 /// Random vector in [-s, s]^n with a fixed seed per call site.
 inline Eigen::VectorXd random_vector(int n, std::mt19937& rng, double s = 1.0) {

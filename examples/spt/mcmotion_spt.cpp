@@ -1,6 +1,9 @@
 // mcmotion-spt: the sitting pivot transfer study (paper §IV). Runs all or chosen scenarios of a JSON
 // configuration, writes per-scenario trajectories, solutions and summaries and the study summary into
 // the output folder, and prints a summary table. A scenario that fails is reported and the study goes on.
+// Exit codes: 0 every scenario accepted; 1 some scenario not accepted; 2 bad input (command line,
+// configuration, --initial file, output folder), reported before anything is written; 3 an output could
+// not be written (the table of results is printed all the same).
 #include <CLI/CLI.hpp>
 
 #include "spt_study.hpp"
@@ -43,13 +46,24 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--no-warm-start", opt.no_warm_start, "start every scenario from the initial guess");
   app.add_flag("-q,--quiet", run.quiet, "no progress lines");
-  CLI11_PARSE(app, argc, argv);
-  if (run.progress_every < 1) run.progress_every = 1;
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {  // CLI11's own codes (104, 109, ...) would break the documented 2
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
 
   spt::Config cfg;
   std::vector<spt::Scenario> scenarios;
   try {
-    if (!opt.config.empty()) cfg = spt::load_config(opt.config);
+    if (!opt.config.empty()) {
+      cfg = spt::load_config(opt.config);
+      try {
+        spt::check_config(cfg);  // the checks that need the model and Ipopt, named after the file
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument("spt config '" + opt.config + "': " + std::string(e.what()).substr(12));
+      }
+    }
     if (opt.mass) cfg.mass = *opt.mass;
     if (opt.height) cfg.height = *opt.height;
     if (opt.threads) cfg.problem.threads = *opt.threads;
@@ -66,28 +80,42 @@ int main(int argc, char** argv) {
     if (opt.knee_torque)
       for (auto& s : cfg.scenarios)
         if (s.knee_torque) s.knee_torque = *opt.knee_torque;
-    cfg.validate();
     for (const auto& s : cfg.scenarios)
       if (opt.only.empty() || std::find(opt.only.begin(), opt.only.end(), s.name) != opt.only.end())
         scenarios.push_back(s);
     for (const auto& n : opt.only)
       if (std::none_of(cfg.scenarios.begin(), cfg.scenarios.end(), [&](const spt::Scenario& s) { return s.name == n; }))
-        throw std::invalid_argument("unknown scenario '" + n + "'");
+        throw std::invalid_argument("unknown scenario '" + spt::Config::printable(n) + "'");
+    try {
+      spt::check_run(cfg, scenarios, run);
+    } catch (const std::invalid_argument& e) {  // the file passed: a command-line value is the cause
+      throw std::invalid_argument("command line: " + std::string(e.what()));
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "mcmotion-spt: %s\n", e.what());
     return 2;
   }
   std::vector<spt::ScenarioResult> results;
+  std::vector<std::string> write_errors;
   const auto t0 = std::chrono::steady_clock::now();
   try {
-    results = spt::run_study(cfg, scenarios, run);
-  } catch (const std::exception& e) {  // only writing the summary can throw here
+    results = spt::run_study(cfg, scenarios, run, &write_errors);
+  } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "mcmotion-spt: %s\n", e.what());
     return 2;
+  } catch (const std::exception& e) {  // the output folder or the configuration record cannot be written
+    std::fprintf(stderr, "mcmotion-spt: %s\n", e.what());
+    return 3;
   }
   const double total = spt::seconds_since(t0);
   spt::print_table(results);
   std::printf("study: %zu scenarios in %.1f s; results in %s/\n", results.size(), total, run.output.c_str());
+  for (const auto& e : write_errors) std::fprintf(stderr, "mcmotion-spt: %s\n", e.c_str());
+  const bool outputs_ok =
+      write_errors.empty() && std::none_of(results.begin(), results.end(), [](const spt::ScenarioResult& r) {
+        return r.status.find("; outputs not written: ") != std::string::npos;
+      });
+  if (!outputs_ok) return 3;
   const bool all_ok =
       std::all_of(results.begin(), results.end(), [](const spt::ScenarioResult& r) { return r.success; });
   return all_ok ? 0 : 1;

@@ -3,6 +3,7 @@
 // friction, α/β, the motion problem, solver and refinement settings (the library's own structs) and the
 // scenario list. Read from and written to JSON (nlohmann-json) through one table of keys (visit_keys);
 // unknown keys are errors, so a typo never silently falls back to a default.
+#include <mcmotion/human/human_model.hpp>
 #include <mcmotion/nlp/paper_terms.hpp>
 #include <mcmotion/nlp/refine_options.hpp>
 #include <mcmotion/nlp/solve_result.hpp>
@@ -10,10 +11,13 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <optional>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -134,59 +138,129 @@ struct Config {
     return r;
   }
 
+  /// Largest values accepted for sizes, counts and lengths: beyond them a run would allocate without
+  /// bound or overflow (docs/reliability.md); every real must also be finite.
+  static constexpr double kMaxKneeTorque = 1000.0;  ///< N·m
+  static constexpr double kMaxDistance = 100.0;     ///< m: contact positions from the origin
+  static constexpr double kMaxSeatDepth = 2.0;      ///< m
+  static constexpr double kMaxFriction = 100.0;
+  static constexpr int kMaxControlPoints = 200, kMaxThreads = 256, kMaxIterations = 1000000, kMaxRefinements = 20;
+
   void validate() const {
     auto need = [](bool ok, const std::string& what) {
       if (!ok) throw std::invalid_argument("spt config: " + what);
     };
+    auto finite = [](double x) { return std::isfinite(x); };
     const auto& p = problem;
-    need(mass > 0 && height > 0, "subject mass and height must be positive");
+    mcmotion::human::Subject subject;
+    subject.mass = mass, subject.height = height;
+    try {
+      mcmotion::human::check_subject(subject);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("spt config: subject.mass/height: ") + e.what());
+    }
     for (const auto& [name, limit] : effort_override)
-      need(limit > 0, "subject.effort_override of '" + name + "' must be positive");
+      need(limit > 0 && finite(limit), "subject.effort_override of '" + name + "' must be positive and finite");
     need(sex == "male" || sex == "female", "subject sex must be \"male\" or \"female\"");
-    need(seat_depth >= 0 && back_shift_guess >= 0 && back_shift_guess <= seat_depth,
-         "contacts: need 0 <= back_shift_guess <= seat_depth");
+    const std::pair<const char*, const Placement*> placements[] = {
+        {"right_foot", &right_foot}, {"left_foot", &left_foot},       {"right_hand", &right_hand},
+        {"left_hand", &left_hand},   {"initial_back", &initial_back}, {"final_back", &final_back}};
+    for (const auto& [key, pl] : placements)
+      need(pl->position.allFinite() && pl->position.norm() <= kMaxDistance && finite(pl->yaw_deg) &&
+               std::abs(pl->yaw_deg) <= 360.0,
+           std::string("contacts.") + key + ": position within 100 m of the origin and yaw_deg in [-360, 360]");
+    need(seat_depth >= 0 && seat_depth <= kMaxSeatDepth && back_shift_guess >= 0 && back_shift_guess <= seat_depth,
+         "contacts: need 0 <= back_shift_guess <= seat_depth <= 2 m");
     need(seat_tilt_deg >= 0 && seat_tilt_deg < 90, "contacts.seat_tilt_deg must be in [0, 90)");
-    need(mu_feet > 0 && mu_hands > 0, "friction coefficients must be positive");
-    need(alpha_feet > 0 && alpha_hands > 0, "alpha must be positive");
+    need(mu_feet > 0 && mu_hands > 0 && mu_feet <= kMaxFriction && mu_hands <= kMaxFriction,
+         "friction coefficients must be in (0, 100]");
+    need(alpha_feet > 0 && alpha_hands > 0 && finite(alpha_feet) && finite(alpha_hands),
+         "alpha must be positive and finite");
     need(hand_points == "corners" || hand_points == "centre",
          "contacts.hand_points must be \"corners\" or \"centre\", not \"" + hand_points + "\"");
     need(hand_grip == "palm" || hand_grip == "handle",
          "contacts.hand_grip must be \"palm\" or \"handle\", not \"" + hand_grip + "\"");
-    need(p.beta_min > 0 && p.beta_max >= p.beta_min && beta_initial >= p.beta_min && beta_initial <= p.beta_max,
+    need(p.beta_min > 0 && p.beta_max >= p.beta_min && finite(p.beta_max) && beta_initial >= p.beta_min &&
+             beta_initial <= p.beta_max,
          "beta bounds/initial value");
     need(p.beta_control_points >= 1 && p.beta_control_points <= 20, "beta.control_points must be in 1..20");
-    need(p.torque_weight >= 0 && p.jerk_weight >= 0 && p.duration_weight >= 0, "cost weights must be non-negative");
+    try {
+      mcmotion::nlp::check_paper_terms(p);  // cost weights, friction ε, torque margin, band
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("spt config: ") + e.what());
+    }
     need(p.degree >= 3 && p.degree <= 7, "spline degree must be in 3..7 (jerk and zero end accelerations)");
-    need(p.n_ctrl >= p.degree + 5,
-         "control_points must be at least degree + 5 (the ends tie 2 or 3 control points each)");
+    need(p.n_ctrl >= p.degree + 5 && p.n_ctrl <= kMaxControlPoints,
+         "spline.control_points must be in degree + 5 (the ends tie 2 or 3 control points each) .. 200");
     need(p.nodes_per_span >= 1 && p.nodes_per_span <= 8, "nodes_per_span must be in 1..8");
-    need(p.duration_min > 0 && p.duration_max >= p.duration_min && duration_initial >= p.duration_min &&
-             duration_initial <= p.duration_max,
+    need(p.duration_min > 0 && p.duration_max >= p.duration_min && finite(p.duration_max) &&
+             duration_initial >= p.duration_min && duration_initial <= p.duration_max,
          "duration bounds/initial value");
-    need(p.threads >= 1, "threads must be >= 1");
-    need(p.torque_limit_margin >= 0 && p.torque_limit_margin < 1, "solver.torque_limit_margin must be in [0, 1)");
-    need(solver.max_iterations >= 1, "max_iterations must be >= 1");
+    need(lift_height >= 0 && lift_height <= 1.0, "guess.lift_height must be in [0, 1] m");
+    need(p.threads >= 1 && p.threads <= kMaxThreads, "solver.threads must be in 1..256");
+    need(solver.max_iterations >= 1 && solver.max_iterations <= kMaxIterations,
+         "solver.max_iterations must be in 1..1000000");
+    need(solver.tolerance > 0 && finite(solver.tolerance) && solver.acceptable_tolerance > 0 &&
+             finite(solver.acceptable_tolerance),
+         "solver.tolerance and acceptable_tolerance must be positive and finite");
     need(solver.stall_iterations >= 0 && solver.stall_relative_change >= 0 && solver.stall_violation >= 0,
          "solver.stall_iterations, stall_relative_change and stall_violation must be >= 0");
+    need(acceptable_violation >= 0 && finite(acceptable_violation), "solver.acceptable_violation must be >= 0");
     need(retry_from_guess == "always" || retry_from_guess == "never" || retry_from_guess == "unless_infeasible",
          "solver.retry_from_guess must be \"always\", \"never\" or \"unless_infeasible\"");
     need(evaluation == "grid" || evaluation == "interval", "constraints.evaluation must be \"grid\" or \"interval\"");
+    for (const auto& t : interval_terms)
+      need(t == "torque_limit" || t == "contact_placement_band" || t == "friction" || t == "contact_placement",
+           "constraints.interval_terms: no constraint term called '" + t +
+               "' (torque_limit, contact_placement_band, friction, contact_placement)");
     need(
         evaluation == "grid" || p.placement_band > 0 ||
             std::find(interval_terms.begin(), interval_terms.end(), "contact_placement_band") == interval_terms.end(),
         "constraints.interval_terms lists contact_placement_band but placement_band is 0 (no band to put over pieces)");
     need(p.interval_pieces >= 1 && p.interval_pieces <= 16, "constraints.interval_pieces must be in 1..16");
-    need(p.placement_band >= 0 && std::isfinite(p.placement_band), "constraints: placement_band must be >= 0");
-    need(refine.truncation_tolerance > 0 && refine.max_rounds >= 0 && p.interval_equality_tolerance >= 0,
-         "constraints: truncation_tolerance > 0, max_refinements >= 0 and equality_tolerance >= 0");
+    need(refine.truncation_tolerance > 0 && finite(refine.truncation_tolerance) && refine.max_rounds >= 0 &&
+             refine.max_rounds <= kMaxRefinements && p.interval_equality_tolerance >= 0 &&
+             finite(p.interval_equality_tolerance) && finite(refine.focus_margin),
+         "constraints: truncation_tolerance > 0, max_refinements in 0..20 and equality_tolerance >= 0");
     for (const auto& [k, v] : refine.term_truncation_tolerance)
       need(v > 0 && std::isfinite(v), "constraints.term_truncation_tolerance." + k + " must be > 0");
     for (const auto& [k, v] : refine.term_focus_margin)
       need(std::isfinite(v), "constraints.term_focus_margin." + k + " must be finite");
     need(!scenarios.empty(), "no scenario");
     std::set<std::string> names;
-    for (const auto& s : scenarios)
-      need(names.insert(s.name).second && !s.name.empty(), "scenario names must be unique and non-empty");
+    for (std::size_t i = 0; i < scenarios.size(); ++i) {
+      const Scenario& sc = scenarios[i];
+      const std::string where = "scenarios[" + std::to_string(i) + "]";
+      need(safe_file_name(sc.name), where + ".name '" + printable(sc.name) +
+                                        "': 1 to 64 letters, digits, '_', '-' or '.' (not first), since it names "
+                                        "the scenario's files");
+      need(names.insert(sc.name).second, where + ".name '" + sc.name + "' is used twice");
+      need(!sc.knee_torque || (std::isfinite(*sc.knee_torque) && std::abs(*sc.knee_torque) <= kMaxKneeTorque),
+           where + " (" + sc.name + ").knee_torque must be finite and within ±1000 N·m");
+    }
+  }
+
+  /// A name usable as a file-name prefix in any folder: no path separator, no "..", nothing hidden.
+  static bool safe_file_name(const std::string& n) {
+    if (n.empty() || n.size() > 64 || n.front() == '.' || n.front() == '-') return false;
+    return std::all_of(n.begin(), n.end(), [](char c) {
+      return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
+             c == '.';
+    });
+  }
+  /// Bytes outside printable ASCII as \xNN, for messages about untrusted names.
+  static std::string printable(const std::string& n) {
+    std::string out;
+    for (const unsigned char c : n) {
+      if (c >= 0x20 && c < 0x7f) {
+        out += static_cast<char>(c);
+      } else {
+        char buf[8];
+        std::snprintf(buf, sizeof buf, "\\x%02x", c);
+        out += buf;
+      }
+    }
+    return out;
   }
 };
 
@@ -260,43 +334,87 @@ void visit_keys(C& c, F&& f) {
 inline void reject_unknown(const json& j, const std::set<std::string>& known, const std::string& where) {
   if (!j.is_object()) throw std::invalid_argument("spt config: '" + where + "' must be an object");
   for (auto it = j.begin(); it != j.end(); ++it)
-    if (!known.count(it.key())) throw std::invalid_argument("spt config: unknown key '" + where + "." + it.key() + "'");
+    if (!known.count(it.key()))
+      throw std::invalid_argument("spt config: unknown key '" + (where.empty() ? "" : where + ".") + it.key() + "'");
 }
 
-// Reading one value (`where` names it in errors).
+// Reading one value (`where` names it in errors; nlohmann's own errors are rethrown with it).
+[[noreturn]] inline void bad_value(const std::string& where, const std::string& why) {
+  throw std::invalid_argument("spt config: " + where + ": " + why);
+}
 template <typename T>
-void read(const json& j, const std::string&, T& value) {
-  value = j.get<T>();
+void read(const json& j, const std::string& where, T& value) {
+  try {
+    value = j.get<T>();
+  } catch (const json::exception& e) {
+    bad_value(where, std::string("wrong type (") + j.type_name() + "): " + e.what());
+  }
+}
+/// A real must be a JSON number (not a bool, which nlohmann would convert).
+inline void read(const json& j, const std::string& where, double& value) {
+  if (!j.is_number()) bad_value(where, std::string("must be a number, not ") + j.type_name());
+  value = j.get<double>();
+}
+/// An integer must be a JSON integer or an integral real within int's range: "degree": 5.9 was read
+/// as 5 and "control_points": 4294967307 as 11.
+inline void read(const json& j, const std::string& where, int& value) {
+  if (!j.is_number()) bad_value(where, std::string("must be an integer, not ") + j.type_name());
+  const double x = j.get<double>();
+  const bool in_range = j.is_number_unsigned() ? j.get<std::uint64_t>() <= std::uint64_t(INT32_MAX)
+                        : j.is_number_integer()
+                            ? j.get<std::int64_t>() >= INT32_MIN && j.get<std::int64_t>() <= INT32_MAX
+                            : x >= INT32_MIN && x <= INT32_MAX;
+  if (!in_range) bad_value(where, "integer out of range: " + j.dump());
+  if (!j.is_number_integer() && x != std::floor(x)) bad_value(where, "must be an integer, not " + j.dump());
+  value = j.is_number_integer() ? static_cast<int>(j.get<std::int64_t>()) : static_cast<int>(x);
+}
+inline void read(const json& j, const std::string& where, bool& value) {
+  if (!j.is_boolean()) bad_value(where, std::string("must be true or false, not ") + j.type_name());
+  value = j.get<bool>();
+}
+inline void read(const json& j, const std::string& where, std::string& value) {
+  if (!j.is_string()) bad_value(where, std::string("must be a string, not ") + j.type_name());
+  value = j.get<std::string>();
+}
+inline void read(const json& j, const std::string& where, std::vector<std::string>& value) {
+  if (!j.is_array()) bad_value(where, std::string("must be an array of strings, not ") + j.type_name());
+  value.clear();
+  for (std::size_t i = 0; i < j.size(); ++i) read(j[i], where + "[" + std::to_string(i) + "]", value.emplace_back());
 }
 /// A name -> value object is merged into the defaults: a file that sets one term keeps the others.
 inline void read(const json& j, const std::string& where, std::map<std::string, double>& value) {
-  if (!j.is_object()) throw std::invalid_argument("spt config: '" + where + "' must be an object (term: value)");
-  for (const auto& [k, v] : j.items()) value[k] = v.get<double>();
+  if (!j.is_object()) bad_value(where, "must be an object (term: value)");
+  for (const auto& [k, v] : j.items()) read(v, where + "." + k, value[k]);
 }
 inline void read(const json& e, const std::string& where, Placement& p) {
   reject_unknown(e, {"position", "yaw_deg"}, where);
   if (e.contains("position")) {
-    const auto v = e.at("position").get<std::vector<double>>();
-    if (v.size() != 3) throw std::invalid_argument("spt config: " + where + ".position needs 3 numbers");
-    p.position = Eigen::Vector3d(v[0], v[1], v[2]);
+    const json& v = e.at("position");
+    if (!v.is_array() || v.size() != 3) bad_value(where + ".position", "needs 3 numbers");
+    for (int k = 0; k < 3; ++k) read(v[k], where + ".position[" + std::to_string(k) + "]", p.position[k]);
   }
-  if (e.contains("yaw_deg")) p.yaw_deg = e.at("yaw_deg").get<double>();
+  if (e.contains("yaw_deg")) read(e.at("yaw_deg"), where + ".yaw_deg", p.yaw_deg);
 }
-inline void read(const json& j, const std::string&, mcmotion::nlp::IntervalPolynomial& value) {
-  value = interval_polynomial_from(j.get<std::string>());
+inline void read(const json& j, const std::string& where, mcmotion::nlp::IntervalPolynomial& value) {
+  std::string name;
+  read(j, where, name);
+  value = interval_polynomial_from(name);
 }
-inline void read(const json& j, const std::string&, mcmotion::nlp::HessianMode& value) {
-  value = hessian_mode_from(j.get<std::string>());
+inline void read(const json& j, const std::string& where, mcmotion::nlp::HessianMode& value) {
+  std::string name;
+  read(j, where, name);
+  value = hessian_mode_from(name);
 }
-/// solver.ipopt_options: JSON strings, integers and reals into the solver's typed option maps.
+/// solver.ipopt_options: JSON strings, integers and reals into the solver's typed option maps (checked
+/// against Ipopt's registered options by check_config).
 inline void read(const json& j, const std::string& where, mcmotion::nlp::SolverOptions& so) {
-  if (!j.is_object()) throw std::invalid_argument("spt config: " + where + " must be an object (name: value)");
+  if (!j.is_object()) bad_value(where, "must be an object (name: value)");
   so.string_options.clear(), so.integer_options.clear(), so.numeric_options.clear();
   for (const auto& [k, v] : j.items()) {
     if (v.is_string()) so.string_options[k] = v.get<std::string>();
-    else if (v.is_number_integer()) so.integer_options[k] = v.get<int>();
+    else if (v.is_number_integer()) read(v, where + "." + k, so.integer_options[k]);
     else if (v.is_number()) so.numeric_options[k] = v.get<double>();
-    else throw std::invalid_argument("spt config: " + where + "." + k + " must be a string or a number");
+    else bad_value(where + "." + k, "must be a string or a number");
   }
 }
 
@@ -341,12 +459,17 @@ inline Config config_from_json(const nlohmann::json& j) {
   });
   if (j.contains("scenarios")) {
     c.scenarios.clear();
-    for (const auto& e : j.at("scenarios")) {
-      detail::reject_unknown(e, {"name", "knee_torque"}, "scenarios[]");
+    const auto& list = j.at("scenarios");
+    if (!list.is_array()) detail::bad_value("scenarios", "must be an array of {\"name\", \"knee_torque\"}");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string where = "scenarios[" + std::to_string(i) + "]";
+      const auto& e = list[i];
+      detail::reject_unknown(e, {"name", "knee_torque"}, where);
       Scenario s;
-      s.name = e.at("name").get<std::string>();
+      if (!e.contains("name")) detail::bad_value(where, "has no name");
+      detail::read(e.at("name"), where + ".name", s.name);
       if (e.contains("knee_torque") && !e.at("knee_torque").is_null())
-        s.knee_torque = e.at("knee_torque").get<double>();
+        detail::read(e.at("knee_torque"), where + ".knee_torque", s.knee_torque.emplace());
       c.scenarios.push_back(s);
     }
   }
@@ -354,26 +477,74 @@ inline Config config_from_json(const nlohmann::json& j) {
   return c;
 }
 
-/// \brief Parses a JSON file; `what` names it in the errors ("spt config", "solution").
-inline nlohmann::json read_json_file(const std::string& path, const std::string& what) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument(what + ": cannot open '" + path + "'");
+/// \brief Parses JSON text strictly: nothing but blanks after the value, no key twice in an object
+/// (nlohmann keeps the last), valid UTF-8. `source` names the text in the errors.
+inline nlohmann::json parse_json_text(const std::string& text, const std::string& source) {
+  struct Level {
+    std::set<std::string> keys;
+    std::string path;
+    bool object;
+  };
+  std::vector<Level> levels;
+  std::string last_key;
+  auto child_path = [&] {
+    if (levels.empty()) return std::string();
+    const Level& up = levels.back();
+    return up.object ? (up.path.empty() ? last_key : up.path + "." + last_key) : up.path + "[]";
+  };
+  const nlohmann::json::parser_callback_t check = [&](int, nlohmann::json::parse_event_t event, nlohmann::json& v) {
+    using E = nlohmann::json::parse_event_t;
+    if (event == E::object_start || event == E::array_start) {
+      levels.push_back({{}, child_path(), event == E::object_start});
+    } else if (event == E::object_end || event == E::array_end) {
+      if (!levels.empty()) levels.pop_back();
+    } else if (event == E::key) {
+      last_key = v.get<std::string>();
+      Level& l = levels.back();
+      if (!l.keys.insert(last_key).second)
+        throw std::invalid_argument(source + ": duplicate key '" + (l.path.empty() ? "" : l.path + ".") + last_key +
+                                    "'");
+    }
+    return true;
+  };
   try {
-    nlohmann::json j;
-    in >> j;
-    return j;
-  } catch (const nlohmann::json::parse_error& e) {
-    throw std::invalid_argument(what + ": '" + path + "' is not valid JSON: " + e.what());
+    return nlohmann::json::parse(text, check, true, false);
+  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for 1e999
+    throw std::invalid_argument(source + ": not valid JSON: " + e.what());
+  }
+}
+
+/// \brief The text of a file; `what` names it in the errors ("spt config", "solution").
+inline std::string read_text_file(const std::string& path, const std::string& what) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw std::invalid_argument(what + ": '" + path + "' is a folder");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument(what + ": cannot open '" + path + "'");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw std::invalid_argument(what + ": cannot read '" + path + "'");
+  return ss.str();
+}
+
+/// \brief Parses a JSON file strictly (parse_json_text); `what` names it in the errors.
+inline nlohmann::json read_json_file(const std::string& path, const std::string& what) {
+  return parse_json_text(read_text_file(path, what), what + ": '" + path + "'");
+}
+
+/// \brief A configuration from JSON text (`source` names it in the errors): parse, read, validate.
+inline Config config_from_text(const std::string& text, const std::string& source) {
+  const nlohmann::json j = parse_json_text(text, source);
+  try {
+    return config_from_json(j);
+  } catch (const std::exception& e) {  // std::invalid_argument ("spt config: key: reason"), nlohmann's
+    std::string m = e.what();
+    if (m.rfind("spt config: ", 0) == 0) m.erase(0, 12);
+    throw std::invalid_argument(source + ": " + m);
   }
 }
 
 inline Config load_config(const std::string& path) {
-  const nlohmann::json j = read_json_file(path, "spt config");
-  try {
-    return config_from_json(j);
-  } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument("spt config: '" + path + "': " + e.what());
-  }
+  return config_from_text(read_text_file(path, "spt config"), "spt config '" + path + "'");
 }
 
 /// \brief The configuration as JSON (written next to the results, so every run records its settings).

@@ -328,6 +328,13 @@ inline bool read_multipliers(const std::string& path, const Eigen::VectorXd& x, 
   return true;
 }
 
+/// A CSV field in quotes, inner quotes doubled (RFC 4180).
+inline std::string csv_quoted(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
 inline std::string study_csv(const std::vector<ScenarioResult>& results) {
   std::ostringstream os;
   os << std::setprecision(8)
@@ -340,7 +347,7 @@ inline std::string study_csv(const std::vector<ScenarioResult>& results) {
        << r.peak_leading << ',' << r.peak_trailing << ','
        << (r.body_weight > 0 ? 100 * r.peak_leading / r.body_weight : 0) << ','
        << (r.body_weight > 0 ? 100 * r.peak_trailing / r.body_weight : 0) << ',' << r.cost << ',' << cost_torque(r)
-       << ',' << cost_jerk(r) << ',' << cost_duration(r) << ",\"" << r.status << "\"," << r.max_violation << ','
+       << ',' << cost_jerk(r) << ',' << cost_duration(r) << ',' << csv_quoted(r.status) << ',' << r.max_violation << ','
        << r.placement_violation << ',' << r.friction_violation << ',' << r.whole_motion_excess << ','
        << r.knee_torque_error << ',' << r.iterations << ',' << r.solve_time << '\n';
   }
@@ -348,7 +355,9 @@ inline std::string study_csv(const std::vector<ScenarioResult>& results) {
 }
 
 inline void write_json(const std::string& path, const nlohmann::json& j) {
-  mcmotion::io::write_file_atomically(path, j.dump(2) + "\n");
+  // Invalid UTF-8 in a string (a file name given on the command line) becomes U+FFFD instead of making
+  // dump() throw, which once lost every summary of the study.
+  mcmotion::io::write_file_atomically(path, j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
 }
 
 }  // namespace spt

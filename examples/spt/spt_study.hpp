@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <mcmotion/nlp/solve_refined.hpp>
 
 #include "spt_outputs.hpp"
@@ -132,16 +133,28 @@ inline mcmotion::nlp::SolveResult solve_with_retries(const Config& cfg, const Sc
   return sr;
 }
 
-/// The scenario's files in `folder`: trajectory and skeleton CSV, solution (with its multipliers) and summary.
+/// The scenario's files in `folder`: trajectory and skeleton CSV, solution (with its multipliers) and summary;
+/// throws std::runtime_error naming every file that could not be written after trying them all.
 inline void write_scenario_files(const std::string& folder, const Scenario& sc, const ScenarioProblem& sp,
                                  const mcmotion::nlp::SolveResult& sr, const ScenarioResult& r) {
   const std::string base = folder + "/" + sc.name;
-  mcmotion::io::write_file_atomically(base + "_trajectory.csv", trajectory_csv(sp, sr.x));
-  mcmotion::io::write_file_atomically(base + "_skeleton.csv", skeleton_csv(sp, sr.x));
-  write_json(base + "_solution.json", solution_json(sp, sr.x, &sr));
-  nlohmann::json summary = result_json(r);
-  summary["constraint_report"] = r.report;
-  write_json(base + "_summary.json", summary);
+  std::string errors;  // each file tried: one that cannot be written does not cost the others
+  auto attempt = [&](const std::function<void()>& write) {
+    try {
+      write();
+    } catch (const std::exception& e) {
+      errors += (errors.empty() ? "" : "; ") + std::string(e.what());
+    }
+  };
+  attempt([&] { mcmotion::io::write_file_atomically(base + "_trajectory.csv", trajectory_csv(sp, sr.x)); });
+  attempt([&] { mcmotion::io::write_file_atomically(base + "_skeleton.csv", skeleton_csv(sp, sr.x)); });
+  attempt([&] { write_json(base + "_solution.json", solution_json(sp, sr.x, &sr)); });
+  attempt([&] {
+    nlohmann::json summary = result_json(r);
+    summary["constraint_report"] = r.report;
+    write_json(base + "_summary.json", summary);
+  });
+  if (!errors.empty()) throw std::runtime_error(errors);
 }
 
 /// Solves one scenario; every failure ends up in the result (status), never as an exception.
@@ -158,9 +171,14 @@ inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const 
     const StartPoint start = choose_start(cfg, sc, opt, *sp, solved, all);
     const mcmotion::nlp::SolveResult sr = solve_with_retries(cfg, sc, opt, *sp, start, r);
     r.solve_time = seconds_since(t0);
-    write_scenario_files(opt.output, sc, *sp, sr, r);
     if (r.success)
       solved[sc.name] = Solved{sr, sp->problem->row_keys()};  // only accepted solutions seed the neighbours
+    try {
+      write_scenario_files(opt.output, sc, *sp, sr, r);
+    } catch (const std::exception& e) {  // keep the solve's own status: the failure is the write's
+      r.status += "; outputs not written: " + std::string(e.what());
+      r.success = false;
+    }
   } catch (const std::exception& e) {
     r.status = std::string("error: ") + e.what();
     r.success = false;
@@ -195,11 +213,55 @@ inline void print_table(const std::vector<ScenarioResult>& rs) {
   }
 }
 
-/// Runs `scenarios` (in order) and writes the study summary; returns the results.
+/// \brief Every check a configuration needs before anything runs or is written: its own ranges
+/// (Config::validate), the subject's model (an effort_override of an unknown coordinate) and the Ipopt
+/// options (names, types, ranges). Throws std::invalid_argument naming the key.
+inline void check_config(const Config& c) {
+  c.validate();
+  try {
+    static_cast<void>(build_human(c));
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("spt config: subject: ") + e.what());
+  }
+  try {
+    mcmotion::nlp::check_solver_options(c.solver);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("spt config: solver: ") + e.what());
+  }
+}
+
+/// \brief Every check of the run's inputs, before anything is written: the configuration (check_config),
+/// the scenarios chosen, the output folder (a folder or nothing yet) and the --initial file (JSON with an
+/// array "x"). Throws std::invalid_argument.
+inline void check_run(const Config& cfg, const std::vector<Scenario>& scenarios, const RunOptions& opt) {
+  check_config(cfg);
+  if (scenarios.empty()) throw std::invalid_argument("no scenario to run");
+  for (const auto& s : scenarios)
+    if (std::none_of(cfg.scenarios.begin(), cfg.scenarios.end(), [&](const Scenario& c) { return c.name == s.name; }))
+      throw std::invalid_argument("scenario '" + Config::printable(s.name) + "' is not in the configuration");
+  if (opt.output.empty()) throw std::invalid_argument("the output folder name is empty");
+  std::error_code ec;
+  if (std::filesystem::exists(opt.output, ec) && !std::filesystem::is_directory(opt.output, ec))
+    throw std::invalid_argument("output '" + Config::printable(opt.output) + "' exists and is not a folder");
+  if (opt.progress_every < 1) throw std::invalid_argument("--progress-every must be >= 1");
+  if (!opt.initial.empty()) {
+    const nlohmann::json j = read_json_file(opt.initial, "solution");
+    if (!j.is_object() || !j.contains("x") || !j.at("x").is_array())
+      throw std::invalid_argument("solution '" + Config::printable(opt.initial) + "' has no array \"x\"");
+  }
+}
+
+/// Runs `scenarios` (in order) and writes the study summary; returns the results. Bad input throws
+/// std::invalid_argument before anything is written (check_run); a folder or configuration record that
+/// cannot be written throws std::runtime_error before any solve; a scenario's outputs that cannot be
+/// written are in its status; the study summaries that cannot be written are in `write_errors` (without
+/// it, the first such failure throws after both were tried).
 inline std::vector<ScenarioResult> run_study(const Config& cfg, const std::vector<Scenario>& scenarios,
-                                             const RunOptions& opt) {
+                                             const RunOptions& opt, std::vector<std::string>* write_errors = nullptr) {
+  check_run(cfg, scenarios, opt);
   std::filesystem::create_directories(opt.output);
   write_json(opt.output + "/config_used.json", config_to_json(cfg));
+  mcmotion::urdf::save(build_human(cfg).model, opt.output + "/model.urdf");  // the subject, for other tools
   const auto t0 = std::chrono::steady_clock::now();
   // The end postures of the initial guess do not depend on the scenario: solved once.
   std::optional<EndPostures> ends;
@@ -245,8 +307,18 @@ inline std::vector<ScenarioResult> run_study(const Config& cfg, const std::vecto
   nlohmann::json study = {
       {"scenarios", nlohmann::json::array()}, {"total_time", seconds_since(t0)}, {"config", config_to_json(cfg)}};
   for (const auto& r : results) study["scenarios"].push_back(result_json(r));
-  write_json(opt.output + "/study_summary.json", study);
-  mcmotion::io::write_file_atomically(opt.output + "/study_summary.csv", study_csv(results));
+  std::vector<std::string> errors;
+  auto attempt = [&](const std::function<void()>& write) {
+    try {
+      write();
+    } catch (const std::exception& e) {
+      errors.push_back(e.what());
+    }
+  };
+  attempt([&] { write_json(opt.output + "/study_summary.json", study); });
+  attempt([&] { mcmotion::io::write_file_atomically(opt.output + "/study_summary.csv", study_csv(results)); });
+  if (write_errors) *write_errors = errors;
+  else if (!errors.empty()) throw std::runtime_error(errors.front());
   return results;
 }
 

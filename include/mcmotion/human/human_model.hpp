@@ -87,14 +87,26 @@ struct Limits3 {
 };
 }  // namespace detail
 
-/// \brief Builds the model. Throws std::invalid_argument on a non-positive or NaN mass or height, an
-/// override of an unknown segment, or a non-positive override.
+/// Body mass and height accepted by build_model: beyond every human (the tables are for adults; the
+/// bounds keep every derived quantity finite and the model's name printable).
+constexpr double kMaxSubjectMass = 1000.0;  ///< kg
+constexpr double kMaxSubjectHeight = 3.0;   ///< m
+
+/// \brief Throws std::invalid_argument unless 0 < mass <= kMaxSubjectMass and 0 < height <= kMaxSubjectHeight.
+inline void check_subject(const Subject& subject) {
+  if (!(subject.mass > 0.0 && subject.mass <= kMaxSubjectMass))
+    throw std::invalid_argument("human model: mass must be in (0, " + std::to_string(int(kMaxSubjectMass)) +
+                                "] kg, not " + std::to_string(subject.mass));
+  if (!(subject.height > 0.0 && subject.height <= kMaxSubjectHeight))
+    throw std::invalid_argument("human model: height must be in (0, " + std::to_string(int(kMaxSubjectHeight)) +
+                                "] m, not " + std::to_string(subject.height));
+}
+
+/// \brief Builds the model. Throws std::invalid_argument on a mass or height out of check_subject's range
+/// (NaN included), an override of an unknown segment, or a non-positive override.
 inline HumanModel build_model(const Subject& subject, const BuildOptions& options = {}) {
   using namespace detail;
-  if (!(subject.mass > 0.0) || !std::isfinite(subject.mass))
-    throw std::invalid_argument("human model: mass must be positive and finite");
-  if (!(subject.height > 0.0) || !std::isfinite(subject.height))
-    throw std::invalid_argument("human model: height must be positive and finite");
+  check_subject(subject);
   const auto& table = de_leva_table(subject.sex);
   const ReferenceSubject ref = reference_subject(subject.sex);
   HumanModel hm;

@@ -3,6 +3,10 @@
 /// \brief ModelBuilder: the one way to make a Model. Checks every input and names the offending
 /// element; build() numbers the bodies depth-first (so subtrees are contiguous) and derives lookups.
 /// Body ids returned by the builder are the builder's own; after build() refer to bodies by name.
+///
+/// Magnitudes are bounded so that a model's derived quantities (merged and composite inertias, total
+/// mass, placements) stay finite: translations and centres of mass within kMaxLength of their frame,
+/// masses up to kMaxMass, rotational inertias up to kMaxMass * kMaxLength^2 (docs/reliability.md).
 
 #include <string>
 #include <vector>
@@ -10,6 +14,11 @@
 #include "mcmotion/multibody/model.hpp"
 
 namespace mcmotion {
+
+/// Largest placement translation or centre-of-mass offset accepted by the builder, m.
+constexpr double kMaxLength = 1e6;
+/// Largest body mass accepted by the builder, kg.
+constexpr double kMaxMass = 1e9;
 
 template <typename Scalar_>
 class ModelBuilderTpl {
@@ -53,10 +62,8 @@ class ModelBuilderTpl {
       throw std::invalid_argument("joint '" + joint_name + "': " + std::to_string(coordinate_names.size()) +
                                   " coordinate names for " + std::to_string(joint.nv) + " coordinates");
     check_parent(parent, "joint '" + joint_name + "'");
-    check_rotation(parent_T_joint.rotation, "joint '" + joint_name + "' placement");
-    if (!parent_T_joint.translation.allFinite())
-      throw std::invalid_argument("joint '" + joint_name + "' placement: non-finite translation");
-    check_inertia(I, "body '" + body_name + "'");
+    check_placement(parent_T_joint, "joint '" + joint_name + "' placement");
+    check_body_inertia(I, "body '" + body_name + "'");
     check_limits(limits, joint.nv, joint_name);
     m_.parents_.push_back(parent);
     m_.joints_.push_back(joint);
@@ -73,7 +80,8 @@ class ModelBuilderTpl {
   /// it becomes a frame of type Fixed named `body_name`. Returns the frame's index.
   int add_fixed_body(int parent, const SE3& parent_T_body, const std::string& body_name, const Inertia& I) {
     check_parent(parent, "fixed body '" + body_name + "'");
-    check_inertia(I, "body '" + body_name + "'");
+    check_placement(parent_T_body, "fixed body '" + body_name + "' placement");
+    check_body_inertia(I, "body '" + body_name + "'");
     add_inertia(parent, Inertia::transformed(parent_T_body, I));
     return add_frame(body_name, parent, parent_T_body, FrameType::Fixed);
   }
@@ -81,13 +89,17 @@ class ModelBuilderTpl {
   /// \brief Adds inertia (expressed in the body frame) to a body.
   void add_inertia(int body, const Inertia& I) {
     check_parent(body, "inertia");
-    m_.inertias_[body] += I;
+    check_body_inertia(I, "inertia added to body '" + m_.body_names_[body] + "'");
+    Inertia sum = m_.inertias_[body];
+    sum += I;
+    check_inertia(sum, "body '" + m_.body_names_[body] + "' with merged inertia");  // finite and physical
+    m_.inertias_[body] = sum;
   }
 
   /// \brief Adds a named frame attached to `body`. Returns its index among the extra frames.
   int add_frame(const std::string& name, int body, const SE3& body_T_frame, FrameType type = FrameType::Operational) {
     check_parent(body, "frame '" + name + "'");
-    check_rotation(body_T_frame.rotation, "frame '" + name + "'");
+    check_placement(body_T_frame, "frame '" + name + "'");
     extra_frames_.push_back(FrameTpl<Scalar>{name, body, body_T_frame, type});
     return static_cast<int>(extra_frames_.size()) - 1;
   }
@@ -187,6 +199,25 @@ class ModelBuilderTpl {
   }
 
  private:
+  static void check_placement(const SE3& M, const std::string& what) {
+    check_rotation(M.rotation, what);
+    if (!M.translation.allFinite()) throw std::invalid_argument(what + ": non-finite translation");
+    if (scalar_value(M.translation.norm()) > kMaxLength)
+      throw std::invalid_argument(what + ": translation " + std::to_string(scalar_value(M.translation.norm())) +
+                                  " m is beyond the " + std::to_string(kMaxLength) + " m limit");
+  }
+  static void check_body_inertia(const Inertia& I, const std::string& what) {
+    check_inertia(I, what);
+    if (scalar_value(I.mass) > kMaxMass)
+      throw std::invalid_argument(what + ": mass " + std::to_string(scalar_value(I.mass)) + " kg is beyond the " +
+                                  std::to_string(kMaxMass) + " kg limit");
+    if (scalar_value(I.lever.norm()) > kMaxLength)
+      throw std::invalid_argument(what + ": centre of mass " + std::to_string(scalar_value(I.lever.norm())) +
+                                  " m from the body frame, beyond the " + std::to_string(kMaxLength) + " m limit");
+    if (scalar_value(I.inertia.cwiseAbs().maxCoeff()) > kMaxMass * kMaxLength * kMaxLength)
+      throw std::invalid_argument(what + ": rotational inertia beyond the " +
+                                  std::to_string(kMaxMass * kMaxLength * kMaxLength) + " kg m^2 limit");
+  }
   void check_parent(int parent, const std::string& what) const {
     if (parent < 0 || parent >= nbodies())
       throw std::invalid_argument(what + ": parent body " + std::to_string(parent) + " does not exist");

@@ -9,20 +9,29 @@
 /// through massless links and identity origins become one spherical joint, and world -> 3 prismatic
 /// (x, y, z) -> 3 revolute the floating base, so that export -> import is exact.
 ///
+/// Numbers are decimal, read independently of the locale; hexadecimal, inf and nan are errors.
+///
 /// Export: spherical joints as three revolute joints through massless links, the floating base as an
-/// explicit prismatic x, y, z + revolute chain from a `world` link, extra frames as fixed joints.
+/// explicit prismatic x, y, z + revolute chain from a `world` link, extra frames as fixed joints. The
+/// file is valid for urdfdom (ROS tools, DART, Pinocchio's parser): names XML-escaped, invented link and
+/// joint names distinct from the model's, every link but `world` with an explicit inertial (zero for
+/// massless links), every revolute/prismatic joint with a full `<limit>`, an unbounded limit written as
+/// ±DBL_MAX (read back as unbounded).
 
 #include <tinyxml2.h>
 
 #include <fstream>
 #include <iomanip>
 #include <limits>
+#include <locale>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "mcmotion/io/atomic_file.hpp"
+#include "mcmotion/io/parse_number.hpp"
 #include "mcmotion/multibody/model.hpp"
 
 namespace mcmotion {
@@ -42,12 +51,18 @@ namespace detail {
 
 inline double parse_double(const char* s, const std::string& what) {
   if (!s) fail(what + ": missing value");
-  char* end = nullptr;
-  const double x = std::strtod(s, &end);
-  while (end && (*end == ' ' || *end == '\t' || *end == '\n' || *end == '\r')) ++end;
-  if (end == s || (end && *end != '\0') || !std::isfinite(x))
-    fail(what + ": not a finite number '" + std::string(s) + "'");
+  double x = 0.0;
+  std::string why;
+  if (!io::parse_finite_real(s, x, why)) fail(what + ": " + why + " '" + std::string(s) + "'");
   return x;
+}
+
+/// A limit value; ±DBL_MAX, what export writes for an unbounded limit (URDF has no infinity), is read
+/// back as ±infinity.
+inline double parse_limit(const char* s, const std::string& what) {
+  const double x = parse_double(s, what);
+  return std::abs(x) == std::numeric_limits<double>::max() ? std::copysign(std::numeric_limits<double>::infinity(), x)
+                                                           : x;
 }
 
 inline Eigen::Vector3d parse_vec3(const char* s, const std::string& what, const Eigen::Vector3d& dflt) {
@@ -99,8 +114,11 @@ inline Link parse_link(const tinyxml2::XMLElement* e) {
     const double mass = parse_double(m->Attribute("value"), what + " mass");
     Eigen::Matrix3d I = Eigen::Matrix3d::Zero();
     if (const tinyxml2::XMLElement* t = in->FirstChildElement("inertia")) {
+      // every value parsed before any is stored (a throw inside Eigen's comma initializer asserts)
       auto get = [&](const char* k) { return parse_double(t->Attribute(k), what + " inertia " + k); };
-      I << get("ixx"), get("ixy"), get("ixz"), get("ixy"), get("iyy"), get("iyz"), get("ixz"), get("iyz"), get("izz");
+      const double xx = get("ixx"), xy = get("ixy"), xz = get("ixz"), yy = get("iyy"), yz = get("iyz"), zz = get("izz");
+      I(0, 0) = xx, I(1, 1) = yy, I(2, 2) = zz;
+      I(0, 1) = I(1, 0) = xy, I(0, 2) = I(2, 0) = xz, I(1, 2) = I(2, 1) = yz;
     }
     l.inertia = Inertia(mass, o.translation, o.rotation * I * o.rotation.transpose());
     check_inertia(l.inertia, what);
@@ -133,11 +151,11 @@ inline Joint parse_joint(const tinyxml2::XMLElement* e) {
   j.axis.normalize();
   if (const tinyxml2::XMLElement* l = e->FirstChildElement("limit")) {
     if (j.type != "continuous") {
-      if (l->Attribute("lower")) j.lower = parse_double(l->Attribute("lower"), what + " lower limit");
-      if (l->Attribute("upper")) j.upper = parse_double(l->Attribute("upper"), what + " upper limit");
+      if (l->Attribute("lower")) j.lower = parse_limit(l->Attribute("lower"), what + " lower limit");
+      if (l->Attribute("upper")) j.upper = parse_limit(l->Attribute("upper"), what + " upper limit");
     }
-    if (l->Attribute("velocity")) j.velocity = parse_double(l->Attribute("velocity"), what + " velocity limit");
-    if (l->Attribute("effort")) j.effort = parse_double(l->Attribute("effort"), what + " effort limit");
+    if (l->Attribute("velocity")) j.velocity = parse_limit(l->Attribute("velocity"), what + " velocity limit");
+    if (l->Attribute("effort")) j.effort = parse_limit(l->Attribute("effort"), what + " effort limit");
     if (j.lower > j.upper) fail(what + ": lower limit above upper limit");
   }
   return j;
@@ -200,11 +218,16 @@ class TreeBuilder {
     if (it == link_index_.end()) fail(what + " '" + n + "'");
     return it->second;
   }
-  void mark(int l, std::vector<bool>& seen) const {
-    seen[l] = true;
-    for (int j : links_[l].child_joints) {
-      const int c = link_index_.at(joints_[j].child);
-      if (!seen[c]) mark(c, seen);
+  void mark(int root, std::vector<bool>& seen) const {  // iterative: chains may be 100 000 links long
+    std::vector<int> stack{root};
+    while (!stack.empty()) {
+      const int l = stack.back();
+      stack.pop_back();
+      seen[l] = true;
+      for (int j : links_[l].child_joints) {
+        const int c = link_index_.at(joints_[j].child);
+        if (!seen[c]) stack.push_back(c);
+      }
     }
   }
 
@@ -242,19 +265,35 @@ class TreeBuilder {
     return true;
   }
 
-  /// Adds every joint below link `l`, which is rigidly attached to builder body `body` at body_T_link.
+  /// Where a link sits: rigidly attached to builder body `body` at body_T_link.
+  struct Attached {
+    int link, body;
+    SE3 body_T_link;
+  };
+  /// Adds every joint below link `l`, depth first in document order (as a recursion would, without its
+  /// stack depth: a chain of 100 000 links overflowed it).
   void children(int l, int body, const SE3& body_T_link) {
-    for (int j : links_[l].child_joints) add(j, body, body_T_link);
+    std::vector<std::pair<int, Attached>> stack;  // (joint, where its parent link sits)
+    auto push_children = [&](const Attached& a) {
+      const auto& kids = links_[a.link].child_joints;
+      for (auto it = kids.rbegin(); it != kids.rend(); ++it) stack.emplace_back(*it, a);
+    };
+    push_children({l, body, body_T_link});
+    while (!stack.empty()) {
+      const auto [j, a] = stack.back();
+      stack.pop_back();
+      push_children(add(j, a.body, a.body_T_link));
+    }
   }
 
-  void add(int j, int body, const SE3& body_T_link) {
+  /// Adds joint j (and the chain it starts, when fused); returns where the last child link sits.
+  Attached add(int j, int body, const SE3& body_T_link) {
     const Joint& jt = joints_[j];
     const SE3 placement = body_T_link * jt.origin;
     const int child = link_index_.at(jt.child);
     if (jt.type == "fixed") {
       builder_.add_fixed_body(body, placement, jt.child, links_[child].inertia);
-      children(child, body, placement);
-      return;
+      return {child, body, placement};
     }
     if (opt_.fuse_euler_chains) {
       std::vector<int> c;
@@ -272,7 +311,7 @@ class TreeBuilder {
     lim.effort = Eigen::VectorXd::Constant(1, jt.effort);
     const JointModel jm = jt.type == "prismatic" ? JointModel::prismatic(jt.axis) : JointModel::revolute(jt.axis);
     const int b = builder_.add_joint(body, jm, placement, jt.name, jt.child, links_[child].inertia, lim);
-    children(child, b, SE3::Identity());
+    return {child, b, SE3::Identity()};
   }
 
   /// world -> prismatic x, y, z -> three revolute joints, all through light links: a floating base.
@@ -293,7 +332,7 @@ class TreeBuilder {
     return true;
   }
 
-  void add_euler(const std::vector<int>& c, JointType type, int body, const SE3& placement) {
+  Attached add_euler(const std::vector<int>& c, JointType type, int body, const SE3& placement) {
     const int n = static_cast<int>(c.size());
     Eigen::Matrix3d axes;
     for (int k = 0; k < 3; ++k) axes.col(k) = joints_[c[n - 3 + k]].axis;
@@ -312,7 +351,7 @@ class TreeBuilder {
     std::vector<std::string> names;
     for (int j : c) names.push_back(joints_[j].name);
     const int b = builder_.add_joint(body, jm, placement, common_name(c, joints_), links_[last].name, I, lim, names);
-    children(last, b, SE3::Identity());
+    return {last, b, SE3::Identity()};
   }
 
   std::vector<Link> links_;
@@ -356,23 +395,64 @@ inline Model load(const std::string& path, const LoadOptions& options = {}) {
 
 namespace detail {
 inline std::string num(double x) {
+  if (x == 0.0) x = 0.0;  // no "-0"
   std::ostringstream s;
+  s.imbue(std::locale::classic());
   s << std::setprecision(17) << x;
   return s.str();
+}
+/// An unbounded limit: URDF has no infinity and urdfdom requires lower/upper on prismatic and
+/// effort/velocity on revolute and prismatic joints, so ±DBL_MAX (read back as ±infinity by parse_limit).
+inline std::string limit_num(double x) {
+  return std::isfinite(x) ? num(x) : num(std::copysign(std::numeric_limits<double>::max(), x));
+}
+/// A name as an XML attribute value.
+inline std::string xml(const std::string& name) {
+  std::string out;
+  for (const char c : name) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
+      case '\t':
+        out += "&#9;";
+        break;
+      case '\n':
+        out += "&#10;";
+        break;
+      case '\r':
+        out += "&#13;";
+        break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20)
+          throw std::invalid_argument("urdf: name '" + name + "' has a control character, which XML cannot hold");
+        out += c;
+    }
+  }
+  return out;
 }
 inline std::string vec(const Eigen::Vector3d& v) { return num(v[0]) + " " + num(v[1]) + " " + num(v[2]); }
 inline std::string origin(const SE3& M) {
   return "<origin xyz=\"" + vec(M.translation) + "\" rpy=\"" + vec(matrix_to_rpy(M.rotation)) + "\"/>";
 }
-inline void write_link(std::ostream& os, const std::string& name, const Inertia* I) {
-  if (!I || I->mass <= 0.0) {
-    os << "  <link name=\"" << name << "\"/>\n";
-    return;
-  }
-  const Eigen::Matrix3d& J = I->inertia;
-  os << "  <link name=\"" << name << "\">\n    <inertial>\n      <origin xyz=\"" << vec(I->lever)
+/// A link; a massless one with an explicit zero inertial (a bare <link/> is 1 kg with unit inertia in DART).
+inline void write_link(std::ostream& os, const std::string& name, const Inertia& I) {
+  const Eigen::Matrix3d& J = I.inertia;
+  os << "  <link name=\"" << xml(name) << "\">\n    <inertial>\n      <origin xyz=\"" << vec(I.lever)
      << "\" rpy=\"0 0 0\"/>\n"
-     << "      <mass value=\"" << num(I->mass) << "\"/>\n      <inertia ixx=\"" << num(J(0, 0)) << "\" ixy=\""
+     << "      <mass value=\"" << num(I.mass) << "\"/>\n      <inertia ixx=\"" << num(J(0, 0)) << "\" ixy=\""
      << num(J(0, 1)) << "\" ixz=\"" << num(J(0, 2)) << "\" iyy=\"" << num(J(1, 1)) << "\" iyz=\"" << num(J(1, 2))
      << "\" izz=\"" << num(J(2, 2)) << "\"/>\n    </inertial>\n  </link>\n";
 }
@@ -382,31 +462,55 @@ inline void write_joint(std::ostream& os, const std::string& name, const char* t
   std::string t = type;
   const double lo = k >= 0 ? model.lower_position_limit()[k] : 0, up = k >= 0 ? model.upper_position_limit()[k] : 0;
   if (t == "revolute" && !(std::isfinite(lo) && std::isfinite(up))) t = "continuous";
-  os << "  <joint name=\"" << name << "\" type=\"" << t << "\">\n    <parent link=\"" << parent
-     << "\"/>\n    <child link=\"" << child << "\"/>\n    " << origin(M) << "\n";
+  os << "  <joint name=\"" << xml(name) << "\" type=\"" << t << "\">\n    <parent link=\"" << xml(parent)
+     << "\"/>\n    <child link=\"" << xml(child) << "\"/>\n    " << origin(M) << "\n";
   if (t != "fixed") {
     os << "    <axis xyz=\"" << vec(axis) << "\"/>\n";
-    std::string lim;
-    if (std::isfinite(lo) && t != "continuous") lim += " lower=\"" + num(lo) + "\"";
-    if (std::isfinite(up) && t != "continuous") lim += " upper=\"" + num(up) + "\"";
-    if (std::isfinite(model.effort_limit()[k])) lim += " effort=\"" + num(model.effort_limit()[k]) + "\"";
-    if (std::isfinite(model.velocity_limit()[k])) lim += " velocity=\"" + num(model.velocity_limit()[k]) + "\"";
-    if (!lim.empty()) os << "    <limit" << lim << "/>\n";
+    const double effort = model.effort_limit()[k], velocity = model.velocity_limit()[k];
+    if (t == "continuous") {
+      std::string lim;
+      if (std::isfinite(effort)) lim += " effort=\"" + num(effort) + "\"";
+      if (std::isfinite(velocity)) lim += " velocity=\"" + num(velocity) + "\"";
+      if (!lim.empty()) os << "    <limit" << lim << "/>\n";
+    } else {
+      os << "    <limit lower=\"" << limit_num(lo) << "\" upper=\"" << limit_num(up) << "\" effort=\""
+         << limit_num(effort) << "\" velocity=\"" << limit_num(velocity) << "\"/>\n";
+    }
   }
   os << "  </joint>\n";
 }
+/// Names for the links and joints export invents (chain links, frame joints), distinct from every
+/// name of the model and from each other.
+class NameSet {
+ public:
+  explicit NameSet(const Model& model) {
+    for (int i = 0; i < model.nbodies(); ++i) used_.insert(model.body_name(i)), used_.insert(model.joint_name(i));
+    for (int k = 0; k < model.nv(); ++k) used_.insert(model.coordinate_name(k));
+    for (const auto& f : model.frames()) used_.insert(f.name);
+  }
+  std::string invent(const std::string& base) {
+    std::string n = base;
+    for (int k = 2; used_.count(n); ++k) n = base + "_" + std::to_string(k);
+    used_.insert(n);
+    return n;
+  }
+
+ private:
+  std::set<std::string> used_;
+};
 }  // namespace detail
 
 /// \brief URDF text of a model (see the file comment for how 3- and 6-dof joints are written).
 inline std::string to_string(const Model& model) {
   std::ostringstream os;
-  os << "<?xml version=\"1.0\"?>\n<!-- exported by mcmotion -->\n<robot name=\"" << model.name << "\">\n";
-  detail::write_link(os, "world", nullptr);
+  detail::NameSet names(model);
+  os << "<?xml version=\"1.0\"?>\n<!-- exported by mcmotion -->\n<robot name=\"" << detail::xml(model.name)
+     << "\">\n  <link name=\"world\"/>\n";
   auto link_name = [&](int b) { return b == 0 ? std::string("world") : model.body_name(b); };
   for (int i = 1; i < model.nbodies(); ++i) {
     const auto& jm = model.joint(i);
     const std::string parent = link_name(model.parent(i));
-    detail::write_link(os, model.body_name(i), &model.inertia(i));
+    detail::write_link(os, model.body_name(i), model.inertia(i));
     if (jm.type == JointType::Revolute || jm.type == JointType::Prismatic) {
       detail::write_joint(os, model.joint_name(i), jm.type == JointType::Revolute ? "revolute" : "prismatic", parent,
                           model.body_name(i), model.joint_placement(i), jm.axes.col(0), model, jm.idx_v);
@@ -415,8 +519,9 @@ inline std::string to_string(const Model& model) {
     std::string prev = parent;
     for (int k = 0; k < jm.nv; ++k) {
       const bool last = k == jm.nv - 1;
-      const std::string child = last ? model.body_name(i) : model.joint_name(i) + "_link" + std::to_string(k + 1);
-      if (!last) detail::write_link(os, child, nullptr);
+      const std::string child =
+          last ? model.body_name(i) : names.invent(model.joint_name(i) + "_link" + std::to_string(k + 1));
+      if (!last) detail::write_link(os, child, Inertia::Zero());
       const bool translation = jm.type == JointType::Floating && k < 3;
       const Eigen::Vector3d axis =
           translation ? Eigen::Vector3d::Unit(k) : Eigen::Vector3d(jm.axes.col(k - (jm.nv - 3)));
@@ -427,8 +532,8 @@ inline std::string to_string(const Model& model) {
   }
   for (const auto& f : model.frames()) {
     if (f.type == FrameType::Body) continue;
-    detail::write_link(os, f.name, nullptr);
-    detail::write_joint(os, f.name + "_fixed", "fixed", link_name(f.body), f.name, f.body_T_frame,
+    detail::write_link(os, f.name, Inertia::Zero());
+    detail::write_joint(os, names.invent(f.name + "_fixed"), "fixed", link_name(f.body), f.name, f.body_T_frame,
                         Eigen::Vector3d::UnitX(), model, -1);
   }
   os << "</robot>\n";

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <sstream>
 #include <string>
 
 #include "mcmotion/nlp/motion_problem.hpp"
@@ -226,49 +227,78 @@ inline void describe(MotionProblem& problem, SolveProfile& profile, bool exact_h
   if (problem.n_linear_rows()) profile.rows_per_term["linear"] = problem.n_linear_rows();
 }
 
+namespace detail {
+/// Every option onto Ipopt, each Set checked (Ipopt answers false for an unknown name, a wrong type or a
+/// value out of its range; unchecked, `tolerance: -1` silently ran with Ipopt's default).
+inline void apply_options(Ipopt::IpoptApplication& app, const SolverOptions& options, bool exact, bool warm) {
+  auto set = [](bool ok, const std::string& k, const std::string& value) {
+    if (!ok)
+      throw std::invalid_argument("solve: Ipopt rejected option '" + k + "' = " + value +
+                                  " (unknown name, wrong type or out of range)");
+  };
+  auto str = [&](const std::string& k, const std::string& v) { set(app.Options()->SetStringValue(k, v), k, v); };
+  auto real = [&](const std::string& k, double v) {
+    std::ostringstream os;
+    os << v;
+    set(std::isfinite(v) && app.Options()->SetNumericValue(k, v), k, os.str());
+  };
+  auto integer = [&](const std::string& k, int v) { set(app.Options()->SetIntegerValue(k, v), k, std::to_string(v)); };
+  str("sb", "yes");
+  integer("print_level", options.print_level);
+  str("linear_solver", "mumps");
+  str("hessian_approximation", exact ? "exact" : "limited-memory");
+  integer("max_iter", options.max_iterations);
+  real("tol", options.tolerance);
+  real("acceptable_tol", options.acceptable_tolerance);
+  str("mu_strategy", "adaptive");
+  if (warm) {
+    str("warm_start_init_point", "yes");
+    real("mu_init", options.warm_start_mu.value_or(exact ? 1e-2 : 1e-6));
+    real("warm_start_bound_push", 1e-9);
+    real("warm_start_mult_bound_push", 1e-9);
+    str("mu_strategy", "monotone");
+  }
+  for (const auto& [k, v] : options.string_options) {
+    if (k == "linear_solver" && v != "mumps")  // only MUMPS is built here; ma97 aborts the process
+      throw std::invalid_argument("solve: linear_solver '" + v + "' is not available (only mumps)");
+    str(k, v);
+  }
+  for (const auto& [k, v] : options.numeric_options) real(k, v);
+  for (const auto& [k, v] : options.integer_options) {  // an integer for a real option (e.g. "bound_push": 1)
+    const Ipopt::SmartPtr<const Ipopt::RegisteredOption> reg = app.RegOptions()->GetOption(k);
+    if (Ipopt::IsValid(reg) && reg->Type() == Ipopt::OT_Number) real(k, static_cast<double>(v));
+    else integer(k, v);
+  }
+}
+}  // namespace detail
+
+/// \brief Checks solver options without solving: the stall rule's and warm-start values, and every Ipopt
+/// option (names, types, ranges) on a scratch Ipopt application. Throws std::invalid_argument naming
+/// the option; solve() makes the same checks.
+inline void check_solver_options(const SolverOptions& options) {
+  if (options.max_iterations < 0) throw std::invalid_argument("solve: max_iterations must be >= 0");
+  static_cast<void>(StallRule(options.stall_iterations, options.stall_relative_change,
+                              options.stall_violation));  // throws on bad values
+  if (options.warm_start_mu && !(*options.warm_start_mu > 0.0 && std::isfinite(*options.warm_start_mu)))
+    throw std::invalid_argument("solve: warm_start_mu must be positive and finite");
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  app->Options()->SetIntegerValue("print_level", 0);
+  for (const bool exact : {false, true}) detail::apply_options(*app, options, exact, true);
+}
+
 /// \brief Solves the problem from x0. Warm start: pass a previous result as `warm` (its multipliers are
 /// used and Ipopt starts with a small barrier parameter), x0 may then be its x.
 inline SolveResult solve(MotionProblem& problem, const Eigen::VectorXd& x0, const SolverOptions& options = {},
                          const SolveResult* warm = nullptr) {
   if (x0.size() != problem.n_variables()) throw std::invalid_argument("solve: x0 has the wrong size");
-  static_cast<void>(StallRule(options.stall_iterations, options.stall_relative_change,
-                              options.stall_violation));  // throws on bad values
-  if (options.warm_start_mu && !(*options.warm_start_mu > 0.0 && std::isfinite(*options.warm_start_mu)))
-    throw std::invalid_argument("solve: warm_start_mu must be positive and finite");
+  check_solver_options(options);
   // Second derivatives everywhere? Exact says which term has none before Ipopt starts; Auto falls back.
   const std::string unavailable =
       options.hessian == HessianMode::LimitedMemory ? std::string() : problem.exact_hessian_unavailable(x0);
   if (options.hessian == HessianMode::Exact && !unavailable.empty()) throw std::invalid_argument(unavailable);
   const bool exact = options.hessian != HessianMode::LimitedMemory && unavailable.empty();
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-  app->Options()->SetStringValue("sb", "yes");
-  app->Options()->SetIntegerValue("print_level", options.print_level);
-  app->Options()->SetStringValue("linear_solver", "mumps");
-  app->Options()->SetStringValue("hessian_approximation", exact ? "exact" : "limited-memory");
-  app->Options()->SetIntegerValue("max_iter", options.max_iterations);
-  app->Options()->SetNumericValue("tol", options.tolerance);
-  app->Options()->SetNumericValue("acceptable_tol", options.acceptable_tolerance);
-  app->Options()->SetStringValue("mu_strategy", "adaptive");
-  if (warm && warm->lambda.size() == problem.n_constraints()) {
-    app->Options()->SetStringValue("warm_start_init_point", "yes");
-    app->Options()->SetNumericValue("mu_init", options.warm_start_mu.value_or(exact ? 1e-2 : 1e-6));
-    app->Options()->SetNumericValue("warm_start_bound_push", 1e-9);
-    app->Options()->SetNumericValue("warm_start_mult_bound_push", 1e-9);
-    app->Options()->SetStringValue("mu_strategy", "monotone");
-  }
-  auto set = [](bool ok, const std::string& k) {
-    if (!ok)
-      throw std::invalid_argument("solve: Ipopt rejected option '" + k +
-                                  "' (unknown name, wrong type or out of range)");
-  };
-  for (const auto& [k, v] : options.string_options) set(app->Options()->SetStringValue(k, v), k);
-  for (const auto& [k, v] : options.numeric_options) set(app->Options()->SetNumericValue(k, v), k);
-  for (const auto& [k, v] :
-       options.integer_options) {  // an integer for a real option (e.g. "bound_push": 1) is that real
-    const Ipopt::SmartPtr<const Ipopt::RegisteredOption> reg = app->RegOptions()->GetOption(k);
-    const bool real = Ipopt::IsValid(reg) && reg->Type() == Ipopt::OT_Number;
-    set(real ? app->Options()->SetNumericValue(k, static_cast<double>(v)) : app->Options()->SetIntegerValue(k, v), k);
-  }
+  detail::apply_options(*app, options, exact, warm && warm->lambda.size() == problem.n_constraints());
   if (app->Initialize() != Ipopt::Solve_Succeeded)
     throw std::runtime_error("solve: Ipopt failed to initialize (bad option?)");
   SolverOptions used = options;

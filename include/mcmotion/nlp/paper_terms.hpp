@@ -26,13 +26,27 @@ struct PaperTerms {
   Evaluation evaluation = Evaluation::Grid;  ///< how the friction and torque-limit terms are imposed
 };
 
+/// \brief Throws std::invalid_argument naming the first setting out of its range (weights and ε >= 0,
+/// margin in [0, 1), band >= 0, all finite).
+inline void check_paper_terms(const PaperTerms& s) {
+  auto need = [](bool ok, const char* what) {
+    if (!ok) throw std::invalid_argument(std::string("motion problem: ") + what);
+  };
+  auto nonneg = [](double x) { return x >= 0.0 && std::isfinite(x); };
+  need(nonneg(s.torque_weight) && nonneg(s.jerk_weight) && nonneg(s.duration_weight),
+       "cost weights must be >= 0 and finite");
+  need(nonneg(s.unilateral_epsilon), "unilateral_epsilon (minimum normal force) must be >= 0 and finite");
+  need(nonneg(s.friction_scale), "friction_scale must be >= 0 and finite");
+  need(s.torque_limit_margin >= 0.0 && s.torque_limit_margin < 1.0, "torque_limit_margin must be in [0, 1)");
+  need(nonneg(s.placement_band), "placement_band must be >= 0 and finite");
+}
+
 /// \brief The settings of a problem with the paper's terms: the generic problem's and the terms'.
 struct PaperProblemSettings : MotionProblemSettings, PaperTerms {};
 
 /// \brief Adds the paper's constraint and cost terms to `p` (once, before solving).
 inline void add_paper_terms(MotionProblem& p, const PaperTerms& s) {
-  if (!(s.placement_band >= 0.0) || !std::isfinite(s.placement_band))
-    throw std::invalid_argument("motion problem: placement_band must be >= 0 and finite");
+  check_paper_terms(s);
   const Model& model = p.model();
   const ForceDistribution& fd = p.distribution();
   // Cost coordinates: those the force distribution does not fix (the floating base and the constant-torque

@@ -1,0 +1,1 @@
+<robot name="r&amp;&lt;"><link name="x&quot;y"><inertial><origin xyz="0 0 0.1"/><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link></robot>

@@ -1,0 +1,1 @@
+<robot name="r"><link name="a"><inertial><mass value="0x10"/></inertial></link></robot>

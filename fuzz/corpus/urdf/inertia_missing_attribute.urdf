@@ -1,0 +1,1 @@
+<robot name="r"><link name="n"><inertial><mass value="1"/><inertia ixx="1"/></inertial></link></robot>

@@ -1,0 +1,1 @@
+<robot name="r"><link name="world"/><link name="b"><inertial><origin xyz="0 0 0.1"/><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link><joint name="c" type="continuous"><parent link="world"/><child link="b"/><axis xyz="0 0 1"/></joint></robot>

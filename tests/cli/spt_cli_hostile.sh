@@ -1,0 +1,130 @@
+#!/usr/bin/env bash
+# Hostile input to mcmotion-spt (issue 20): every case exits 2 with a message naming the file/key and the
+# reason, and writes nothing (the output folder is not even created). Then a run whose outputs cannot be
+# written: exit 3, the table printed, the scenario's own status kept, no stray .tmp file.
+# Usage: spt_cli_hostile.sh path/to/mcmotion-spt scratch-folder
+set -u
+exe="$1"
+work="$2"
+rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
+failures=0
+# expect_bad "fragment of stderr" args...
+expect_bad() {
+  local fragment="$1"
+  shift
+  rm -rf out
+  "$exe" -q -o out "$@" > stdout.txt 2> stderr.txt
+  local rc=$?
+  if [ "$rc" -ne 2 ]; then
+    echo "FAIL (exit $rc, expected 2): $*"; cat stderr.txt; failures=$((failures + 1)); return
+  fi
+  if ! grep -qF -- "$fragment" stderr.txt; then
+    echo "FAIL (message): $* -> $(cat stderr.txt) (expected: $fragment)"; failures=$((failures + 1)); return
+  fi
+  if [ -e out ]; then echo "FAIL (wrote output): $*"; failures=$((failures + 1)); return; fi
+  echo "ok: $* -> $(head -c 160 stderr.txt | tr '\n' ' ')"
+}
+cfg() { printf '%s' "$2" > "$1"; }
+
+cfg escape.json '{"scenarios": [{"name": "../escaped_Sc1", "knee_torque": 10}]}'
+expect_bad "scenarios[0].name '../escaped_Sc1'" -c escape.json
+cfg subdir.json '{"scenarios": [{"name": "sub/dir/Sc1"}]}'
+expect_bad "scenarios[0].name 'sub/dir/Sc1'" -c subdir.json
+cfg hidden.json '{"scenarios": [{"name": ".hidden"}]}'
+expect_bad "scenarios[0].name '.hidden'" -c hidden.json
+cfg fraction.json '{"spline": {"degree": 5.9}}'
+expect_bad "'fraction.json': spline.degree: must be an integer, not 5.9" -c fraction.json
+cfg huge_int.json '{"spline": {"control_points": 4294967307}}'
+expect_bad "spline.control_points: integer out of range: 4294967307" -c huge_int.json
+cfg many_ctrl.json '{"spline": {"control_points": 100000}}'
+expect_bad "spline.control_points must be in" -c many_ctrl.json
+cfg trailing.json '{"subject": {"mass": 70}} {"subject": {"mass": -1}}'
+expect_bad "'trailing.json': not valid JSON" -c trailing.json
+cfg duplicate.json '{"subject": {"mass": 70, "mass": 80}}'
+expect_bad "'duplicate.json': duplicate key 'subject.mass'" -c duplicate.json
+cfg overflow.json '{"subject": {"mass": 1e999}}'
+expect_bad "'overflow.json': not valid JSON: [json.exception.out_of_range.406] number overflow" -c overflow.json
+cfg truncated.json '{"subject": {"mass": 7'
+expect_bad "'truncated.json': not valid JSON" -c truncated.json
+printf '{"scenarios": [{"name": "Sc\xff1"}]}' > utf8.json
+expect_bad "'utf8.json': not valid JSON" -c utf8.json
+cfg bool.json '{"subject": {"lock_head": 1}}'
+expect_bad "subject.lock_head: must be true or false" -c bool.json
+cfg tolerance.json '{"solver": {"tolerance": -1}}'
+expect_bad "'tolerance.json': solver.tolerance and acceptable_tolerance must be positive" -c tolerance.json
+cfg ipopt_range.json '{"solver": {"ipopt_options": {"tol": -3}}}'
+expect_bad "'ipopt_range.json': solver: solve: Ipopt rejected option 'tol' = -3" -c ipopt_range.json
+cfg ipopt_name.json '{"solver": {"ipopt_options": {"no_such_option": "x"}}}'
+expect_bad "Ipopt rejected option 'no_such_option'" -c ipopt_name.json
+cfg ma97.json '{"solver": {"ipopt_options": {"linear_solver": "ma97"}}}'
+expect_bad "linear_solver 'ma97' is not available" -c ma97.json
+cfg epsilon.json '{"friction": {"unilateral_epsilon": -5}}'
+expect_bad "'epsilon.json': motion problem: unilateral_epsilon" -c epsilon.json
+cfg violation.json '{"solver": {"acceptable_violation": -1}}'
+expect_bad "solver.acceptable_violation must be >= 0" -c violation.json
+cfg mu.json '{"friction": {"hands": 1e308}}'
+expect_bad "friction coefficients must be in (0, 100]" -c mu.json
+cfg seat.json '{"contacts": {"seat_depth": 1e6}}'
+expect_bad "seat_depth <= 2 m" -c seat.json
+cfg position.json '{"contacts": {"left_hand": {"position": [1e300, 0, 0]}}}'
+expect_bad "contacts.left_hand: position within 100 m" -c position.json
+cfg effort.json '{"subject": {"effort_override": {"no_such_coordinate": 50}}}'
+expect_bad "'effort.json': subject: human model: effort override: model: unknown joint or coordinate 'no_such_coordinate'" -c effort.json
+cfg terms.json '{"constraints": {"interval_terms": ["bogus"]}}'
+expect_bad "constraints.interval_terms: no constraint term called 'bogus'" -c terms.json
+cfg threads.json '{"solver": {"threads": 100000}}'
+expect_bad "solver.threads must be in 1..256" -c threads.json
+cfg knee.json '{"scenarios": [{"name": "Sc2", "knee_torque": 1e300}]}'
+expect_bad "scenarios[0] (Sc2).knee_torque must be finite" -c knee.json
+cfg knee_type.json '{"scenarios": [{"name": "Sc2", "knee_torque": "ten"}]}'
+expect_bad "scenarios[0].knee_torque: must be a number" -c knee_type.json
+expect_bad "spt config: '.' is a folder" -c .
+expect_bad "cannot open" -c no_such_file.json
+expect_bad "command line: spt config: scenarios[1] (Sc2).knee_torque must be finite" --knee-torque nan
+expect_bad "command line: spt config: subject.mass/height: human model: mass must be in (0, 1000] kg, not inf" --mass inf
+expect_bad "mass must be in (0, 1000] kg" --mass 3e9
+expect_bad "height must be in (0, 3] m" --height -1
+expect_bad "Could not convert: --threads = 5.5" --threads 5.5
+expect_bad "--frobnicate" --frobnicate
+expect_bad "--progress-every must be >= 1" --progress-every 0
+expect_bad "unknown scenario 'Sc9'" -s Sc9
+expect_bad "solution: cannot open" --initial no_such_solution.json
+cfg nox.json '{"y": 1}'
+expect_bad "has no array \"x\"" --initial nox.json
+rm -rf out
+echo x > a_file
+"$exe" -q -o a_file -s Sc1 > stdout.txt 2> stderr.txt
+rc=$?
+if [ $rc -ne 2 ] || ! grep -qF "exists and is not a folder" stderr.txt; then
+  echo "FAIL: -o a_file: exit $rc $(cat stderr.txt)"; failures=$((failures + 1))
+else echo "ok: -o a_file"; fi
+
+# Outputs that cannot be written (a folder where a file goes): exit 3, the table and the study summary
+# keep the scenario's own status, no .tmp left.
+rm -rf out && mkdir -p out/Sc1_skeleton.csv out/study_summary.csv
+"$exe" -q -o out -s Sc1 --max-iterations 2 -j 2 > stdout.txt 2> stderr.txt
+rc=$?
+if [ $rc -ne 3 ]; then echo "FAIL (exit $rc, expected 3) write failure"; cat stderr.txt; failures=$((failures + 1)); fi
+grep -qF "study_summary.csv" stderr.txt || { echo "FAIL: no message for study_summary.csv"; failures=$((failures + 1)); }
+grep -qF "outputs not written" stdout.txt || { echo "FAIL: table lacks the write failure"; failures=$((failures + 1)); }
+grep -qF "outputs not written" out/study_summary.json || { echo "FAIL: summary lacks it"; failures=$((failures + 1)); }
+grep -qE "iteration limit|maximum|Iterations" out/study_summary.json || { echo "FAIL: the solve's own status is lost"; failures=$((failures + 1)); }
+[ -f out/model.urdf ] || { echo "FAIL: no model.urdf"; failures=$((failures + 1)); }
+if [ -n "$(find out -name '*.tmp')" ]; then echo "FAIL: stray .tmp: $(find out -name '*.tmp')"; failures=$((failures + 1)); fi
+echo "write-failure run: exit $rc"
+
+[ -f out/Sc1_summary.json ] || { echo "FAIL: one unwritable file cost the others"; failures=$((failures + 1)); }
+
+# A non-UTF-8 byte in a result string (here the --initial file name, in the scenario's error) once made
+# dump() throw and lost every summary: now replaced by U+FFFD, the summary written and valid JSON.
+rm -rf out
+printf '{"x": [1, 2]}' > "$(printf 'sol\xff.json')"
+"$exe" -q -o out -s Sc1 --initial "$(printf 'sol\xff.json')" > stdout.txt 2> stderr.txt
+rc=$?
+if [ $rc -ne 1 ]; then echo "FAIL (exit $rc, expected 1): non-UTF-8 name"; cat stderr.txt; failures=$((failures + 1)); fi
+if grep -q "has 2 variables" out/study_summary.json && grep -q "$(printf '\xef\xbf\xbd')" out/study_summary.json; then
+  echo "ok: non-UTF-8 name in a result: summary written with U+FFFD"
+else echo "FAIL: summary after a non-UTF-8 name"; failures=$((failures + 1)); fi
+
+echo "$failures failure(s)"
+[ "$failures" -eq 0 ]
