@@ -112,9 +112,8 @@ int main(int argc, char** argv) {
   std::printf("study: %zu scenarios in %.1f s; results in %s/\n", results.size(), total, run.output.c_str());
   for (const auto& e : write_errors) std::fprintf(stderr, "mcmotion-spt: %s\n", e.c_str());
   const bool outputs_ok =
-      write_errors.empty() && std::none_of(results.begin(), results.end(), [](const spt::ScenarioResult& r) {
-        return r.status.find("; outputs not written: ") != std::string::npos;
-      });
+      write_errors.empty() &&
+      std::none_of(results.begin(), results.end(), [](const spt::ScenarioResult& r) { return !r.write_error.empty(); });
   if (!outputs_ok) return 3;
   const bool all_ok =
       std::all_of(results.begin(), results.end(), [](const spt::ScenarioResult& r) { return r.success; });

@@ -18,6 +18,7 @@ struct ScenarioResult {
   std::string name;
   std::optional<double> knee_torque;
   std::string status = "not run";  ///< "converged", "acceptable", or the reason it did not
+  std::string write_error;         ///< the scenario's files that could not be written, and why (also in status)
   bool success = false;
   int iterations = 0;
   double solve_time = 0.0, duration = 0.0, cost = 0.0;

@@ -133,28 +133,34 @@ inline mcmotion::nlp::SolveResult solve_with_retries(const Config& cfg, const Sc
   return sr;
 }
 
+/// Runs one write; a failure is added to `errors` instead of stopping the writes after it (one file that
+/// cannot be written must not cost the others).
+inline void try_write(std::vector<std::string>& errors, const std::function<void()>& write) {
+  try {
+    write();
+  } catch (const std::exception& e) {
+    errors.push_back(e.what());
+  }
+}
+
 /// The scenario's files in `folder`: trajectory and skeleton CSV, solution (with its multipliers) and summary;
 /// throws std::runtime_error naming every file that could not be written after trying them all.
 inline void write_scenario_files(const std::string& folder, const Scenario& sc, const ScenarioProblem& sp,
                                  const mcmotion::nlp::SolveResult& sr, const ScenarioResult& r) {
   const std::string base = folder + "/" + sc.name;
-  std::string errors;  // each file tried: one that cannot be written does not cost the others
-  auto attempt = [&](const std::function<void()>& write) {
-    try {
-      write();
-    } catch (const std::exception& e) {
-      errors += (errors.empty() ? "" : "; ") + std::string(e.what());
-    }
-  };
-  attempt([&] { mcmotion::io::write_file_atomically(base + "_trajectory.csv", trajectory_csv(sp, sr.x)); });
-  attempt([&] { mcmotion::io::write_file_atomically(base + "_skeleton.csv", skeleton_csv(sp, sr.x)); });
-  attempt([&] { write_json(base + "_solution.json", solution_json(sp, sr.x, &sr)); });
-  attempt([&] {
+  std::vector<std::string> errors;
+  try_write(errors, [&] { mcmotion::io::write_file_atomically(base + "_trajectory.csv", trajectory_csv(sp, sr.x)); });
+  try_write(errors, [&] { mcmotion::io::write_file_atomically(base + "_skeleton.csv", skeleton_csv(sp, sr.x)); });
+  try_write(errors, [&] { write_json(base + "_solution.json", solution_json(sp, sr.x, &sr)); });
+  try_write(errors, [&] {
     nlohmann::json summary = result_json(r);
     summary["constraint_report"] = r.report;
     write_json(base + "_summary.json", summary);
   });
-  if (!errors.empty()) throw std::runtime_error(errors);
+  if (errors.empty()) return;
+  std::string all = errors.front();
+  for (std::size_t k = 1; k < errors.size(); ++k) all += "; " + errors[k];
+  throw std::runtime_error(all);
 }
 
 /// Solves one scenario; every failure ends up in the result (status), never as an exception.
@@ -176,7 +182,8 @@ inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const 
     try {
       write_scenario_files(opt.output, sc, *sp, sr, r);
     } catch (const std::exception& e) {  // keep the solve's own status: the failure is the write's
-      r.status += "; outputs not written: " + std::string(e.what());
+      r.write_error = e.what();
+      r.status += "; outputs not written: " + r.write_error;
       r.success = false;
     }
   } catch (const std::exception& e) {
@@ -308,15 +315,9 @@ inline std::vector<ScenarioResult> run_study(const Config& cfg, const std::vecto
       {"scenarios", nlohmann::json::array()}, {"total_time", seconds_since(t0)}, {"config", config_to_json(cfg)}};
   for (const auto& r : results) study["scenarios"].push_back(result_json(r));
   std::vector<std::string> errors;
-  auto attempt = [&](const std::function<void()>& write) {
-    try {
-      write();
-    } catch (const std::exception& e) {
-      errors.push_back(e.what());
-    }
-  };
-  attempt([&] { write_json(opt.output + "/study_summary.json", study); });
-  attempt([&] { mcmotion::io::write_file_atomically(opt.output + "/study_summary.csv", study_csv(results)); });
+  try_write(errors, [&] { write_json(opt.output + "/study_summary.json", study); });
+  try_write(errors,
+            [&] { mcmotion::io::write_file_atomically(opt.output + "/study_summary.csv", study_csv(results)); });
   if (write_errors) *write_errors = errors;
   else if (!errors.empty()) throw std::runtime_error(errors.front());
   return results;
