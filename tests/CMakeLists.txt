@@ -70,3 +70,31 @@ if(urdfdom_FOUND AND nlohmann_json_FOUND)
   target_link_libraries(test_urdf_urdfdom PRIVATE urdfdom::urdfdom_model nlohmann_json::nlohmann_json)
   target_include_directories(test_urdf_urdfdom PRIVATE ${PROJECT_SOURCE_DIR}/examples/spt)
 endif()
+
+# The Python module (python/, docs/python.md): pytest against C++ reference values, finite differences,
+# an SPT solve and the errors; then `cmake --install` of the module and an import from the prefix.
+if(MCMOTION_HAVE_PYTHON)
+  execute_process(COMMAND "${Python_EXECUTABLE}" -c "import pytest" RESULT_VARIABLE _pytest_rc OUTPUT_QUIET ERROR_QUIET)
+  if(_pytest_rc EQUAL 0)
+    add_executable(mcmotion_python_reference python/reference_values.cpp)
+    target_link_libraries(mcmotion_python_reference PRIVATE mcmotion::mcmotion mcmotion_build_flags
+                          nlohmann_json::nlohmann_json)
+    target_include_directories(mcmotion_python_reference PRIVATE ${MCMOTION_CERES_JET_INCLUDE_DIR})
+    add_dependencies(mcmotion_python_reference mcmotion_python)  # built with the module ("make all" order)
+    set(_py_env PYTHONPATH=${CMAKE_BINARY_DIR}/python PYTHONDONTWRITEBYTECODE=1
+        MCMOTION_REFERENCE=$<TARGET_FILE:mcmotion_python_reference> MCMOTION_TEST_DATA_DIR=${CMAKE_CURRENT_SOURCE_DIR}/data
+        MCMOTION_SPT_DIR=${PROJECT_SOURCE_DIR}/examples/spt MCMOTION_TEST_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/python_work)
+    set(_pytest ${CMAKE_COMMAND} -E env ${_py_env} ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider)
+    set(_py ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    add_test(NAME python_library COMMAND ${_pytest} ${_py}/test_reference.py ${_py}/test_dynamics.py
+             ${_py}/test_model.py ${_py}/test_human_contact.py ${_py}/test_trajectory.py)
+    add_test(NAME python_spt COMMAND ${_pytest} ${_py}/test_spt.py ${_py}/test_example.py)
+    set_tests_properties(python_library python_spt PROPERTIES TIMEOUT 900 LABELS python)
+    add_test(NAME python_install
+      COMMAND bash ${_py}/check_install.sh ${Python_EXECUTABLE} ${CMAKE_BINARY_DIR} ${CMAKE_INSTALL_PREFIX}
+              ${MCMOTION_PYTHON_INSTALL_DIR} ${CMAKE_CURRENT_BINARY_DIR}/python_install)
+    set_tests_properties(python_install PROPERTIES TIMEOUT 300 LABELS python)
+  else()
+    message(STATUS "mcmotion: pytest not found (Debian: python3-pytest); the Python tests are not registered")
+  endif()
+endif()

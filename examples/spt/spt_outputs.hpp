@@ -19,6 +19,7 @@ struct ScenarioResult {
   std::optional<double> knee_torque;
   std::string status = "not run";  ///< "converged", "acceptable", or the reason it did not
   std::string write_error;         ///< the scenario's files that could not be written, and why (also in status)
+  Eigen::VectorXd x;               ///< the solution X (MotionProblem layout), the last attempt's
   bool success = false;
   int iterations = 0;
   double solve_time = 0.0, duration = 0.0, cost = 0.0;
@@ -171,38 +172,81 @@ inline void measure_solution(ScenarioProblem& sp, const Scenario& sc, const Eige
   r.body_weight = sp.human.model.total_mass() * sp.human.model.gravity().linear.norm();
 }
 
-/// Trajectory table on `n` + 1 evenly spaced times: time, % of T_f, q, q̇, q̈, every joint torque, every
-/// point force in world and in contact frame (F = environment on the body), and each contact's resultant.
-inline std::string trajectory_csv(const ScenarioProblem& sp, const Eigen::VectorXd& x, int n = 200) {
+/// The motion of a solution at normalized times `s` (rows: times): q, q̇, q̈, every joint torque, every
+/// point force in world and in contact frame (F = environment on the body; point i in columns 3i..3i+2)
+/// and each contact's world resultant (contact c in columns 3c..3c+2). Where the force distribution
+/// fails (`ok` 0) the torques and forces are NaN.
+struct SampledMotion {
+  Eigen::VectorXd time, percent;
+  Eigen::MatrixXd q, v, a, tau;
+  Eigen::MatrixXd world_forces, forces, resultants;
+  Eigen::VectorXi ok;
+};
+
+inline SampledMotion sample_motion(const ScenarioProblem& sp, const Eigen::VectorXd& x, const Eigen::VectorXd& s) {
   const mcmotion::nlp::MotionProblem& p = *sp.problem;
-  const mcmotion::Model& m = sp.human.model;
   const auto& fd = p.distribution();
+  const int n = static_cast<int>(s.size()), nv = sp.human.model.nv(), np = fd.n_points(), nc = fd.n_contacts();
+  const double T = p.duration(x);
+  SampledMotion m;
+  m.time = s * T;
+  m.percent = 100.0 * s;
+  for (auto* M : {&m.q, &m.v, &m.a, &m.tau}) M->setConstant(n, nv, NAN);
+  m.world_forces.setConstant(n, 3 * np, NAN);
+  m.forces.setConstant(n, 3 * np, NAN);
+  m.resultants.setConstant(n, 3 * nc, NAN);
+  m.ok.setZero(n);
+  for (int i = 0; i < n; ++i) {
+    const auto v = p.evaluate_at(x, s[i]);
+    const std::pair<const Eigen::VectorXd*, Eigen::MatrixXd*> rows[] = {
+        {&v.q, &m.q}, {&v.v, &m.v}, {&v.a, &m.a}, {&v.tau, &m.tau}};
+    for (const auto& [from, to] : rows)
+      if (from->size() == nv) to->row(i) = from->transpose();
+    if (!v.ok) continue;
+    m.ok[i] = 1;
+    for (int j = 0; j < np; ++j) {
+      m.world_forces.row(i).segment<3>(3 * j) = v.world_forces[j].transpose();
+      m.forces.row(i).segment<3>(3 * j) = v.forces[j].transpose();
+    }
+    for (int c = 0; c < nc; ++c) m.resultants.row(i).segment<3>(3 * c) = fd.resultant(v.world_forces, c).transpose();
+  }
+  return m;
+}
+
+/// Name of force-distribution point i: "<contact>_p<k>" (k: its index in the contact).
+inline std::string point_name(const mcmotion::ForceDistribution& fd, int i) {
+  const int c = fd.point_contact(i);
+  return fd.contacts()[c].name + "_p" + std::to_string(i - fd.contact_first_point(c));
+}
+
+/// Trajectory table on `n` + 1 evenly spaced times (sample_motion): time, % of T_f, q, q̇, q̈, every
+/// joint torque, every point force in world and in contact frame, and the norm of each contact's resultant.
+inline std::string trajectory_csv(const ScenarioProblem& sp, const Eigen::VectorXd& x, int n = 200) {
+  const mcmotion::Model& m = sp.human.model;
+  const auto& fd = sp.problem->distribution();
   std::ostringstream os;
   os << std::setprecision(10) << "time,percent";
   for (const char* pre : {"q_", "v_", "a_", "tau_"})
     for (int k = 0; k < m.nv(); ++k) os << ',' << pre << m.coordinate_name(k);
-  auto point_name = [&](int i) {
-    const int c = fd.point_contact(i);
-    return fd.contacts()[c].name + "_p" + std::to_string(i - fd.contact_first_point(c));
-  };
   for (int i = 0; i < fd.n_points(); ++i)
     for (const char* f : {"_world_x", "_world_y", "_world_z", "_local_x", "_local_y", "_local_z"})
-      os << ",F_" << point_name(i) << f;
+      os << ",F_" << point_name(fd, i) << f;
   for (int c = 0; c < fd.n_contacts(); ++c) os << ",F_" << fd.contacts()[c].name << "_resultant";
   os << ",ok\n";
-  const double T = p.duration(x);
+  Eigen::VectorXd s(n + 1);
+  for (int i = 0; i <= n; ++i) s[i] = double(i) / n;
+  const SampledMotion sm = sample_motion(sp, x, s);
   for (int i = 0; i <= n; ++i) {
-    const double s = double(i) / n;
-    const auto v = p.evaluate_at(x, s);
-    os << s * T << ',' << 100.0 * s;
-    for (const auto* vec : {&v.q, &v.v, &v.a, &v.tau})
-      for (int k = 0; k < m.nv(); ++k) os << ',' << (vec->size() ? (*vec)[k] : NAN);
+    os << sm.time[i] << ',' << sm.percent[i];
+    for (const auto* M : {&sm.q, &sm.v, &sm.a, &sm.tau})
+      for (int k = 0; k < m.nv(); ++k) os << ',' << (*M)(i, k);
     for (int j = 0; j < fd.n_points(); ++j) {
-      for (int a = 0; a < 3; ++a) os << ',' << (v.ok ? v.world_forces[j][a] : NAN);
-      for (int a = 0; a < 3; ++a) os << ',' << (v.ok ? v.forces[j][a] : NAN);
+      for (int a = 0; a < 3; ++a) os << ',' << sm.world_forces(i, 3 * j + a);
+      for (int a = 0; a < 3; ++a) os << ',' << sm.forces(i, 3 * j + a);
     }
-    for (int c = 0; c < fd.n_contacts(); ++c) os << ',' << (v.ok ? fd.resultant(v.world_forces, c).norm() : NAN);
-    os << ',' << (v.ok ? 1 : 0) << '\n';
+    for (int c = 0; c < fd.n_contacts(); ++c)
+      os << ',' << (sm.ok[i] ? sm.resultants.row(i).segment<3>(3 * c).norm() : NAN);
+    os << ',' << sm.ok[i] << '\n';
   }
   return os.str();
 }

@@ -17,6 +17,16 @@ struct RunOptions {
   std::string initial;      ///< start every scenario from this solution file
   int progress_every = 25;  ///< Ipopt iterations between progress lines
   bool quiet = false;
+  bool write_files = true;  ///< false: nothing is written (no folder, scenario files or summaries)
+  /// Called at every Ipopt iteration with the scenario's name; returning false stops that solve.
+  std::function<bool(const std::string&, const mcmotion::nlp::IterationInfo&)> progress;
+  /// Asked before each scenario: true skips the remaining ones (status "cancelled").
+  std::function<bool()> cancelled;
+  /// Called after each scenario's solve (accepted or not) while its problem exists, before its files are
+  /// written: a caller's own measurements of the solution `sr.x`.
+  std::function<void(const Scenario&, const ScenarioProblem&, const mcmotion::nlp::SolveResult& sr,
+                     const ScenarioResult&)>
+      on_solution;
 };
 
 inline double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -83,7 +93,7 @@ inline mcmotion::nlp::SolveResult solve_with_retries(const Config& cfg, const Sc
       std::printf("  %s  iter %5d  cost %11.4f  infeasibility %9.2e  dual %9.2e  %7.1f s\n", tag.c_str(), it.iteration,
                   it.cost, it.infeasibility, it.dual_infeasibility, it.seconds);
     std::fflush(stdout);
-    return true;
+    return opt.progress ? opt.progress(tag, it) : true;
   };
   auto attempt = [&](const Eigen::VectorXd& x0, ScenarioResult& out, const mcmotion::nlp::SolveResult* with) {
     mcmotion::nlp::SolveResult res = mcmotion::nlp::solve_refined(p, x0, so, refine_options(cfg), with);
@@ -179,13 +189,15 @@ inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const 
     r.solve_time = seconds_since(t0);
     if (r.success)
       solved[sc.name] = Solved{sr, sp->problem->row_keys()};  // only accepted solutions seed the neighbours
-    try {
-      write_scenario_files(opt.output, sc, *sp, sr, r);
-    } catch (const std::exception& e) {  // keep the solve's own status: the failure is the write's
-      r.write_error = e.what();
-      r.status += "; outputs not written: " + r.write_error;
-      r.success = false;
-    }
+    r.x = sr.x;
+    if (opt.on_solution) opt.on_solution(sc, *sp, sr, r);
+    if (opt.write_files) try {
+        write_scenario_files(opt.output, sc, *sp, sr, r);
+      } catch (const std::exception& e) {  // keep the solve's own status: the failure is the write's
+        r.write_error = e.what();
+        r.status += "; outputs not written: " + r.write_error;
+        r.success = false;
+      }
   } catch (const std::exception& e) {
     r.status = std::string("error: ") + e.what();
     r.success = false;
@@ -246,10 +258,12 @@ inline void check_run(const Config& cfg, const std::vector<Scenario>& scenarios,
   for (const auto& s : scenarios)
     if (std::none_of(cfg.scenarios.begin(), cfg.scenarios.end(), [&](const Scenario& c) { return c.name == s.name; }))
       throw std::invalid_argument("scenario '" + Config::printable(s.name) + "' is not in the configuration");
-  if (opt.output.empty()) throw std::invalid_argument("the output folder name is empty");
-  std::error_code ec;
-  if (std::filesystem::exists(opt.output, ec) && !std::filesystem::is_directory(opt.output, ec))
-    throw std::invalid_argument("output '" + Config::printable(opt.output) + "' exists and is not a folder");
+  if (opt.write_files) {
+    if (opt.output.empty()) throw std::invalid_argument("the output folder name is empty");
+    std::error_code ec;
+    if (std::filesystem::exists(opt.output, ec) && !std::filesystem::is_directory(opt.output, ec))
+      throw std::invalid_argument("output '" + Config::printable(opt.output) + "' exists and is not a folder");
+  }
   if (opt.progress_every < 1) throw std::invalid_argument("--progress-every must be >= 1");
   if (!opt.initial.empty()) {
     const nlohmann::json j = read_json_file(opt.initial, "solution");
@@ -266,9 +280,11 @@ inline void check_run(const Config& cfg, const std::vector<Scenario>& scenarios,
 inline std::vector<ScenarioResult> run_study(const Config& cfg, const std::vector<Scenario>& scenarios,
                                              const RunOptions& opt, std::vector<std::string>* write_errors = nullptr) {
   check_run(cfg, scenarios, opt);
-  std::filesystem::create_directories(opt.output);
-  write_json(opt.output + "/config_used.json", config_to_json(cfg));
-  mcmotion::urdf::save(build_human(cfg).model, opt.output + "/model.urdf");  // the subject, for other tools
+  if (opt.write_files) {
+    std::filesystem::create_directories(opt.output);
+    write_json(opt.output + "/config_used.json", config_to_json(cfg));
+    mcmotion::urdf::save(build_human(cfg).model, opt.output + "/model.urdf");  // the subject, for other tools
+  }
   const auto t0 = std::chrono::steady_clock::now();
   // The end postures of the initial guess do not depend on the scenario: solved once.
   std::optional<EndPostures> ends;
@@ -299,7 +315,9 @@ inline std::vector<ScenarioResult> run_study(const Config& cfg, const std::vecto
       std::fflush(stdout);
     }
     ScenarioResult r;
-    if (!ends) {
+    if (opt.cancelled && opt.cancelled()) {
+      r.name = sc.name, r.knee_torque = sc.knee_torque, r.status = "cancelled";
+    } else if (!ends) {
       r.name = sc.name, r.knee_torque = sc.knee_torque, r.status = "error: " + ends_error;
     } else {
       r = run_scenario(cfg, sc, opt, &*ends, solved, scenarios);
@@ -315,9 +333,11 @@ inline std::vector<ScenarioResult> run_study(const Config& cfg, const std::vecto
       {"scenarios", nlohmann::json::array()}, {"total_time", seconds_since(t0)}, {"config", config_to_json(cfg)}};
   for (const auto& r : results) study["scenarios"].push_back(result_json(r));
   std::vector<std::string> errors;
-  try_write(errors, [&] { write_json(opt.output + "/study_summary.json", study); });
-  try_write(errors,
-            [&] { mcmotion::io::write_file_atomically(opt.output + "/study_summary.csv", study_csv(results)); });
+  if (opt.write_files) {
+    try_write(errors, [&] { write_json(opt.output + "/study_summary.json", study); });
+    try_write(errors,
+              [&] { mcmotion::io::write_file_atomically(opt.output + "/study_summary.csv", study_csv(results)); });
+  }
   if (write_errors) *write_errors = errors;
   else if (!errors.empty()) throw std::runtime_error(errors.front());
   return results;

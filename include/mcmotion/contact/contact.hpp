@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "mcmotion/math/rotation.hpp"
+#include "mcmotion/multibody/data.hpp"
 #include "mcmotion/multibody/model.hpp"
 
 namespace mcmotion {
