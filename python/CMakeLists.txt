@@ -8,4 +8,8 @@ set_target_properties(mcmotion_python PROPERTIES OUTPUT_NAME mcmotion
 target_link_libraries(mcmotion_python PRIVATE mcmotion::mcmotion mcmotion_build_flags nlohmann_json::nlohmann_json)
 target_include_directories(mcmotion_python PRIVATE ${PROJECT_SOURCE_DIR}/examples/spt ${MCMOTION_CERES_JET_INCLUDE_DIR})
 target_compile_definitions(mcmotion_python PRIVATE MCMOTION_VERSION="${PROJECT_VERSION}")
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 false positives inside pybind11's Eigen type caster (fixed-size matrices it fills itself)
+  target_compile_options(mcmotion_python PRIVATE -Wno-maybe-uninitialized)
+endif()
 install(TARGETS mcmotion_python LIBRARY DESTINATION ${MCMOTION_PYTHON_INSTALL_DIR} COMPONENT python)

@@ -191,13 +191,15 @@ inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const 
       solved[sc.name] = Solved{sr, sp->problem->row_keys()};  // only accepted solutions seed the neighbours
     r.x = sr.x;
     if (opt.on_solution) opt.on_solution(sc, *sp, sr, r);
-    if (opt.write_files) try {
+    if (opt.write_files) {
+      try {
         write_scenario_files(opt.output, sc, *sp, sr, r);
       } catch (const std::exception& e) {  // keep the solve's own status: the failure is the write's
         r.write_error = e.what();
         r.status += "; outputs not written: " + r.write_error;
         r.success = false;
       }
+    }
   } catch (const std::exception& e) {
     r.status = std::string("error: ") + e.what();
     r.success = false;

@@ -49,14 +49,28 @@ void bind_algorithms(py::module_& m) {
   const auto q_ = py::arg("q"), v_ = py::arg("v"), a_ = py::arg("a"), model_ = py::arg("model"),
              data_ = py::arg("data");
   m.def(
-      "forward_kinematics", [](const Model& md, Data& d, VectorRef q) { forward_kinematics(md, d, q); }, model_, data_,
-      q_, "Placements of every body into data.oMi, data.liMi.");
+      "forward_kinematics",
+      [](const Model& md, Data& d, VectorRef q) {
+        check_finite(q, "forward_kinematics", "q");
+        forward_kinematics(md, d, q);
+      },
+      model_, data_, q_, "Placements of every body into data.oMi, data.liMi.");
   m.def(
-      "forward_kinematics", [](const Model& md, Data& d, VectorRef q, VectorRef v) { forward_kinematics(md, d, q, v); },
+      "forward_kinematics",
+      [](const Model& md, Data& d, VectorRef q, VectorRef v) {
+        check_finite(q, "forward_kinematics", "q");
+        check_finite(v, "forward_kinematics", "v");
+        forward_kinematics(md, d, q, v);
+      },
       model_, data_, q_, v_, "Placements and body velocities (data.v).");
   m.def(
       "forward_kinematics",
-      [](const Model& md, Data& d, VectorRef q, VectorRef v, VectorRef a) { forward_kinematics(md, d, q, v, a); },
+      [](const Model& md, Data& d, VectorRef q, VectorRef v, VectorRef a) {
+        check_finite(q, "forward_kinematics", "q");
+        check_finite(v, "forward_kinematics", "v");
+        check_finite(a, "forward_kinematics", "a");
+        forward_kinematics(md, d, q, v, a);
+      },
       model_, data_, q_, v_, a_, "Placements, velocities and accelerations (data.a, without gravity).");
   m.def("update_frame_placements", &update_frame_placements<double>, model_, data_,
         "world_T_frame of every frame into data.oMf (after forward_kinematics).");
@@ -79,6 +93,7 @@ void bind_algorithms(py::module_& m) {
   m.def(
       "compute_joint_jacobians",
       [](const Model& md, Data& d, VectorRef q) {
+        check_finite(q, "compute_joint_jacobians", "q");
         return readonly_view(compute_joint_jacobians(md, d, q), owner_of(d));
       },
       model_, data_, q_,
@@ -97,6 +112,7 @@ void bind_algorithms(py::module_& m) {
   m.def(
       "compute_frame_jacobian",
       [](const Model& md, Data& d, VectorRef q, const IndexOrName& f, ReferenceFrame rf) {
+        check_finite(q, "compute_frame_jacobian", "q");
         Eigen::MatrixXd J(6, md.nv());
         compute_frame_jacobian(md, d, q, frame_index(md, f), rf, J);
         return J;
@@ -105,6 +121,9 @@ void bind_algorithms(py::module_& m) {
   m.def(
       "rnea",
       [](const Model& md, Data& d, VectorRef q, VectorRef v, VectorRef a, const py::object& fext) {
+        check_finite(q, "rnea", "q");
+        check_finite(v, "rnea", "v");
+        check_finite(a, "rnea", "a");
         if (fext.is_none()) return readonly_view(rnea(md, d, q, v, a), owner_of(d));
         return readonly_view(rnea(md, d, q, v, a, external_forces(md, fext)), owner_of(d));
       },
@@ -116,32 +135,49 @@ void bind_algorithms(py::module_& m) {
   m.def(
       "nonlinear_effects",
       [](const Model& md, Data& d, VectorRef q, VectorRef v) {
+        check_finite(q, "nonlinear_effects", "q");
+        check_finite(v, "nonlinear_effects", "v");
         return readonly_view(nonlinear_effects(md, d, q, v), owner_of(d));
       },
       model_, data_, q_, v_, "C(q, v) + G(q), shape (nv,): a view of data.nle.");
   m.def(
       "compute_generalized_gravity",
       [](const Model& md, Data& d, VectorRef q) {
+        check_finite(q, "compute_generalized_gravity", "q");
         return readonly_view(compute_generalized_gravity(md, d, q), owner_of(d));
       },
       model_, data_, q_, "G(q), shape (nv,): a view of data.g.");
   m.def(
-      "crba", [](const Model& md, Data& d, VectorRef q) { return readonly_view(crba(md, d, q), owner_of(d)); }, model_,
-      data_, q_, "Joint-space inertia M(q) (nv, nv), both triangles (composite rigid bodies): a view of data.M.");
+      "crba",
+      [](const Model& md, Data& d, VectorRef q) {
+        check_finite(q, "crba", "q");
+        return readonly_view(crba(md, d, q), owner_of(d));
+      },
+      model_, data_, q_,
+      "Joint-space inertia M(q) (nv, nv), both triangles (composite rigid bodies): a view of data.M.");
   m.def(
       "compute_rnea_derivatives",
       [](const Model& md, Data& d, VectorRef q, VectorRef v, VectorRef a) {
+        check_finite(q, "compute_rnea_derivatives", "q");
+        check_finite(v, "compute_rnea_derivatives", "v");
+        check_finite(a, "compute_rnea_derivatives", "a");
         RneaDerivatives rd(md);
         compute_rnea_derivatives(md, d, q, v, a, rd);
         return py::make_tuple(rd.dtau_dq, rd.dtau_dv, rd.M);
       },
       model_, data_, q_, v_, a_, "Analytic derivatives of rnea: (dtau_dq, dtau_dv, M), each (nv, nv), new arrays.");
   m.def(
-      "center_of_mass", [](const Model& md, Data& d, VectorRef q) { return center_of_mass(md, d, q); }, model_, data_,
-      q_, "Centre of mass (3,), m, world frame (also data.com).");
+      "center_of_mass",
+      [](const Model& md, Data& d, VectorRef q) {
+        check_finite(q, "center_of_mass", "q");
+        return center_of_mass(md, d, q);
+      },
+      model_, data_, q_, "Centre of mass (3,), m, world frame (also data.com).");
   m.def(
       "center_of_mass",
       [](const Model& md, Data& d, VectorRef q, VectorRef v) {
+        check_finite(q, "center_of_mass", "q");
+        check_finite(v, "center_of_mass", "v");
         center_of_mass(md, d, q, v);
         return py::make_tuple(Eigen::Vector3d(d.com), Eigen::Vector3d(d.vcom));
       },
@@ -149,6 +185,7 @@ void bind_algorithms(py::module_& m) {
   m.def(
       "jacobian_center_of_mass",
       [](const Model& md, Data& d, VectorRef q) {
+        check_finite(q, "jacobian_center_of_mass", "q");
         return readonly_view(jacobian_center_of_mass(md, d, q), owner_of(d));
       },
       model_, data_, q_, "Jacobian of the centre of mass (3, nv), world frame: a view of data.Jcom.");

@@ -69,7 +69,8 @@ void bind_contact(py::module_& m) {
         py::arg("world_T_environment") = SE3::Identity(), py::arg("orientation") = OrientationMatch::Yaw,
         "A contact on the model frame named `frame` with its points (ValueError for an unknown frame, no point, "
         "a negative or non-finite mu, alpha <= 0, a non-finite offset or a non-rotation placement).");
-  m.def("contact_placement_dim", &contact_placement_dim<double>, py::arg("contact"));
+  m.def("contact_placement_dim", &contact_placement_dim<double>, py::arg("contact"),
+        "number of rows of contact_placement_residual: the masked position rows, then 0, 2 or 3 orientation rows");
   m.def(
       "contact_placement_residual",
       [](const Model& md, const Data& d, const Contact& c) {
@@ -145,6 +146,8 @@ void bind_contact(py::module_& m) {
           [](const PyForceDistribution& p, Data& d, VectorRef q, VectorRef v, VectorRef a, const Eigen::VectorXd& beta,
              const std::optional<Eigen::VectorXd>& targets) {
             p.check_data(d);
+            check_finite(q, "force distribution", "q"), check_finite(v, "force distribution", "v");
+            check_finite(a, "force distribution", "a");
             ForceDistributionData r(p.fd);
             p.fd.compute(p.model, d, q, v, a, beta, p.targets_or_zero(targets), r);
             return r;

@@ -198,11 +198,17 @@ void bind_model(py::module_& m) {
   s.def("pendulum", &sample_models::pendulum, py::arg("mass") = 1.0, py::arg("length") = 1.0, py::arg("inertia") = 0.0,
         "a point mass (plus rotational inertia) on a revolute joint about y");
   s.def("double_pendulum", &sample_models::double_pendulum, py::arg("m1") = 1.0, py::arg("m2") = 1.0,
-        py::arg("l1") = 1.0, py::arg("l2") = 1.0);
+        py::arg("l1") = 1.0, py::arg("l2") = 1.0,
+        "two point masses on massless links l1, l2 (m), both hinges about y, hanging along -z");
   s.def("free_body", &sample_models::free_body, py::arg("mass") = 2.0, py::arg("com") = Eigen::Vector3d::Zero().eval(),
         "one body on a floating base");
-  s.def("all_joints_tree", &sample_models::all_joints_tree, py::arg("seed") = 7u, py::arg("depth") = 3,
-        "a random tree with every joint type");
+  s.def(
+      "all_joints_tree",
+      [](unsigned seed, int depth) {
+        if (depth < 0 || depth > 10000) throw std::invalid_argument("all_joints_tree: depth must be in [0, 10000]");
+        return sample_models::all_joints_tree(seed, depth);
+      },
+      py::arg("seed") = 7u, py::arg("depth") = 3, "a random tree with every joint type, two arms of `depth` bodies");
 
   m.def("lock_joints", &lock_joints, py::arg("model"), py::arg("locked"), py::arg("q_ref"),
         "The model with the joints named in `locked` welded at their values in q_ref (inertias merged).");

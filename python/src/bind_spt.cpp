@@ -1,5 +1,6 @@
 // The sitting-pivot-transfer study of examples/spt: configurations as dicts or files, one scenario or the
 // study with a progress callback, results and solutions as dicts of NumPy arrays.
+#include <mutex>
 #include <spt_study.hpp>
 
 #include "common.hpp"
@@ -93,7 +94,7 @@ py::dict motion_dict(const spt::ScenarioProblem& sp, const Eigen::VectorXd& x, c
 }
 
 Eigen::VectorXd uniform_s(int n) {
-  if (n < 2 || n > 1000000) throw std::invalid_argument("samples must be in [2, 1000000]");
+  if (n < 2 || n > 100000) throw std::invalid_argument("samples must be in [2, 100000]");
   Eigen::VectorXd s(n);
   for (int i = 0; i < n; ++i) s[i] = double(i) / (n - 1);
   return s;
@@ -196,6 +197,10 @@ py::list run(const py::object& config, const std::vector<std::string>& names, co
   std::vector<std::string> write_errors;
   {
     py::gil_scoped_release release;
+    // One study at a time per process: Ipopt's MUMPS (sequential, with its MPI stubs) keeps global state.
+    // Locked without the GIL, so a waiting thread never blocks the running one's callbacks.
+    static std::mutex one_solve_at_a_time;
+    const std::lock_guard<std::mutex> lock(one_solve_at_a_time);
     results = raising_os_error([&] { return spt::run_study(cfg, scenarios, opt, &write_errors); });
   }
   if (error) throw std::move(*error);

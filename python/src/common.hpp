@@ -55,6 +55,11 @@ auto raising_os_error(F&& f) -> decltype(f()) {
   }
 }
 
+/// NaN or inf in a state vector is an error, not a NaN result.
+inline void check_finite(const VectorRef& x, const char* fn, const char* what) {
+  if (!x.allFinite()) throw std::invalid_argument(std::string(fn) + ": " + what + " is not finite");
+}
+
 inline void check_index(int i, int n, const char* what) {
   if (i < 0 || i >= n)
     throw py::index_error(std::string(what) + " index " + std::to_string(i) + " out of range [0, " + std::to_string(n) +

@@ -121,3 +121,21 @@ def test_bad_inputs_raise(human38):
         mcmotion.crba(m, mcmotion.Data(mcmotion.sample_models.pendulum()), q)  # data of another model
     with pytest.raises(TypeError):
         mcmotion.rnea(m, d, "q", v, a)
+    with pytest.raises(ValueError, match="rnea: q is not finite"):
+        mcmotion.rnea(m, d, np.full(m.nv, np.nan), v, a)
+    with pytest.raises(ValueError, match="compute_rnea_derivatives: v is not finite"):
+        mcmotion.compute_rnea_derivatives(m, d, q, np.full(m.nv, np.inf), a)
+    with pytest.raises(ValueError, match="crba: q is not finite"):
+        mcmotion.crba(m, d, np.full(m.nv, np.inf))
+
+
+def test_any_array_like_input_is_accepted(human38):
+    m, d = human38, mcmotion.Data(human38)
+    q, v, a = fixed_state(m.nv)
+    ref = mcmotion.rnea(m, d, q, v, a).copy()
+    strided = np.zeros((m.nv, 2))
+    strided[:, 1] = q  # a non-contiguous column: converted, same result
+    np.testing.assert_array_equal(mcmotion.rnea(m, d, strided[:, 1], v, a), ref)
+    np.testing.assert_array_equal(mcmotion.rnea(m, d, list(q), tuple(v), a.astype(np.float64)), ref)
+    np.testing.assert_array_equal(mcmotion.rnea(m, d, np.zeros(m.nv, dtype=int), v, a),
+                                  mcmotion.rnea(m, d, np.zeros(m.nv), v, a))

@@ -1,5 +1,6 @@
 # Models: URDF load / save / to_string, names <-> indices, limits, locked joints, sample models, errors.
 import os
+import re
 
 import numpy as np
 import pytest
@@ -97,3 +98,23 @@ def test_spatial_algebra():
         mcmotion.SE3(2 * R, [0, 0, 0])
     with pytest.raises(ValueError, match="not finite"):
         mcmotion.SE3(R, [np.inf, 0, 0])
+
+
+def public_functions():
+    for module in (mcmotion, mcmotion.urdf, mcmotion.sample_models, mcmotion.human, mcmotion.spt):
+        for name in dir(module):
+            f = getattr(module, name)
+            if not name.startswith("_") and type(f).__name__ == "builtin_function_or_method":
+                yield f"{module.__name__}.{name}", f
+
+
+def test_every_function_has_a_docstring():
+    for name, f in public_functions():
+        # pybind11 puts the signature(s) first; what follows them is ours
+        short = name.rsplit(".", 1)[1]
+        signature = re.compile(rf"^(\d+\. )?{short}\(|^Overloaded function\.$")
+        text = [line for line in f.__doc__.splitlines() if line.strip() and not signature.match(line)]
+        assert text, f"{name} has no docstring"
+    assert "Inverse dynamics" in mcmotion.rnea.__doc__ and "(nv,)" in mcmotion.rnea.__doc__
+    from mcmotion.urdf import load  # submodules are importable by name too
+    assert load is mcmotion.urdf.load

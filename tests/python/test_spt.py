@@ -83,6 +83,26 @@ def test_progress_callback_stops_and_raises(tmp_path):
         mcmotion.spt.run(quick_config(), scenarios=["Sc7"], progress=lambda s, i: 1 / 0)
 
 
+def test_concurrent_runs_from_threads_are_serialized_and_both_finish():
+    import threading
+
+    results, errors = {}, []
+
+    def solve(name):
+        try:
+            results[name] = mcmotion.spt.run_scenario(quick_config(2), name)
+        except Exception as e:  # pragma: no cover - reported below
+            errors.append(e)
+
+    threads = [threading.Thread(target=solve, args=(n,)) for n in ("Sc3", "Sc4")]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert not errors and sorted(results) == ["Sc3", "Sc4"]
+    assert all(r["iterations"] == 2 and r["ok"].all() for r in results.values())
+
+
 def test_configuration_errors_are_value_errors(tmp_path):
     bad = quick_config()
     bad["subject"]["mass"] = -3
