@@ -178,9 +178,13 @@ py::list run(const py::object& config, const std::vector<std::string>& names, co
       info["dual_infeasibility"] = it.dual_infeasibility;
       info["seconds"] = it.seconds;
       const py::object r = progress(scenario, info);
-      return r.is_none() || r.cast<bool>();
+      return r.is_none() || static_cast<bool>(py::bool_(r));  // truth of any object; raising if it has none
     } catch (py::error_already_set& e) {
       error = std::move(e);
+      return false;
+    } catch (const std::exception& e) {  // nothing may cross Ipopt
+      PyErr_SetString(PyExc_RuntimeError, e.what());
+      error = py::error_already_set();
       return false;
     }
   };

@@ -82,6 +82,15 @@ def test_progress_callback_stops_and_raises(tmp_path):
     with pytest.raises(ZeroDivisionError):
         mcmotion.spt.run(quick_config(), scenarios=["Sc7"], progress=lambda s, i: 1 / 0)
 
+    class NoTruth:
+        def __bool__(self):
+            raise RuntimeError("no truth value")
+
+    with pytest.raises(RuntimeError, match="no truth value"):  # a callback's odd return value is its error
+        mcmotion.spt.run(quick_config(), scenarios=["Sc7"], progress=lambda s, i: NoTruth())
+    r = mcmotion.spt.run_scenario(quick_config(50), "Sc7", progress=lambda s, i: np.bool_(i["iteration"] < 2))
+    assert r["iterations"] == 2
+
 
 def test_concurrent_runs_from_threads_are_serialized_and_both_finish():
     import threading
