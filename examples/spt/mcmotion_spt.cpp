@@ -58,11 +58,7 @@ int main(int argc, char** argv) {
   try {
     if (!opt.config.empty()) {
       cfg = spt::load_config(opt.config);
-      try {
-        spt::check_config(cfg);  // the checks that need the model and Ipopt, named after the file
-      } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument("spt config '" + opt.config + "': " + std::string(e.what()).substr(12));
-      }
+      spt::check_config(cfg, "spt config '" + opt.config + "'");  // the checks that need the model and Ipopt
     }
     if (opt.mass) cfg.mass = *opt.mass;
     if (opt.height) cfg.height = *opt.height;

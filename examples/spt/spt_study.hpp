@@ -251,6 +251,19 @@ inline void check_config(const Config& c) {
   }
 }
 
+/// \brief check_config with the errors named after `source` (e.g. "spt config 'file.json'") instead of
+/// "spt config".
+inline void check_config(const Config& c, const std::string& source) {
+  try {
+    check_config(c);
+  } catch (const std::invalid_argument& e) {
+    static const std::string prefix = "spt config: ";
+    std::string m = e.what();
+    if (m.rfind(prefix, 0) == 0) m.erase(0, prefix.size());
+    throw std::invalid_argument(source + ": " + m);
+  }
+}
+
 /// \brief Every check of the run's inputs, before anything is written: the configuration (check_config),
 /// the scenarios chosen, the output folder (a folder or nothing yet) and the --initial file (JSON with an
 /// array "x"). Throws std::invalid_argument.

@@ -22,11 +22,6 @@ struct PyForceDistribution {
       throw std::invalid_argument("force distribution: targets (one torque per constant-torque joint) are required");
     return Eigen::VectorXd(0);
   }
-  void check_data(const Data& d) const {
-    if (d.nv != model.nv() || static_cast<int>(d.oMi.size()) != model.nbodies() ||
-        static_cast<int>(d.oMf.size()) != model.nframes())
-      throw std::invalid_argument("force distribution: data was not created for this distribution's model");
-  }
   Eigen::MatrixXd resultants(const ForceDistributionData& r) const {
     Eigen::MatrixXd out(fd.n_contacts(), 3);
     for (int c = 0; c < fd.n_contacts(); ++c) out.row(c) = fd.resultant(r.world_forces, c).transpose();
@@ -133,19 +128,14 @@ void bind_contact(py::module_& m) {
           "coordinate of each row (base rows first)")
       .def_property_readonly("contacts", [](const PyForceDistribution& p) { return p.fd.contacts(); })
       .def_property_readonly(
-          "point_contacts",
-          [](const PyForceDistribution& p) {
-            std::vector<int> c;
-            for (int i = 0; i < p.fd.n_points(); ++i) c.push_back(p.fd.point_contact(i));
-            return c;
-          },
+          "point_contacts", [](const PyForceDistribution& p) { return point_contacts(p.fd); },
           "the contact of each point")
       .def("create_data", [](const PyForceDistribution& p) { return ForceDistributionData(p.fd); })
       .def(
           "compute",
           [](const PyForceDistribution& p, Data& d, VectorRef q, VectorRef v, VectorRef a, const Eigen::VectorXd& beta,
              const std::optional<Eigen::VectorXd>& targets) {
-            p.check_data(d);
+            detail::check_data(p.model, d, "force distribution");
             check_finite(q, "force distribution", "q"), check_finite(v, "force distribution", "v");
             check_finite(a, "force distribution", "a");
             ForceDistributionData r(p.fd);

@@ -9,6 +9,9 @@ namespace mcmotion::python {
 
 namespace {
 
+/// A str or os.PathLike as a path string.
+std::string path_of(const py::handle& p) { return py::str(py::module_::import("os").attr("fspath")(p)); }
+
 py::object json_to_python(const nlohmann::json& j) {
   return py::module_::import("json").attr("loads")(j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
 }
@@ -25,20 +28,12 @@ spt::Config config_from(const py::object& config) {
       throw std::invalid_argument(std::string("spt config (dict): not JSON: ") + e.what());
     }
     c = spt::config_from_text(text, "spt config (dict)");
-    try {
-      spt::check_config(c);
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument("spt config (dict): " + std::string(e.what()).substr(12));
-    }
+    spt::check_config(c, "spt config (dict)");
     return c;
   }
-  const std::string path = py::str(py::module_::import("os").attr("fspath")(config)).cast<std::string>();
+  const std::string path = path_of(config);
   c = spt::load_config(path);
-  try {
-    spt::check_config(c);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument("spt config '" + path + "': " + std::string(e.what()).substr(12));
-  }
+  spt::check_config(c, "spt config '" + path + "'");
   return c;
 }
 
@@ -85,11 +80,7 @@ py::dict motion_dict(const spt::ScenarioProblem& sp, const Eigen::VectorXd& x, c
   d["coordinate_names"] = coords;
   d["contact_names"] = contacts;
   d["point_names"] = points;
-  d["point_contacts"] = [&] {
-    std::vector<int> c;
-    for (int i = 0; i < fd.n_points(); ++i) c.push_back(fd.point_contact(i));
-    return c;
-  }();
+  d["point_contacts"] = point_contacts(fd);
   return d;
 }
 
@@ -114,8 +105,7 @@ struct Solution {
       sp = spt::build_scenario(config, scenario);
     }
     if (py::isinstance<py::str>(source) || py::hasattr(source, "__fspath__")) {
-      const std::string path = py::str(py::module_::import("os").attr("fspath")(source)).cast<std::string>();
-      x = spt::read_solution(path, *sp->problem);
+      x = spt::read_solution(path_of(source), *sp->problem);
     } else {
       x = source.cast<Eigen::VectorXd>();
       if (x.size() != sp->problem->n_variables())
@@ -157,9 +147,8 @@ py::list run(const py::object& config, const std::vector<std::string>& names, co
   spt::RunOptions opt;
   opt.quiet = quiet;
   opt.write_files = !output.is_none();
-  if (opt.write_files) opt.output = py::str(py::module_::import("os").attr("fspath")(output)).cast<std::string>();
-  if (!initial.is_none()) opt.initial = py::str(py::module_::import("os").attr("fspath")(initial)).cast<std::string>();
-  spt::check_run(cfg, scenarios, opt);
+  if (opt.write_files) opt.output = path_of(output);
+  if (!initial.is_none()) opt.initial = path_of(initial);
 
   // A Python exception in the callback (KeyboardInterrupt included) stops the solve and the study, then
   // is raised again here; it never crosses Ipopt.

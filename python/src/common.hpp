@@ -6,6 +6,8 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <mcmotion/algorithm/check.hpp>
+#include <mcmotion/contact/force_distribution.hpp>
 #include <mcmotion/human/anthropometry.hpp>
 #include <mcmotion/multibody/data.hpp>
 #include <mcmotion/multibody/model.hpp>
@@ -89,6 +91,13 @@ inline Eigen::MatrixXd rows_of(const std::vector<Eigen::Vector3d>& v) {
   Eigen::MatrixXd m(v.size(), 3);
   for (std::size_t i = 0; i < v.size(); ++i) m.row(static_cast<Eigen::Index>(i)) = v[i].transpose();
   return m;
+}
+
+/// The contact of each force-distribution point.
+inline std::vector<int> point_contacts(const ForceDistribution& fd) {
+  std::vector<int> c;
+  for (int i = 0; i < fd.n_points(); ++i) c.push_back(fd.point_contact(i));
+  return c;
 }
 
 void bind_spatial(py::module_& m);

@@ -91,7 +91,7 @@ def test_contact_and_distribution_errors():
         fd.compute(m.create_data(), q, v, a, [1.0] * 4)
     with pytest.raises(ValueError, match="positive"):
         fd.compute(m.create_data(), q, v, a, [1.0, -1.0, 1.0, 1.0], [0.0])
-    with pytest.raises(ValueError, match="not created for this"):
+    with pytest.raises(ValueError, match="force distribution: data was built for another model"):
         fd.compute(mcmotion.sample_models.pendulum().create_data(), q, v, a, [1.0] * 4, [0.0])
     with pytest.raises(ValueError, match="given twice"):
         mcmotion.ForceDistribution(m, contacts_of(h), ["l_knee", "l_knee"])
