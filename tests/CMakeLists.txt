@@ -71,6 +71,20 @@ if(urdfdom_FOUND AND nlohmann_json_FOUND)
   target_include_directories(test_urdf_urdfdom PRIVATE ${PROJECT_SOURCE_DIR}/examples/spt)
 endif()
 
+# The exported MJCF read by MuJoCo (Debian libmujoco-dev), an independent engine: its inverse and forward
+# dynamics and site placements against ours, and the SPT contact forces (multibody/mjcf.hpp).
+# Not Debian's mujoco::mujoco CMake target: it names /usr/include/libqhull_r/, which exists only with
+# libqhull-dev (not a dependency of libmujoco-dev), and CMake refuses a target with a missing folder.
+find_path(MCMOTION_MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+find_library(MCMOTION_MUJOCO_LIBRARY mujoco)
+if(MCMOTION_MUJOCO_INCLUDE_DIR AND MCMOTION_MUJOCO_LIBRARY AND nlohmann_json_FOUND)
+  mcmotion_add_test(test_mjcf_mujoco)
+  target_link_libraries(test_mjcf_mujoco PRIVATE ${MCMOTION_MUJOCO_LIBRARY} nlohmann_json::nlohmann_json)
+  target_include_directories(test_mjcf_mujoco PRIVATE ${MCMOTION_MUJOCO_INCLUDE_DIR} ${PROJECT_SOURCE_DIR}/examples/spt)
+else()
+  message(STATUS "mcmotion: MuJoCo not found (Debian: libmujoco-dev); the MJCF test is not built")
+endif()
+
 # The Python module (python/, docs/python.md): pytest against C++ reference values, finite differences,
 # an SPT solve and the errors; then `cmake --install` of the module and an import from the prefix.
 if(MCMOTION_HAVE_PYTHON)

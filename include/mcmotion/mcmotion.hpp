@@ -21,6 +21,7 @@
 #include "mcmotion/math/scalar.hpp"
 #include "mcmotion/multibody/data.hpp"
 #include "mcmotion/multibody/lock_joints.hpp"
+#include "mcmotion/multibody/mjcf.hpp"
 #include "mcmotion/multibody/model.hpp"
 #include "mcmotion/multibody/sample_models.hpp"
 #include "mcmotion/multibody/urdf.hpp"

@@ -32,6 +32,7 @@
 
 #include "mcmotion/io/atomic_file.hpp"
 #include "mcmotion/io/parse_number.hpp"
+#include "mcmotion/io/xml_text.hpp"
 #include "mcmotion/multibody/model.hpp"
 
 namespace mcmotion {
@@ -394,55 +395,13 @@ inline Model load(const std::string& path, const LoadOptions& options = {}) {
 }
 
 namespace detail {
-inline std::string num(double x) {
-  if (x == 0.0) x = 0.0;  // no "-0"
-  std::ostringstream s;
-  s.imbue(std::locale::classic());
-  s << std::setprecision(17) << x;
-  return s.str();
-}
+inline std::string num(double x) { return io::xml_number(x); }
 /// An unbounded limit: URDF has no infinity and urdfdom requires lower/upper on prismatic and
 /// effort/velocity on revolute and prismatic joints, so ±DBL_MAX (read back as ±infinity by parse_limit).
 inline std::string limit_num(double x) {
   return std::isfinite(x) ? num(x) : num(std::copysign(std::numeric_limits<double>::max(), x));
 }
-/// A name as an XML attribute value.
-inline std::string xml(const std::string& name) {
-  std::string out;
-  for (const char c : name) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&apos;";
-        break;
-      case '\t':
-        out += "&#9;";
-        break;
-      case '\n':
-        out += "&#10;";
-        break;
-      case '\r':
-        out += "&#13;";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20)
-          throw std::invalid_argument("urdf: name '" + name + "' has a control character, which XML cannot hold");
-        out += c;
-    }
-  }
-  return out;
-}
+inline std::string xml(const std::string& name) { return io::xml_attribute(name, "urdf"); }
 inline std::string vec(const Eigen::Vector3d& v) { return num(v[0]) + " " + num(v[1]) + " " + num(v[2]); }
 inline std::string origin(const SE3& M) {
   return "<origin xyz=\"" + vec(M.translation) + "\" rpy=\"" + vec(matrix_to_rpy(M.rotation)) + "\"/>";
