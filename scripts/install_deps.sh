@@ -6,10 +6,19 @@ missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+sudo=""
+[ "$(id -u)" -ne 0 ] && sudo="sudo"
 if [ ${#missing[@]} -gt 0 ]; then
-  sudo=""
-  [ "$(id -u)" -ne 0 ] && sudo="sudo"
   echo "installing: ${missing[*]}"
   $sudo apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y --no-install-recommends -o DPkg::Lock::Timeout=600 "${missing[@]}"
+fi
+# Node.js and playwright-core (pinned in tests/viewer/package-lock.json) for the viewer's browser test:
+# it drives Debian's /usr/bin/chromium and never downloads a browser.
+if ! command -v npm >/dev/null 2>&1; then
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y --no-install-recommends -o DPkg::Lock::Timeout=600 nodejs npm
+fi
+viewer_test="$(cd "$(dirname "$0")/.." && pwd)/tests/viewer"
+if [ ! -f "$viewer_test/node_modules/playwright-core/package.json" ]; then
+  (cd "$viewer_test" && npm ci --no-audit --no-fund --loglevel=error)
 fi

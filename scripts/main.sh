@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Sets everything up and runs the main job: the sitting pivot transfer study (the paper's seven
-# scenarios) with examples/spt/spt_paper.json, then the figures. Results in ./results (or $1).
+# scenarios) with examples/spt/spt_paper.json, then the figures and the 3D viewer (index.html). Results in
+# ./results (or $1).
 # Extra arguments after the folder go to mcmotion-spt (e.g. -s Sc5 --knee-torque 25).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,5 +15,6 @@ status=0
 if [ "$status" -le 1 ]; then
   # Debian's interpreter: python3-matplotlib is installed for it (another python3 may come first in PATH).
   /usr/bin/python3 examples/spt/plot_spt.py "$out"
+  /usr/bin/python3 examples/spt/make_viewer.py "$out"  # $out/index.html: the 3D viewer (docs/viewer.md)
 fi
 exit "$status"

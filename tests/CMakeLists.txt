@@ -85,6 +85,45 @@ else()
   message(STATUS "mcmotion: MuJoCo not found (Debian: libmujoco-dev); the MJCF test is not built")
 endif()
 
+# What a study writes for other tools, from a short study (Sc1 and Sc5, 3 iterations each): MuJoCo
+# replays model.xml and the keyframes (spt_mujoco_replay); make_viewer.py writes the page and Debian's
+# chromium draws it (tests/viewer/test_viewer.mjs, playwright-core from scripts/install_deps.sh; exit 77,
+# a skip, only when chromium cannot start).
+if(TARGET mcmotion-spt)
+  set(_spt_out ${CMAKE_CURRENT_BINARY_DIR}/spt_outputs)
+  add_test(NAME spt_outputs_study
+    COMMAND bash -c "rm -rf \"$1\" && \"$0\" -s Sc1 -s Sc5 --max-iterations 3 -q -o \"$1\"; [ $? -le 1 ]"
+            $<TARGET_FILE:mcmotion-spt> ${_spt_out})
+  set_tests_properties(spt_outputs_study PROPERTIES FIXTURES_SETUP spt_outputs TIMEOUT 900)
+  if(MCMOTION_MUJOCO_INCLUDE_DIR AND MCMOTION_MUJOCO_LIBRARY)
+    add_executable(spt_mujoco_replay spt_mujoco_replay.cpp)
+    target_link_libraries(spt_mujoco_replay PRIVATE ${MCMOTION_MUJOCO_LIBRARY} Eigen3::Eigen GTest::gtest_main)
+    target_include_directories(spt_mujoco_replay PRIVATE ${MCMOTION_MUJOCO_INCLUDE_DIR})
+    add_test(NAME spt_mujoco_replay COMMAND ${CMAKE_COMMAND} -E env MCMOTION_SPT_OUTPUTS=${_spt_out}
+             $<TARGET_FILE:spt_mujoco_replay>)
+    set_tests_properties(spt_mujoco_replay PROPERTIES FIXTURES_REQUIRED spt_outputs TIMEOUT 300)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter QUIET)
+  set(_py3 /usr/bin/python3)
+  if(NOT EXISTS ${_py3})
+    set(_py3 ${Python3_EXECUTABLE})
+  endif()
+  add_test(NAME spt_viewer_page COMMAND ${_py3} ${PROJECT_SOURCE_DIR}/examples/spt/make_viewer.py ${_spt_out})
+  set_tests_properties(spt_viewer_page PROPERTIES FIXTURES_REQUIRED spt_outputs FIXTURES_SETUP spt_viewer TIMEOUT 300)
+  add_test(NAME spt_viewer_rejects_bad_input
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer/make_viewer_hostile.sh ${_py3}
+            ${PROJECT_SOURCE_DIR}/examples/spt/make_viewer.py ${_spt_out} ${CMAKE_CURRENT_BINARY_DIR}/viewer_hostile)
+  set_tests_properties(spt_viewer_rejects_bad_input PROPERTIES FIXTURES_REQUIRED spt_outputs TIMEOUT 300)
+  find_program(MCMOTION_NODE node)
+  if(MCMOTION_NODE)
+    add_test(NAME spt_viewer_browser
+      COMMAND ${MCMOTION_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/viewer/test_viewer.mjs ${_spt_out} ${_spt_out}/screenshots)
+    set_tests_properties(spt_viewer_browser PROPERTIES FIXTURES_REQUIRED spt_viewer SKIP_RETURN_CODE 77 TIMEOUT 300)
+  else()
+    message(STATUS "mcmotion: node not found (scripts/install_deps.sh installs it); the browser test is not registered")
+  endif()
+endif()
+
 # The Python module (python/, docs/python.md): pytest against C++ reference values, finite differences,
 # an SPT solve and the errors; then `cmake --install` of the module and an import from the prefix.
 if(MCMOTION_HAVE_PYTHON)

@@ -49,7 +49,8 @@ TEST(SptStudy, ThreeScenariosConvergeAndFesReducesHandForces) {
   EXPECT_LT(results[2].peak_leading, results[1].peak_leading);
   EXPECT_LT(results[2].peak_trailing, results[1].peak_trailing);
   for (const char* f : {"study_summary.json", "study_summary.csv", "Sc1_trajectory.csv", "Sc7_solution.json",
-                        "Sc7_summary.json", "Sc7_skeleton.csv"})
+                        "Sc7_summary.json", "Sc7_skeleton.csv", "Sc7_motion.xml", "model.xml", "model.urdf",
+                        "viewer_scene.json"})
     EXPECT_TRUE(std::filesystem::exists(run.output + "/" + f)) << f;
   // A solution file restarts its scenario.
   auto sp = spt::build_scenario(c, c.scenarios[2]);

@@ -153,7 +153,7 @@ def animate(results, sc, config):
         title.set_text("%s  t = %.2f s (%.0f %% of T_f)" % (label(sc), k["time"][i], k["percent"][i]))
         return [l for lines in all_lines for l in lines]
 
-    anim = animation.FuncAnimation(fig, frame, frames=n, interval=80)
+    anim = animation.FuncAnimation(fig, frame, frames=range(0, n, max(1, (n - 1) // 50)), interval=80)
     out = os.path.join(results, sc["name"] + "_animation.gif")
     tmp = out + ".tmp.gif"
     anim.save(tmp, writer=animation.PillowWriter(fps=12))

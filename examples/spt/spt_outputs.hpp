@@ -251,40 +251,6 @@ inline std::string trajectory_csv(const ScenarioProblem& sp, const Eigen::Vector
   return os.str();
 }
 
-/// World positions of body landmarks (joint centres, palms, soles, head top, back frame) on `n` + 1
-/// times, for animations: columns time, percent, then <landmark>_x/_y/_z.
-inline std::string skeleton_csv(const ScenarioProblem& sp, const Eigen::VectorXd& x, int n = 60) {
-  using namespace mcmotion;
-  const Model& m = sp.human.model;
-  std::vector<std::string> frames = {"seat", "head_top"};
-  for (const char* side : {"l_", "r_"})
-    for (const char* f :
-         {"shoulder_center", "elbow_center", "wrist_center", "palm", "hip_center", "knee_center", "ankle_center",
-          "sole_heel_lateral", "sole_heel_medial", "sole_toe_medial", "sole_toe_lateral"})
-      frames.push_back(std::string(side) + f);
-  std::ostringstream os;
-  os << std::setprecision(6) << "time,percent,pelvis_x,pelvis_y,pelvis_z,torso_x,torso_y,torso_z";
-  for (const auto& f : frames) os << ',' << f << "_x," << f << "_y," << f << "_z";
-  os << '\n';
-  const SplineTrajectory tr = sp.problem->trajectory(x);
-  Eigen::MatrixXd out(m.nv(), 1);
-  Data d(m);
-  const int torso = m.body_id("torso");
-  for (int i = 0; i <= n; ++i) {
-    const double s = double(i) / n;
-    tr.evaluate_normalized(s, 0, out);
-    forward_kinematics(m, d, Eigen::VectorXd(out.col(0)));
-    update_frame_placements(m, d);
-    os << s * tr.duration() << ',' << 100 * s;
-    for (int b : {1, torso})
-      for (int a = 0; a < 3; ++a) os << ',' << d.oMi[b].translation[a];
-    for (const auto& f : frames)
-      for (int a = 0; a < 3; ++a) os << ',' << d.oMf[m.frame_id(f)].translation[a];
-    os << '\n';
-  }
-  return os.str();
-}
-
 /// The solution file: X, its control points (coordinate x control point), β, T_f, knots and names; with `solved`
 /// (its solve, X = solved->x) also the multipliers and the rows' names, so `--initial` warm-starts
 /// Ipopt as the study's neighbours do.

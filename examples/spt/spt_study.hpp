@@ -8,7 +8,7 @@
 #include <functional>
 #include <mcmotion/nlp/solve_refined.hpp>
 
-#include "spt_outputs.hpp"
+#include "spt_scene.hpp"
 
 namespace spt {
 
@@ -153,7 +153,8 @@ inline void try_write(std::vector<std::string>& errors, const std::function<void
   }
 }
 
-/// The scenario's files in `folder`: trajectory and skeleton CSV, solution (with its multipliers) and summary;
+/// The scenario's files in `folder`: trajectory and skeleton CSV, solution (with its multipliers), MuJoCo
+/// keyframes and summary;
 /// throws std::runtime_error naming every file that could not be written after trying them all.
 inline void write_scenario_files(const std::string& folder, const Scenario& sc, const ScenarioProblem& sp,
                                  const mcmotion::nlp::SolveResult& sr, const ScenarioResult& r) {
@@ -162,6 +163,7 @@ inline void write_scenario_files(const std::string& folder, const Scenario& sc, 
   try_write(errors, [&] { mcmotion::io::write_file_atomically(base + "_trajectory.csv", trajectory_csv(sp, sr.x)); });
   try_write(errors, [&] { mcmotion::io::write_file_atomically(base + "_skeleton.csv", skeleton_csv(sp, sr.x)); });
   try_write(errors, [&] { write_json(base + "_solution.json", solution_json(sp, sr.x, &sr)); });
+  try_write(errors, [&] { mcmotion::io::write_file_atomically(base + "_motion.xml", motion_keyframes(sp, sr.x)); });
   try_write(errors, [&] {
     nlohmann::json summary = result_json(r);
     summary["constraint_report"] = r.report;
@@ -298,7 +300,9 @@ inline std::vector<ScenarioResult> run_study(const Config& cfg, const std::vecto
   if (opt.write_files) {
     std::filesystem::create_directories(opt.output);
     write_json(opt.output + "/config_used.json", config_to_json(cfg));
-    mcmotion::urdf::save(build_human(cfg).model, opt.output + "/model.urdf");  // the subject, for other tools
+    mcmotion::urdf::save(build_human(cfg).model, opt.output + "/model.urdf");         // the subject, for other tools
+    mcmotion::io::write_file_atomically(opt.output + "/model.xml", scene_mjcf(cfg));  // MuJoCo (with the scene)
+    write_json(opt.output + "/viewer_scene.json", viewer_scene_json(cfg));            // examples/spt/viewer
   }
   const auto t0 = std::chrono::steady_clock::now();
   // The end postures of the initial guess do not depend on the scenario: solved once.

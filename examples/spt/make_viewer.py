@@ -1,0 +1,217 @@
+#!/usr/bin/python3
+"""Writes RESULTS_DIR/index.html: the interactive 3D viewer of an SPT results folder (docs/viewer.md).
+
+The page is one self-contained file: three.js (Debian libjs-three r111, or --three DIR), the viewer code
+(examples/spt/viewer) and the motions are inlined, so it opens from file:// with no network. It reads
+from the folder: study_summary.json, viewer_scene.json (both written by mcmotion-spt) and, per scenario,
+<Sc>_skeleton.csv (positions) and <Sc>_trajectory.csv (point forces); a scenario without them (a failed
+solve) is listed in the table but cannot be played.
+
+Usage: make_viewer.py RESULTS_DIR [-o FILE] [--three DIR]. Exit code 2 with a message naming the file and
+the reason for bad input; nothing is written then. Needs only Python's standard library.
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+VIEWER_DIR = os.path.join(HERE, "viewer")
+DEFAULT_THREE = "/usr/share/javascript/three"
+MAX_ROWS = 100000  # a skeleton or trajectory file longer than this is not one of ours
+MAX_METRES = 1000.0  # nor a landmark farther than this from the origin
+
+
+class InputError(Exception):
+    pass
+
+
+def read_json(path):
+    try:
+        with open(path, "rb") as f:
+            raw = f.read()
+    except OSError as e:
+        raise InputError("%s: cannot read (%s)" % (path, e.strerror))
+    try:
+        return json.loads(raw.decode("utf-8"), parse_constant=lambda c: float("nan"))
+    except (UnicodeDecodeError, ValueError) as e:
+        raise InputError("%s: not valid JSON (%s)" % (path, e))
+
+
+def read_csv(path, required):
+    """Columns of a CSV of numbers (NaN allowed: an unsolved sample) as lists of floats."""
+    try:
+        with open(path, newline="", encoding="utf-8") as f:
+            rows = list(csv.reader(f))
+    except OSError as e:
+        raise InputError("%s: cannot read (%s)" % (path, e.strerror))
+    except (UnicodeDecodeError, csv.Error) as e:
+        raise InputError("%s: not a CSV file (%s)" % (path, e))
+    if len(rows) < 3 or len(rows) > MAX_ROWS:
+        raise InputError("%s: %d rows; need a header and at least 2 samples" % (path, len(rows)))
+    header = rows[0]
+    missing = [c for c in required if c not in header]
+    if missing:
+        raise InputError("%s: no column '%s'" % (path, missing[0]))
+    cols = {h: [] for h in header}
+    for n, r in enumerate(rows[1:], start=2):
+        if len(r) != len(header):
+            raise InputError("%s: line %d has %d fields, the header %d" % (path, n, len(r), len(header)))
+        for h, v in zip(header, r):
+            try:
+                cols[h].append(float(v))
+            except ValueError:
+                raise InputError("%s: line %d, column '%s': '%s' is not a number" % (path, n, h, v[:40]))
+    return cols
+
+
+def finite_increasing(path, t):
+    if any(not math.isfinite(v) for v in t) or any(b <= a for a, b in zip(t, t[1:])):
+        raise InputError("%s: column 'time' must be finite and increasing" % path)
+
+
+def check_scene(path, scene):
+    if not isinstance(scene, dict) or scene.get("format") != "mcmotion viewer scene 1":
+        raise InputError("%s: not a viewer scene (key 'format' must be \"mcmotion viewer scene 1\")" % path)
+    for key in ("landmarks", "segments", "contacts", "environment", "derived"):
+        if key not in scene:
+            raise InputError("%s: no key '%s'" % (path, key))
+    bw = scene.get("body_weight")
+    if not isinstance(bw, (int, float)) or not math.isfinite(bw) or bw <= 0:
+        raise InputError("%s: key 'body_weight' must be a positive number" % path)
+
+
+def interleave(xyz):
+    """[x0, y0, z0, x1, ...] from the three columns."""
+    return [v for row in zip(*xyz) for v in row]
+
+
+def rounded(values, digits):
+    return [round(v, digits) if math.isfinite(v) else None for v in values]
+
+
+def motion(results, name, scene):
+    """Positions (skeleton CSV) and forces (trajectory CSV, the rows at the skeleton's times) of a scenario."""
+    sk_path = os.path.join(results, name + "_skeleton.csv")
+    tr_path = os.path.join(results, name + "_trajectory.csv")
+    if not (os.path.exists(sk_path) and os.path.exists(tr_path)):
+        return None
+    points = [p for c in scene["contacts"] for p in c["points"]]
+    normals = [c["name"] + "_normal" for c in scene["contacts"]]
+    landmarks = ["pelvis", "torso"] + scene["landmarks"] + ["com"] + points + normals
+    sk = read_csv(sk_path, ["time", "percent"] + [l + "_" + a for l in landmarks for a in "xyz"])
+    forces = ["F_%s_world_%s" % (p, a) for p in points for a in "xyz"]
+    resultants = ["F_%s_resultant" % c["name"] for c in scene["contacts"]]
+    tr = read_csv(tr_path, ["time", "percent", "ok"] + forces + resultants)
+    finite_increasing(sk_path, sk["time"])
+    for col in (l + "_" + a for l in landmarks for a in "xyz"):
+        bad = next((v for v in sk[col] if not (math.isfinite(v) and abs(v) <= MAX_METRES)), None)
+        if bad is not None:
+            raise InputError("%s: column '%s': %r is not a position within %g m" % (sk_path, col, bad, MAX_METRES))
+    finite_increasing(tr_path, tr["time"])
+    # The force at each skeleton time: the trajectory row at the same time (the study writes one skeleton
+    # row every (n_trajectory - 1) / (n_skeleton - 1) trajectory rows); linear in between otherwise.
+    def at_skeleton_times(col):
+        out = []
+        t, v = tr["time"], tr[col]
+        j = 0
+        for ts in sk["time"]:
+            while j + 1 < len(t) - 1 and t[j + 1] <= ts:
+                j += 1
+            w = 0.0 if t[j + 1] == t[j] else min(1.0, max(0.0, (ts - t[j]) / (t[j + 1] - t[j])))
+            out.append(v[j] if w == 0.0 else v[j] * (1 - w) + v[j + 1] * w)
+        return out
+    return {
+        "time": sk["time"],
+        "percent": sk["percent"],
+        "positions": {l: rounded(interleave([sk[l + "_" + a] for a in "xyz"]), 9) for l in landmarks},
+        "forces": {p: rounded(interleave([at_skeleton_times("F_%s_world_%s" % (p, a)) for a in "xyz"]), 4) for p in points},
+        "resultant_time": tr["percent"],
+        "resultants": {c["name"]: rounded(tr["F_%s_resultant" % c["name"]], 4) for c in scene["contacts"]},
+    }
+
+
+def script_text(path):
+    try:
+        with open(path, encoding="utf-8") as f:
+            text = f.read()
+    except OSError as e:
+        raise InputError("%s: cannot read (%s); install Debian's libjs-three or pass --three" % (path, e.strerror))
+    return text.replace("</script", "<\\/script")  # inlined in <script>: never close it early
+
+
+def build(results, three_dir):
+    study_path = os.path.join(results, "study_summary.json")
+    scene_path = os.path.join(results, "viewer_scene.json")
+    study = read_json(study_path)
+    if not isinstance(study, dict) or not isinstance(study.get("scenarios"), list):
+        raise InputError("%s: no array 'scenarios'" % study_path)
+    scene = read_json(scene_path)
+    check_scene(scene_path, scene)
+    keys = ["name", "knee_torque", "status", "success", "duration", "iterations", "cost", "peak_force_leading_hand",
+            "peak_force_trailing_hand", "peak_force_leading_hand_percent_bw", "peak_force_trailing_hand_percent_bw",
+            "max_violation"]
+    table, motions = [], {}
+    for k, sc in enumerate(study["scenarios"]):
+        if not isinstance(sc, dict) or not isinstance(sc.get("name"), str):
+            raise InputError("%s: scenarios[%d] has no string 'name'" % (study_path, k))
+        if not sc["name"] or "/" in sc["name"] or "\\" in sc["name"] or sc["name"] in (".", ".."):
+            raise InputError("%s: scenarios[%d].name '%s' is not a file name" % (study_path, k, sc["name"]))
+        table.append({key: sc.get(key) for key in keys})
+        m = motion(results, sc["name"], scene)
+        if m is not None:
+            motions[sc["name"]] = m
+    data = {"scene": scene, "study": table, "motions": motions}
+    blob = json.dumps(data, separators=(",", ":"), allow_nan=False).replace("<", "\\u003c")
+    with open(os.path.join(VIEWER_DIR, "viewer.html"), encoding="utf-8") as f:
+        page = f.read()
+    parts = {
+        "/*@THREE@*/": script_text(os.path.join(three_dir, "three.min.js")),
+        "/*@ORBIT@*/": script_text(os.path.join(three_dir, "examples", "js", "controls", "OrbitControls.js")),
+        "/*@VIEWER@*/": script_text(os.path.join(VIEWER_DIR, "viewer.js")),
+        "@DATA@": blob,
+    }
+    for key, text in parts.items():
+        if page.count(key) != 1:
+            raise InputError("%s: placeholder %s must appear once" % (os.path.join(VIEWER_DIR, "viewer.html"), key))
+        page = page.replace(key, text)
+    return page, len(motions), len(table)
+
+
+def write_atomically(path, text):
+    tmp = path + ".tmp"
+    try:
+        with open(tmp, "w", encoding="utf-8") as f:
+            f.write(text)
+        os.replace(tmp, path)
+    except OSError as e:
+        try:
+            os.remove(tmp)
+        except OSError:
+            pass
+        raise InputError("%s: cannot write (%s)" % (path, e.strerror))
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("results", help="results folder written by mcmotion-spt")
+    ap.add_argument("-o", "--output", help="page to write (default RESULTS/index.html)")
+    ap.add_argument("--three", default=DEFAULT_THREE, help="folder holding three.min.js and examples/js (r111)")
+    args = ap.parse_args(argv)
+    try:
+        if not os.path.isdir(args.results):
+            raise InputError("%s: not a folder" % args.results)
+        page, played, listed = build(args.results, args.three)
+        out = args.output or os.path.join(args.results, "index.html")
+        write_atomically(out, page)
+    except InputError as e:
+        print("make_viewer: %s" % e, file=sys.stderr)
+        return 2
+    print("viewer written to %s (%d of %d scenarios playable, %.1f MB)" % (out, played, listed, len(page) / 1e6))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

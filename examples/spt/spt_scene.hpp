@@ -1,0 +1,215 @@
+#pragma once
+// The SPT scene for other tools: the environment (floor, seats, handles), the subject as MJCF with the
+// contact points as sites (results/model.xml) and each motion as MuJoCo keyframes (<Sc>_motion.xml), and
+// what the browser viewer draws (viewer_scene.json: segments sized from the model, contacts, environment).
+// The viewer (examples/spt/viewer) and MuJoCo get the environment from the same environment_geoms.
+#include <functional>
+#include <mcmotion/multibody/mjcf.hpp>
+
+#include "spt_outputs.hpp"
+
+namespace spt {
+
+/// Floor, both seats and both handles (viewing only: the contacts are the problem's, not collisions).
+/// A seat is the surface the back frame slides on: from `seat_depth` behind its configured point to just in
+/// front of it along world x (spt_problem.hpp), 36 cm wide, its top at the point's height; a handle is a
+/// 3 cm bar under the palm target, along the palm's y axis (the axis the hand may turn about).
+inline std::vector<mcmotion::mjcf::Geom> environment_geoms(const Config& c) {
+  using mcmotion::SE3;
+  std::vector<mcmotion::mjcf::Geom> g;
+  g.push_back(
+      {"floor", "plane", SE3::Identity(), Eigen::Vector3d(1.5, 1.5, 0.05), Eigen::Vector4d(0.85, 0.85, 0.8, 1)});
+  for (const auto& [name, p] :
+       {std::pair<std::string, Placement>{"initial_seat", c.initial_back}, {"final_seat", c.final_back}}) {
+    const double front = 0.12, back = c.seat_depth + 0.1, thick = 0.04;
+    const Eigen::Vector3d centre(p.position.x() + 0.5 * (front - back), p.position.y(), p.position.z() - 0.5 * thick);
+    g.push_back({name, "box", SE3(Eigen::Matrix3d::Identity(), centre),
+                 Eigen::Vector3d(0.5 * (front + back), 0.18, 0.5 * thick), Eigen::Vector4d(0.45, 0.5, 0.6, 1)});
+  }
+  const double r = 0.015;
+  for (const auto& [name, p] :
+       {std::pair<std::string, Placement>{"right_handle", c.right_hand}, {"left_handle", c.left_hand}}) {
+    const SE3 target = placement_se3(p);
+    // Cylinder axis (MuJoCo: local z) along the target's y axis, just under the palm surface.
+    const Eigen::Matrix3d R =
+        target.rotation * mcmotion::rotation_about_axis(Eigen::Vector3d(Eigen::Vector3d::UnitX()), -0.5 * M_PI);
+    g.push_back({name, "cylinder", SE3(R, target.translation - Eigen::Vector3d(0, 0, r)), Eigen::Vector3d(r, 0.1, 0),
+                 Eigen::Vector4d(0.3, 0.3, 0.3, 1)});
+  }
+  return g;
+}
+
+/// MJCF options of the study's model: the environment, and every contact point as a site named as in the
+/// trajectory CSV (point_name: "<contact>_p<k>").
+inline mcmotion::mjcf::Options mjcf_options(const mcmotion::ForceDistribution& fd, const Config& c) {
+  mcmotion::mjcf::Options o;
+  o.world_geoms = environment_geoms(c);
+  for (int i = 0; i < fd.n_points(); ++i) {
+    const int k = fd.point_contact(i);
+    const auto& contact = fd.contacts()[k];
+    o.sites.push_back({point_name(fd, i), contact.frame,
+                       mcmotion::SE3(Eigen::Matrix3d::Identity(), contact.points[i - fd.contact_first_point(k)].offset),
+                       0.008, Eigen::Vector4d(0.9, 0.2, 0.1, 1)});
+  }
+  return o;
+}
+
+/// The study's subject as MJCF (with the environment and the contact points): the `model.xml` of a results folder.
+inline std::string scene_mjcf(const Config& c) {
+  const auto human = build_human(c);
+  const mcmotion::ForceDistribution fd(human.model, build_contacts(human, c));
+  return mcmotion::mjcf::to_string(human.model, mjcf_options(fd, c));
+}
+
+/// A motion as MuJoCo keyframes (q and q̇ at `n` + 1 evenly spaced times), including `model.xml` beside it.
+inline std::string motion_keyframes(const ScenarioProblem& sp, const Eigen::VectorXd& x, int n = 100) {
+  const Eigen::VectorXd s = Eigen::VectorXd::LinSpaced(n + 1, 0.0, 1.0);
+  const SampledMotion m = sample_motion(sp, x, s);
+  return mcmotion::mjcf::keyframes_to_string("model.xml", m.time, m.q, &m.v);
+}
+
+/// Landmarks the skeleton CSV holds (frames of the human model), besides the pelvis and torso origins.
+inline const std::vector<std::string>& skeleton_frames() {
+  static const std::vector<std::string> f = [] {
+    std::vector<std::string> out = {"seat", "head_top"};
+    for (const char* side : {"l_", "r_"})
+      for (const char* n :
+           {"shoulder_center", "elbow_center", "wrist_center", "palm", "hip_center", "knee_center", "ankle_center",
+            "sole_heel_lateral", "sole_heel_medial", "sole_toe_medial", "sole_toe_lateral"})
+        out.push_back(std::string(side) + n);
+    return out;
+  }();
+  return f;
+}
+
+/// World positions on `n` + 1 evenly spaced times (the trajectory CSV's every other row, for the viewer
+/// and the animations): columns time, percent, then <landmark>_x/_y/_z for the pelvis and torso origins,
+/// skeleton_frames(), the centre of mass ("com"), every contact point (point_name) and each contact frame's
+/// z axis ("<contact>_normal": the axis of its friction cones).
+inline std::string skeleton_csv(const ScenarioProblem& sp, const Eigen::VectorXd& x, int n = 100) {
+  using namespace mcmotion;
+  const Model& m = sp.human.model;
+  const auto& fd = sp.problem->distribution();
+  std::ostringstream os;
+  os << std::setprecision(9) << "time,percent,pelvis_x,pelvis_y,pelvis_z,torso_x,torso_y,torso_z";
+  for (const auto& f : skeleton_frames()) os << ',' << f << "_x," << f << "_y," << f << "_z";
+  os << ",com_x,com_y,com_z";
+  for (int i = 0; i < fd.n_points(); ++i) {
+    const std::string p = point_name(fd, i);
+    os << ',' << p << "_x," << p << "_y," << p << "_z";
+  }
+  for (const auto& c : fd.contacts())
+    os << ',' << c.name << "_normal_x," << c.name << "_normal_y," << c.name << "_normal_z";
+  os << '\n';
+  const SplineTrajectory tr = sp.problem->trajectory(x);
+  Eigen::MatrixXd out(m.nv(), 1);
+  Data d(m);
+  const int torso = m.body_id("torso");
+  for (int i = 0; i <= n; ++i) {
+    const double s = double(i) / n;
+    tr.evaluate_normalized(s, 0, out);
+    const Eigen::VectorXd q = out.col(0);
+    center_of_mass(m, d, q);  // also the placements
+    update_frame_placements(m, d);
+    const auto put = [&](const Eigen::Vector3d& p) { os << ',' << p.x() << ',' << p.y() << ',' << p.z(); };
+    os << s * tr.duration() << ',' << 100 * s;
+    put(d.oMi[1].translation);
+    put(d.oMi[torso].translation);
+    for (const auto& f : skeleton_frames()) put(d.oMf[m.frame_id(f)].translation);
+    put(d.com);
+    for (int j = 0; j < fd.n_points(); ++j) {
+      const int k = fd.point_contact(j);
+      const auto& c = fd.contacts()[k];
+      put(d.oMf[c.frame].act(c.points[j - fd.contact_first_point(k)].offset));
+    }
+    for (const auto& c : fd.contacts()) put(d.oMf[c.frame].rotation.col(2));
+    os << '\n';
+  }
+  return os.str();
+}
+
+/// What the viewer draws (viewer_scene.json): landmarks averaged from others (neck, toes, heels), the body
+/// as capsules between landmarks with the radius of a 1000 kg/m³ cylinder of the segment's mass and
+/// length in the model's reference posture (q = 0), the contacts with their points and colours, the
+/// environment (environment_geoms) and the body weight.
+inline nlohmann::json viewer_scene_json(const Config& c) {
+  using namespace mcmotion;
+  const auto human = build_human(c);
+  const Model& m = human.model;
+  const ForceDistribution fd(m, build_contacts(human, c));
+  Data d(m);
+  forward_kinematics(m, d, Eigen::VectorXd::Zero(m.nv()));
+  update_frame_placements(m, d);
+  std::map<std::string, std::vector<std::string>> derived = {{"neck", {"l_shoulder_center", "r_shoulder_center"}}};
+  for (const std::string s : {"l_", "r_"}) {
+    derived[s + "heel"] = {s + "sole_heel_lateral", s + "sole_heel_medial"};
+    derived[s + "toe"] = {s + "sole_toe_lateral", s + "sole_toe_medial"};
+  }
+  const std::function<Eigen::Vector3d(const std::string&)> at = [&](const std::string& landmark) -> Eigen::Vector3d {
+    if (landmark == "pelvis" || landmark == "torso") return d.oMi[m.body_id(landmark)].translation;
+    if (derived.count(landmark)) {
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      for (const auto& p : derived.at(landmark)) sum += at(p);
+      return sum / static_cast<double>(derived.at(landmark).size());
+    }
+    return d.oMf[m.frame_id(landmark)].translation;
+  };
+  nlohmann::json segments = nlohmann::json::array();
+  const auto segment = [&](const std::string& from, const std::string& to, double mass, int share = 1) {
+    const double L = (at(from) - at(to)).norm();
+    const double r = std::clamp(std::sqrt(mass / share / (1000.0 * M_PI * std::max(L, 0.05))), 0.02, 0.13);
+    segments.push_back({{"from", from}, {"to", to}, {"radius", r}});
+  };
+  const auto mass = [&](const std::string& body) { return m.inertia(m.body_id(body)).mass; };
+  segment("pelvis", "torso", mass("pelvis"), 2);
+  segment("l_hip_center", "r_hip_center", mass("pelvis"), 2);
+  const double head = human.mass[human::kHead];  // the torso body holds a locked head's mass
+  segment("torso", "neck", mass("torso") - (m.has_body("head") ? 0.0 : head));
+  segment("neck", "head_top", head);
+  for (const std::string s : {"l_", "r_"}) {
+    segment("neck", s + "shoulder_center", 0.5, 1);  // the shoulder girdle: a thin bar
+    segment(s + "shoulder_center", s + "elbow_center", mass(s + "upper_arm"));
+    segment(s + "elbow_center", s + "wrist_center", mass(s + "forearm"));
+    segment(s + "wrist_center", s + "palm", mass(s + "hand"));
+    segment(s + "hip_center", s + "knee_center", mass(s + "thigh"));
+    segment(s + "knee_center", s + "ankle_center", mass(s + "shank"));
+    segment(s + "heel", s + "toe", mass(s + "foot"));
+    segment(s + "ankle_center", s + "heel", 0.2);
+  }
+  static const std::map<std::string, std::string> colours = {
+      {"left_hand", "#d62728"}, {"right_hand", "#1f77b4"}, {"left_foot", "#ff9896"}, {"right_foot", "#aec7e8"}};
+  nlohmann::json contacts = nlohmann::json::array();
+  for (int k = 0; k < fd.n_contacts(); ++k) {
+    nlohmann::json points = nlohmann::json::array();
+    for (int i = fd.contact_first_point(k);
+         i < fd.contact_first_point(k) + static_cast<int>(fd.contacts()[k].points.size()); ++i)
+      points.push_back(point_name(fd, i));
+    const auto& n = fd.contacts()[k].name;
+    contacts.push_back({{"name", n},
+                        {"points", points},
+                        {"color", colours.count(n) ? colours.at(n) : "#777777"},
+                        {"mu", fd.contacts()[k].points.front().mu}});
+  }
+  nlohmann::json env = nlohmann::json::array();
+  for (const auto& g : environment_geoms(c)) {
+    const Eigen::Quaterniond q(g.pose.rotation);
+    char rgb[8];
+    std::snprintf(rgb, sizeof rgb, "#%02x%02x%02x", int(255 * g.rgba[0]), int(255 * g.rgba[1]), int(255 * g.rgba[2]));
+    env.push_back({{"name", g.name},
+                   {"type", g.type},
+                   {"position", {g.pose.translation.x(), g.pose.translation.y(), g.pose.translation.z()}},
+                   {"quaternion", {q.w(), q.x(), q.y(), q.z()}},
+                   {"size", {g.size.x(), g.size.y(), g.size.z()}},
+                   {"color", rgb}});
+  }
+  return {{"format", "mcmotion viewer scene 1"},
+          {"landmarks", skeleton_frames()},
+          {"derived", derived},
+          {"segments", segments},
+          {"contacts", contacts},
+          {"environment", env},
+          {"body_weight", m.total_mass() * m.gravity().linear.norm()},
+          {"axes", "x forward, y left, z up (m)"}};
+}
+
+}  // namespace spt

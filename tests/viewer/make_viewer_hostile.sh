@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# make_viewer.py on bad input: exit 2, a message naming the file and the reason, no page and no stray
+# temporary written; a scenario without outputs is listed but not playable.
+# Usage: make_viewer_hostile.sh PYTHON make_viewer.py GOOD_RESULTS_DIR WORK_DIR
+set -u
+py="$1" script="$2" good="$3" work="$4"
+rm -rf "$work" && mkdir -p "$work"
+fails=0
+# expect_error NAME DIR PATTERN [ARGS...]: exit code 2, PATTERN in stderr, no index.html and no .tmp in DIR.
+expect_error() {
+  local name="$1" dir="$2" pattern="$3"
+  shift 3
+  local err rc
+  err=$("$py" "$script" "$dir" "$@" 2>&1 >/dev/null)
+  rc=$?
+  if [ "$rc" -ne 2 ] || ! grep -qF -- "$pattern" <<<"$err" || [ -e "$dir/index.html" ] || ls "$dir"/*.tmp >/dev/null 2>&1; then
+    echo "FAIL $name: exit $rc, message: $err"
+    fails=$((fails + 1))
+  else
+    echo "ok   $name: $err"
+  fi
+}
+fresh() {  # a copy of the good results without its page
+  rm -rf "$work/$1" && cp -r "$good" "$work/$1" && rm -f "$work/$1/index.html" && rm -rf "$work/$1/screenshots"
+  echo "$work/$1"
+}
+
+expect_error "missing folder" "$work/none" "not a folder"
+d=$(fresh no_summary) && rm "$d/study_summary.json"
+expect_error "no study summary" "$d" "study_summary.json: cannot read"
+d=$(fresh bad_json) && printf '{"scenarios": [' >"$d/study_summary.json"
+expect_error "truncated JSON" "$d" "study_summary.json: not valid JSON"
+d=$(fresh bytes) && printf '{"scenarios": [{"name": "\xff\xfe"}]}' >"$d/study_summary.json"
+expect_error "non-UTF-8 bytes" "$d" "study_summary.json: not valid JSON"
+d=$(fresh path_name) && printf '{"scenarios": [{"name": "../../etc/passwd"}]}' >"$d/study_summary.json"
+expect_error "path-like scenario name" "$d" "is not a file name"
+d=$(fresh scene) && printf '{"format": "something else"}' >"$d/viewer_scene.json"
+expect_error "foreign scene" "$d" "viewer_scene.json: not a viewer scene"
+d=$(fresh weight) && sed -i 's/"body_weight": [0-9.e+]*/"body_weight": -1/' "$d/viewer_scene.json"
+expect_error "negative body weight" "$d" "'body_weight' must be a positive number"
+d=$(fresh truncated) && sc=$(ls "$d"/*_skeleton.csv | head -1) && head -c 9000 "$sc" >"$sc.cut" && mv "$sc.cut" "$sc"
+expect_error "truncated skeleton CSV" "$d" "$(basename "$sc"): line"
+d=$(fresh word) && sc=$(ls "$d"/*_skeleton.csv | head -1) && sed -i '3s/^[^,]*,/abc,/' "$sc"
+expect_error "a word in a CSV" "$d" "'abc' is not a number"
+d=$(fresh nan) && sc=$(ls "$d"/*_skeleton.csv | head -1) && sed -i '5s/,[^,]*$/,nan/' "$sc"
+expect_error "NaN position" "$d" "is not a position within"
+d=$(fresh huge) && sc=$(ls "$d"/*_skeleton.csv | head -1) && sed -i '5s/,[^,]*$/,1e308/' "$sc"
+expect_error "1e308 position" "$d" "1e+308 is not a position"
+d=$(fresh column) && sc=$(ls "$d"/*_trajectory.csv | head -1) && sed -i '1s/,ok$/,okay/' "$sc"
+expect_error "a missing column" "$d" "no column 'ok'"
+d=$(fresh time) && sc=$(ls "$d"/*_skeleton.csv | head -1) && sed -i '4s/^[^,]*,/0,/' "$sc"
+expect_error "time not increasing" "$d" "'time' must be finite and increasing"
+d=$(fresh three)
+expect_error "no three.js" "$d" "three.min.js: cannot read" --three "$work/no_three"
+d=$(fresh unwritable)
+expect_error "unwritable page" "$d" "cannot write" -o /proc/no_such/index.html
+
+# A scenario whose solve failed (no CSV files): listed, not playable; the page is written.
+d=$(fresh failed) && first=$(ls "$d"/*_skeleton.csv | head -1) && rm "$first"
+if out=$("$py" "$script" "$d" 2>&1) && grep -q "1 of 2 scenarios playable" <<<"$out" && [ -s "$d/index.html" ] &&
+  ! ls "$d"/*.tmp >/dev/null 2>&1; then
+  echo "ok   a failed scenario is listed but not playable: $out"
+else
+  echo "FAIL a failed scenario: $out"
+  fails=$((fails + 1))
+fi
+[ "$fails" -eq 0 ] && echo "all make_viewer input checks passed"
+exit "$fails"
