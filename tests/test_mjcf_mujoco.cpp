@@ -3,7 +3,8 @@
 // placements, its inverse dynamics (mj_inverse, with the external or contact forces mapped by mj_applyFT)
 // our RNEA, and its forward dynamics (mj_forward with our torques as qfrc_applied and the forces as
 // xfrc_applied) gives back our accelerations. On the SPT subject, at states of the Sc5 solution with the
-// study's contact forces (knees at −30 N·m), MuJoCo's torques are the study's.
+// study's contact forces (knees at −30 N·m), MuJoCo's torques are the study's, and its forward dynamics
+// under those torques and contact forces (xfrc_applied) gives the trajectory's accelerations.
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
@@ -253,6 +254,22 @@ TEST(MjcfMuJoCo, SptContactForcesGiveTheStudysTorques) {
     EXPECT_LT((tau_mj - fdd.tau).cwiseAbs().maxCoeff(), 1e-11 * (1 + fdd.tau.cwiseAbs().maxCoeff()));
     EXPECT_LT(tau_mj.head(6).cwiseAbs().maxCoeff(), 1e-8);  // the floating base is balanced
     EXPECT_NEAR(tau_mj[model.idx_v("r_knee")], -knee, 1e-8);
+
+    // Forward: the study's torques as qfrc_applied and its contact forces as xfrc_applied (each body's
+    // point forces summed into one wrench at its centre of mass) give back the trajectory's accelerations.
+    Eigen::Map<Eigen::VectorXd>(d->qfrc_applied, m->nv) = fdd.tau;
+    mju_zero(d->xfrc_applied, 6 * m->nbody);
+    for (std::size_t k = 0; k < f.size(); ++k) {
+      const int b = body[k];
+      const Eigen::Map<const Eigen::Vector3d> xipos(d->xipos + 3 * b);
+      const Eigen::Vector3d moment = (p[k] - xipos).cross(f[k]);
+      for (int a = 0; a < 3; ++a) d->xfrc_applied[6 * b + a] += f[k][a], d->xfrc_applied[6 * b + 3 + a] += moment[a];
+    }
+    mj_forward(m.get(), d.get());
+    const Eigen::VectorXd qacc = Eigen::Map<const Eigen::VectorXd>(d->qacc, m->nv);
+    EXPECT_LT((qacc - a).cwiseAbs().maxCoeff(), 1e-9 * (1 + a.cwiseAbs().maxCoeff()));
+    mju_zero(d->qfrc_applied, m->nv);
+    mju_zero(d->xfrc_applied, 6 * m->nbody);
   }
 }
 

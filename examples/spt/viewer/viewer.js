@@ -7,7 +7,7 @@
   const SCENE = DATA.scene;
   const NAMES = DATA.study.map((r) => r.name).filter((n) => DATA.motions[n]);
   const BODY_COLOR = 0xe39b5b, JOINT_COLOR = 0x8a5a33, COM_COLOR = 0xf2c200;
-  const FORCE_SCALE = 0.6 / SCENE.body_weight;  // m per N: a body weight is 60 cm long
+  const FORCE_SCALE = 2.0 / SCENE.body_weight;  // m per N: a body weight on one point would be 2 m long
   const CONE_HEIGHT = 0.07;
 
   const el = (id) => document.getElementById(id);
@@ -300,7 +300,7 @@
     }
     el('legend').innerHTML = HANDS.map(([, n, c]) => '<span class="key" style="background:' + c + '"></span>' + n).join('') +
       '; solid: the scenario, dashed: the one side by side';
-    el('scale').textContent = (SCENE.body_weight).toFixed(0) + ' N (one body weight) = 60 cm';
+    el('scale').textContent = (SCENE.body_weight / 10).toFixed(1) + ' N (a tenth of the body weight) = 20 cm';
   }
   function markRows() {
     for (const tr of el('study').tBodies[0].rows) {
