@@ -1,5 +1,8 @@
 // Models (names <-> indices, limits, inertias), their Data buffers, URDF, sample models, locked joints.
+#include <optional>
+
 #include <mcmotion/multibody/lock_joints.hpp>
+#include <mcmotion/multibody/mjcf.hpp>
 #include <mcmotion/multibody/sample_models.hpp>
 #include <mcmotion/multibody/urdf.hpp>
 
@@ -193,6 +196,42 @@ void bind_model(py::module_& m) {
   u.def(
       "save", [](const Model& md, const std::string& path) { raising_os_error([&] { urdf::save(md, path); }); },
       py::arg("model"), py::arg("path"), "Writes to_string(model) atomically (OSError if it cannot).");
+
+  py::module_ mj = submodule(m, "mjcf", "MJCF (MuJoCo) export: to_string, save, keyframes_to_string (docs/viewer.md)");
+  const auto mj_options = [](bool frame_sites, bool segment_geoms, bool motors, double timestep) {
+    mjcf::Options o;
+    o.frame_sites = frame_sites, o.segment_geoms = segment_geoms, o.motors = motors, o.timestep = timestep;
+    return o;
+  };
+  const char* mj_doc =
+      "The model as MJCF: one MuJoCo joint per coordinate, same names and order (qpos, qvel, qacc = q, v, a; "
+      "spherical = 3 hinges, floating base = 3 slides + 3 hinges), principal inertias, frames as sites "
+      "(frame_sites), viewing capsules (segment_geoms), a motor per coordinate outside the floating base "
+      "(motors, ctrlrange = effort limit). ValueError for what MuJoCo would refuse.";
+  mj.def(
+      "to_string",
+      [mj_options](const Model& md, bool fs, bool sg, bool mo, double ts) {
+        return mjcf::to_string(md, mj_options(fs, sg, mo, ts));
+      },
+      py::arg("model"), py::kw_only(), py::arg("frame_sites") = true, py::arg("segment_geoms") = true,
+      py::arg("motors") = true, py::arg("timestep") = 0.002, mj_doc);
+  mj.def(
+      "save",
+      [mj_options](const Model& md, const std::string& path, bool fs, bool sg, bool mo, double ts) {
+        raising_os_error([&] { mjcf::save(md, path, mj_options(fs, sg, mo, ts)); });
+      },
+      py::arg("model"), py::arg("path"), py::kw_only(), py::arg("frame_sites") = true, py::arg("segment_geoms") = true,
+      py::arg("motors") = true, py::arg("timestep") = 0.002,
+      "Writes to_string(model, ...) atomically (OSError if it cannot).");
+  mj.def(
+      "keyframes_to_string",
+      [](const std::string& model_file, const Eigen::VectorXd& time, const Eigen::MatrixXd& q,
+         const std::optional<Eigen::MatrixXd>& v, const std::string& prefix) {
+        return mjcf::keyframes_to_string(model_file, time, q, v ? &*v : nullptr, prefix);
+      },
+      py::arg("model_file"), py::arg("time"), py::arg("q"), py::arg("v") = py::none(), py::arg("prefix") = "t",
+      "MJCF holding one MuJoCo key per row of q (n, nq) (and v, else qvel 0) at time (n,) s, named prefix + row, "
+      "that includes model_file (relative to the keyframe file). ValueError for mismatched sizes or NaN.");
 
   py::module_ s = submodule(m, "sample_models", "Small models for tests and examples");
   s.def("pendulum", &sample_models::pendulum, py::arg("mass") = 1.0, py::arg("length") = 1.0, py::arg("inertia") = 0.0,

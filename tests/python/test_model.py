@@ -101,7 +101,7 @@ def test_spatial_algebra():
 
 
 def public_functions():
-    for module in (mcmotion, mcmotion.urdf, mcmotion.sample_models, mcmotion.human, mcmotion.spt):
+    for module in (mcmotion, mcmotion.urdf, mcmotion.mjcf, mcmotion.sample_models, mcmotion.human, mcmotion.spt):
         for name in dir(module):
             f = getattr(module, name)
             if not name.startswith("_") and type(f).__name__ == "builtin_function_or_method":
@@ -118,3 +118,30 @@ def test_every_function_has_a_docstring():
     assert "Inverse dynamics" in mcmotion.rnea.__doc__ and "(nv,)" in mcmotion.rnea.__doc__
     from mcmotion.urdf import load  # submodules are importable by name too
     assert load is mcmotion.urdf.load
+
+
+def test_mjcf_export(human38, tmp_path):
+    # MuJoCo itself checks the export (tests/test_mjcf_mujoco.cpp); here: the binding's options and errors.
+    text = mcmotion.mjcf.to_string(human38)
+    joints = re.findall(r'<joint name="([^"]+)"', text)
+    assert joints == [human38.coordinate_name(k) for k in range(human38.nv)]  # qpos order = q order
+    assert text.count("<motor ") == human38.nv - 6  # all but the floating base's
+    tree = mcmotion.sample_models.all_joints_tree()  # it has frames (human38's are all body frames)
+    assert "<site " in mcmotion.mjcf.to_string(tree) and "<site " not in mcmotion.mjcf.to_string(tree, frame_sites=False)
+    bare = mcmotion.mjcf.to_string(human38, frame_sites=False, segment_geoms=False, motors=False, timestep=0.001)
+    assert "<motor " not in bare and "<geom name" not in bare and 'timestep="0.001"' in bare
+    path = tmp_path / "m.xml"
+    mcmotion.mjcf.save(human38, str(path))
+    assert path.read_text() == text and not list(tmp_path.glob("*.tmp"))
+    with pytest.raises(OSError):
+        mcmotion.mjcf.save(human38, str(tmp_path / "no_dir" / "m.xml"))
+    with pytest.raises(ValueError, match="timestep"):
+        mcmotion.mjcf.to_string(human38, timestep=0.0)
+    q = np.zeros((3, human38.nv))
+    keys = mcmotion.mjcf.keyframes_to_string("m.xml", [0.0, 0.1, 0.2], q, v=q, prefix="k")
+    assert keys.count("<key ") == 3 and 'name="k2"' in keys and '<include file="m.xml"/>' in keys
+    q[1, 2] = np.nan
+    with pytest.raises(ValueError, match="not finite"):
+        mcmotion.mjcf.keyframes_to_string("m.xml", [0.0, 0.1, 0.2], q)
+    with pytest.raises(ValueError, match="rows of q"):
+        mcmotion.mjcf.keyframes_to_string("m.xml", [0.0, 0.1], np.zeros((3, 2)))
