@@ -22,13 +22,24 @@ VIEWER_DIR = os.path.join(HERE, "viewer")
 DEFAULT_THREE = "/usr/share/javascript/three"
 MAX_ROWS = 100000  # a skeleton or trajectory file longer than this is not one of ours
 MAX_METRES = 1000.0  # nor a landmark farther than this from the origin
+MAX_BYTES = 200 * 1000 * 1000  # nor a file larger than this
 
 
 class InputError(Exception):
     pass
 
 
+def check_size(path):
+    try:
+        size = os.path.getsize(path)
+    except OSError as e:
+        raise InputError("%s: cannot read (%s)" % (path, e.strerror))
+    if size > MAX_BYTES:
+        raise InputError("%s: %d bytes, more than any results file (%d)" % (path, size, MAX_BYTES))
+
+
 def read_json(path):
+    check_size(path)
     try:
         with open(path, "rb") as f:
             raw = f.read()
@@ -42,6 +53,7 @@ def read_json(path):
 
 def read_csv(path, required):
     """Columns of a CSV of numbers (NaN allowed: an unsolved sample) as lists of floats."""
+    check_size(path)
     try:
         with open(path, newline="", encoding="utf-8") as f:
             rows = list(csv.reader(f))
@@ -81,6 +93,15 @@ def check_scene(path, scene):
     bw = scene.get("body_weight")
     if not isinstance(bw, (int, float)) or not math.isfinite(bw) or bw <= 0:
         raise InputError("%s: key 'body_weight' must be a positive number" % path)
+
+
+def json_value(v):
+    """A summary value for the page: numbers finite (else null), strings and booleans as they are."""
+    if isinstance(v, bool) or v is None or isinstance(v, str):
+        return v
+    if isinstance(v, (int, float)):
+        return v if math.isfinite(v) else None
+    return str(v)
 
 
 def interleave(xyz):
@@ -159,7 +180,7 @@ def build(results, three_dir):
             raise InputError("%s: scenarios[%d] has no string 'name'" % (study_path, k))
         if not sc["name"] or "/" in sc["name"] or "\\" in sc["name"] or sc["name"] in (".", ".."):
             raise InputError("%s: scenarios[%d].name '%s' is not a file name" % (study_path, k, sc["name"]))
-        table.append({key: sc.get(key) for key in keys})
+        table.append({key: json_value(sc.get(key)) for key in keys})
         m = motion(results, sc["name"], scene)
         if m is not None:
             motions[sc["name"]] = m

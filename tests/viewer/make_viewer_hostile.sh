@@ -64,5 +64,23 @@ else
   echo "FAIL a failed scenario: $out"
   fails=$((fails + 1))
 fi
+# Non-finite numbers in a summary (a solve that produced NaN) and an odd value type: blank cells, a page.
+d=$(fresh nan_summary) && "$py" - "$d/study_summary.json" <<'PY'
+import json, sys
+p = sys.argv[1]
+s = json.load(open(p))
+s["scenarios"][0]["duration"] = float("nan")
+s["scenarios"][0]["cost"] = float("inf")
+s["scenarios"][0]["status"] = {"odd": 1}
+open(p, "w").write(json.dumps(s))
+PY
+if out=$("$py" "$script" "$d" 2>&1) && [ -s "$d/index.html" ] && grep -q '"duration":null' "$d/index.html"; then
+  echo "ok   NaN and inf in a summary become blank cells: $out"
+else
+  echo "FAIL NaN in a summary: $out"
+  fails=$((fails + 1))
+fi
+d=$(fresh huge_file) && truncate -s 300M "$d/viewer_scene.json"
+expect_error "a 300 MB scene file" "$d" "more than any results file"
 [ "$fails" -eq 0 ] && echo "all make_viewer input checks passed"
 exit "$fails"
