@@ -316,7 +316,7 @@ TEST(MjcfMuJoCo, LimitsMotorsAndBadInput) {
   // Names MuJoCo would refuse or that would break the file are errors naming the problem.
   mcmotion::mjcf::Options bad;
   bad.sites.push_back({"l_palm", 0});  // a frame's site already has this name
-  expect_invalid([&] { mcmotion::mjcf::to_string(model, bad); }, "two sites are named 'l_palm'");
+  expect_invalid([&] { mcmotion::mjcf::to_string(model, bad); }, "the site name 'l_palm' is used twice");
   bad.sites = {{"tip", 10000}};
   EXPECT_THROW(mcmotion::mjcf::to_string(model, bad), std::invalid_argument);
   bad.sites.clear();

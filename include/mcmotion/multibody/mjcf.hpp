@@ -96,7 +96,7 @@ class Names {
  public:
   void claim(const std::string& kind, const std::string& n) {
     if (n.empty()) fail("an empty " + kind + " name");
-    if (!used_.insert(kind + '\n' + n).second) fail("two " + kind + "s are named '" + n + "'");
+    if (!used_.insert(kind + '\n' + n).second) fail("the " + kind + " name '" + n + "' is used twice");
   }
   std::string invent(const std::string& kind, const std::string& base) {
     std::string n = base;
@@ -112,6 +112,7 @@ class Names {
 class Writer {
  public:
   Writer(const Model& m, const Options& o) : m_(m), o_(o) {
+    names_.claim("body", "world");  // MuJoCo's world body (a Model already has it as body 0)
     for (int b = 1; b < m.nbodies(); ++b) names_.claim("body", m.body_name(b));
     for (int k = 0; k < m.nv(); ++k) names_.claim("joint", m.coordinate_name(k));
     sites_.resize(m.nbodies());
@@ -188,10 +189,11 @@ class Writer {
   /// `inertial` of a body: principal axes (`quat`) and moments (`diaginertia`) from Eigen's solver, since
   /// MuJoCo's own diagonalization of a `fullinertia` is accurate to only ~1e-9 (measured: torques off by
   /// 5e-9 relative); a mass or principal moment below the floors raised to them.
-  std::string inertial(const Inertia& I) const {
+  std::string inertial(int b) const {
+    const Inertia& I = m_.inertia(b);
+    if (!I.inertia.allFinite() || !std::isfinite(I.mass) || !I.lever.allFinite())
+      fail("body '" + m_.body_name(b) + "': inertia is not finite");
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(I.inertia);
-    if (eig.info() != Eigen::Success || !I.inertia.allFinite() || !std::isfinite(I.mass) || !I.lever.allFinite())
-      fail("an inertia is not finite");
     Eigen::Matrix3d R = eig.eigenvectors();
     if (R.determinant() < 0) R.col(2) = -R.col(2);
     const Eigen::Vector3d d = eig.eigenvalues().cwiseMax(o_.min_inertia);
@@ -223,7 +225,7 @@ class Writer {
     if (!finite(m_.joint_placement(first))) fail("body '" + m_.body_name(first) + "': placement is not finite");
     const std::string in2 = in + "  ";
     os_ << in << "<body name=\"" << name(m_.body_name(b)) << "\" " << pose(m_.joint_placement(first)) << ">\n"
-        << in2 << inertial(m_.inertia(b)) << "\n";
+        << in2 << inertial(b) << "\n";
     for (int c = first;; c = m_.children(c)[0]) {
       write_joints(c, in2);
       if (c == b) break;
