@@ -167,9 +167,10 @@ try {
   await slider(450);
   await page.screenshot({ path: path.join(out, 'viewer.png') });
   await page.click('#play');
-  await page.waitForTimeout(700);
+  // Frames come at the renderer's pace (software WebGL on a loaded machine): wait for the time to move.
+  await page.waitForFunction(() => window.mcmotionViewer.state().s > 0.46, null, { timeout: 20000 }).catch(() => {});
   const playing = await page.evaluate(() => window.mcmotionViewer.state());
-  check(playing.playing && playing.s > 0.45, `Play advances the time (${(100 * playing.s).toFixed(1)} %)`);
+  check(playing.playing && playing.s > 0.46, `Play advances the time (${(100 * playing.s).toFixed(1)} %)`);
   await page.click('#play');
   const rowText = await page.$$eval('#study tbody tr', (rows) => rows.map((r) => Array.from(r.cells).map((c) => c.textContent)));
   for (const sc of study.scenarios) {
