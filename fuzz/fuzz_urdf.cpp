@@ -55,6 +55,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (!back.has_frame(f.name)) bug("export lost frame '" + f.name + "'", xml);
   mcmotion::Data db(back);
   const Eigen::VectorXd tau_back = mcmotion::rnea(back, db, q, v, a);
+  if (m.nv() == 0) return 0;  // the world alone: nothing moves (maxCoeff of an empty vector would assert)
   const double scale = 1.0 + tau.cwiseAbs().maxCoeff();
   if ((tau_back - tau).cwiseAbs().maxCoeff() > 1e-8 * scale) bug("export changed the inverse dynamics", xml);
   return 0;

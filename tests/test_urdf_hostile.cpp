@@ -174,3 +174,15 @@ TEST(UrdfHostile, ExportIsCompleteForOtherParsers) {
                 .total_mass(),
             1.0);
 }
+
+// The world alone (found by the fuzzer: its harness took the largest |τ| of an empty vector): a model
+// with no degree of freedom loads, has empty dynamics, and its URDF and MJCF exports load back.
+TEST(UrdfHostile, TheWorldAloneIsAnEmptyModel) {
+  const Model m = urdf::load_from_string("<robot name=\"r\"><link name=\"world\"/></robot>");
+  EXPECT_EQ(m.nv(), 0);
+  EXPECT_EQ(m.nbodies(), 1);
+  Data d(m);
+  EXPECT_EQ(rnea(m, d, Eigen::VectorXd(), Eigen::VectorXd(), Eigen::VectorXd()).size(), 0);
+  EXPECT_EQ(urdf::load_from_string(urdf::to_string(m)).nv(), 0);
+  EXPECT_PRED2(test::contains, mjcf::to_string(m), "<worldbody>");
+}
