@@ -16,7 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
-#include "spt_outputs.hpp"
+#include "spt_scene.hpp"
 
 namespace {
 using mcmotion::Model;
@@ -206,14 +206,8 @@ TEST(MjcfMuJoCo, SptContactForcesGiveTheStudysTorques) {
   ASSERT_EQ(static_cast<int>(names.size()), model.nv());
   for (int k = 0; k < model.nv(); ++k) ASSERT_EQ(names[k], model.coordinate_name(k));
 
-  // Contact points as sites: MuJoCo places them itself.
-  mcmotion::mjcf::Options opt;
-  for (int i = 0; i < fd.n_points(); ++i) {
-    const auto& c = fd.contacts()[fd.point_contact(i)];
-    opt.sites.push_back(
-        {spt::point_name(fd, i), c.frame,
-         mcmotion::SE3(Eigen::Matrix3d::Identity(), c.points[i - fd.contact_first_point(fd.point_contact(i))].offset)});
-  }
+  // The study's model.xml options: contact points as sites (MuJoCo places them itself), floor, seats, handles.
+  const mcmotion::mjcf::Options opt = spt::mjcf_options(fd, cfg);
   MjModelPtr m = load_text(mcmotion::mjcf::to_string(model, opt), "spt_contacts.xml");
   ASSERT_TRUE(m);
   m->opt.disableflags |= mjDSBL_CONSTRAINT;

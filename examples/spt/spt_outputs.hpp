@@ -219,6 +219,12 @@ inline std::string point_name(const mcmotion::ForceDistribution& fd, int i) {
   return fd.contacts()[c].name + "_p" + std::to_string(i - fd.contact_first_point(c));
 }
 
+/// Offset of force-distribution point i in its contact's frame.
+inline const Eigen::Vector3d& point_offset(const mcmotion::ForceDistribution& fd, int i) {
+  const int c = fd.point_contact(i);
+  return fd.contacts()[c].points[i - fd.contact_first_point(c)].offset;
+}
+
 /// Trajectory table on `n` + 1 evenly spaced times (sample_motion): time, % of T_f, q, q̇, q̈, every
 /// joint torque, every point force in world and in contact frame, and the norm of each contact's resultant.
 inline std::string trajectory_csv(const ScenarioProblem& sp, const Eigen::VectorXd& x, int n = 200) {

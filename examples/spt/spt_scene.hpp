@@ -44,20 +44,17 @@ inline std::vector<mcmotion::mjcf::Geom> environment_geoms(const Config& c) {
 inline mcmotion::mjcf::Options mjcf_options(const mcmotion::ForceDistribution& fd, const Config& c) {
   mcmotion::mjcf::Options o;
   o.world_geoms = environment_geoms(c);
-  for (int i = 0; i < fd.n_points(); ++i) {
-    const int k = fd.point_contact(i);
-    const auto& contact = fd.contacts()[k];
-    o.sites.push_back({point_name(fd, i), contact.frame,
-                       mcmotion::SE3(Eigen::Matrix3d::Identity(), contact.points[i - fd.contact_first_point(k)].offset),
-                       0.008, Eigen::Vector4d(0.9, 0.2, 0.1, 1)});
-  }
+  for (int i = 0; i < fd.n_points(); ++i)
+    o.sites.push_back({point_name(fd, i), fd.contacts()[fd.point_contact(i)].frame,
+                       mcmotion::SE3(Eigen::Matrix3d::Identity(), point_offset(fd, i)), 0.008,
+                       Eigen::Vector4d(0.9, 0.2, 0.1, 1)});
   return o;
 }
 
-/// The study's subject as MJCF (with the environment and the contact points): the `model.xml` of a results folder.
-inline std::string scene_mjcf(const Config& c) {
-  const auto human = build_human(c);
-  const mcmotion::ForceDistribution fd(human.model, build_contacts(human, c));
+/// The study's subject as MJCF (with the environment and the contact points): the `model.xml` of a results
+/// folder (`fd`: a distribution over build_contacts(human, c)).
+inline std::string scene_mjcf(const mcmotion::human::HumanModel& human, const mcmotion::ForceDistribution& fd,
+                              const Config& c) {
   return mcmotion::mjcf::to_string(human.model, mjcf_options(fd, c));
 }
 
@@ -117,11 +114,8 @@ inline std::string skeleton_csv(const ScenarioProblem& sp, const Eigen::VectorXd
     put(d.oMi[torso].translation);
     for (const auto& f : skeleton_frames()) put(d.oMf[m.frame_id(f)].translation);
     put(d.com);
-    for (int j = 0; j < fd.n_points(); ++j) {
-      const int k = fd.point_contact(j);
-      const auto& c = fd.contacts()[k];
-      put(d.oMf[c.frame].act(c.points[j - fd.contact_first_point(k)].offset));
-    }
+    for (int j = 0; j < fd.n_points(); ++j)
+      put(d.oMf[fd.contacts()[fd.point_contact(j)].frame].act(point_offset(fd, j)));
     for (const auto& c : fd.contacts()) put(d.oMf[c.frame].rotation.col(2));
     os << '\n';
   }
@@ -132,11 +126,10 @@ inline std::string skeleton_csv(const ScenarioProblem& sp, const Eigen::VectorXd
 /// as capsules between landmarks with the radius of a 1000 kg/m³ cylinder of the segment's mass and
 /// length in the model's reference posture (q = 0), the contacts with their points and colours, the
 /// environment (environment_geoms) and the body weight.
-inline nlohmann::json viewer_scene_json(const Config& c) {
+inline nlohmann::json viewer_scene_json(const mcmotion::human::HumanModel& human, const mcmotion::ForceDistribution& fd,
+                                        const Config& c) {
   using namespace mcmotion;
-  const auto human = build_human(c);
   const Model& m = human.model;
-  const ForceDistribution fd(m, build_contacts(human, c));
   Data d(m);
   forward_kinematics(m, d, Eigen::VectorXd::Zero(m.nv()));
   update_frame_placements(m, d);

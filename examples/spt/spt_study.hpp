@@ -300,9 +300,12 @@ inline std::vector<ScenarioResult> run_study(const Config& cfg, const std::vecto
   if (opt.write_files) {
     std::filesystem::create_directories(opt.output);
     write_json(opt.output + "/config_used.json", config_to_json(cfg));
-    mcmotion::urdf::save(build_human(cfg).model, opt.output + "/model.urdf");         // the subject, for other tools
-    mcmotion::io::write_file_atomically(opt.output + "/model.xml", scene_mjcf(cfg));  // MuJoCo (with the scene)
-    write_json(opt.output + "/viewer_scene.json", viewer_scene_json(cfg));            // examples/spt/viewer
+    // The subject, for other tools: URDF, MJCF with the scene (MuJoCo), what the viewer draws.
+    const auto human = build_human(cfg);
+    const mcmotion::ForceDistribution fd(human.model, build_contacts(human, cfg));
+    mcmotion::urdf::save(human.model, opt.output + "/model.urdf");
+    mcmotion::io::write_file_atomically(opt.output + "/model.xml", scene_mjcf(human, fd, cfg));
+    write_json(opt.output + "/viewer_scene.json", viewer_scene_json(human, fd, cfg));
   }
   const auto t0 = std::chrono::steady_clock::now();
   // The end postures of the initial guess do not depend on the scenario: solved once.
