@@ -14,10 +14,14 @@ target_include_directories(mcmotion_planar_transfer PRIVATE ${MCMOTION_CERES_JET
 find_package(nlohmann_json 3 CONFIG QUIET)
 find_package(CLI11 CONFIG QUIET)
 if(nlohmann_json_FOUND AND CLI11_FOUND)
-  add_executable(mcmotion-spt spt/mcmotion_spt.cpp)
+  # sweep_command.cpp (sweeps, Slurm, merge) is its own translation unit: it needs no solver headers.
+  add_executable(mcmotion-spt spt/mcmotion_spt.cpp spt/sweep_command.cpp)
   target_link_libraries(mcmotion-spt PRIVATE mcmotion::mcmotion mcmotion_build_flags nlohmann_json::nlohmann_json CLI11::CLI11)
   target_include_directories(mcmotion-spt PRIVATE ${MCMOTION_CERES_JET_INCLUDE_DIR})
   install(TARGETS mcmotion-spt RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  # `merge` draws the sweep's figures with plot_sweep.py found next to the program or in share/mcmotion.
+  configure_file(spt/plot_sweep.py ${CMAKE_CURRENT_BINARY_DIR}/plot_sweep.py COPYONLY)
+  install(PROGRAMS spt/plot_sweep.py DESTINATION ${CMAKE_INSTALL_DATADIR}/mcmotion)
   set(MCMOTION_HAVE_SPT ON PARENT_SCOPE)
 else()
   message(STATUS "mcmotion: nlohmann_json or CLI11 not found; the SPT study (mcmotion-spt) is not built")

@@ -48,6 +48,10 @@ if(nlohmann_json_FOUND)
   target_link_libraries(test_spt PRIVATE nlohmann_json::nlohmann_json)
   target_include_directories(test_spt PRIVATE ${PROJECT_SOURCE_DIR}/examples/spt)
   target_compile_definitions(test_spt PRIVATE MCMOTION_SPT_DIR="${PROJECT_SOURCE_DIR}/examples/spt")
+  # Sweep files, cases and the merged summary (no solver: a light translation unit).
+  mcmotion_add_test(test_sweep)
+  target_link_libraries(test_sweep PRIVATE nlohmann_json::nlohmann_json)
+  target_include_directories(test_sweep PRIVATE ${PROJECT_SOURCE_DIR}/examples/spt)
 endif()
 if(TARGET mcmotion-spt)
   # The command line reports bad input with exit code 2 and a message, without crashing.
@@ -61,6 +65,18 @@ if(TARGET mcmotion-spt)
   set_tests_properties(spt_cli_hostile_input PROPERTIES TIMEOUT 600)
   add_test(NAME spt_cli_rejects_unknown_scenario COMMAND mcmotion-spt -s Sc9 -o ${CMAKE_CURRENT_BINARY_DIR}/spt_cli)
   set_tests_properties(spt_cli_rejects_unknown_scenario PROPERTIES PASS_REGULAR_EXPRESSION "unknown scenario 'Sc9'")
+  # Sweeps (docs/sweeps.md): bad input exits 2 and writes nothing; --jobs runs, isolates failures, resumes,
+  # stops cleanly and warm-starts; --slurm on a real single-node Slurm equals the local run (skipped, 77,
+  # where no Slurm can start: not root, packages missing).
+  set(_sweep ${CMAKE_CURRENT_SOURCE_DIR}/sweep)
+  add_test(NAME spt_sweep_rejects_bad_input
+    COMMAND bash ${_sweep}/sweep_hostile.sh $<TARGET_FILE:mcmotion-spt> ${CMAKE_CURRENT_BINARY_DIR}/sweep_hostile)
+  add_test(NAME spt_sweep_local
+    COMMAND bash ${_sweep}/test_sweep_local.sh $<TARGET_FILE:mcmotion-spt> ${CMAKE_CURRENT_BINARY_DIR}/sweep_local)
+  add_test(NAME spt_sweep_slurm
+    COMMAND bash ${_sweep}/test_sweep_slurm.sh $<TARGET_FILE:mcmotion-spt> ${CMAKE_CURRENT_BINARY_DIR}/sweep_slurm)
+  set_tests_properties(spt_sweep_rejects_bad_input spt_sweep_local PROPERTIES TIMEOUT 600)
+  set_tests_properties(spt_sweep_slurm PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
 endif()
 
 # The exported URDF read by urdfdom (the parser ROS tools use), when it is installed (scripts/install_deps.sh).

@@ -4,9 +4,69 @@
 // Exit codes: 0 every scenario accepted; 1 some scenario not accepted; 2 bad input (command line,
 // configuration, --initial file, output folder), reported before anything is written; 3 an output could
 // not be written (the table of results is printed all the same).
+// `mcmotion-spt sweep` and `mcmotion-spt merge` run parameter sweeps (sweep_command.cpp, docs/sweeps.md).
 #include <CLI/CLI.hpp>
 
 #include "spt_study.hpp"
+#include "sweep_command.hpp"
+
+namespace {
+
+/// The study's exit code: 3 when an output was not written, 1 when a scenario was not accepted, else 0.
+int study_exit_code(const std::vector<spt::ScenarioResult>& results, const std::vector<std::string>& write_errors) {
+  for (const auto& e : write_errors) std::fprintf(stderr, "mcmotion-spt: %s\n", e.c_str());
+  const bool outputs_ok =
+      write_errors.empty() &&
+      std::none_of(results.begin(), results.end(), [](const spt::ScenarioResult& r) { return !r.write_error.empty(); });
+  if (!outputs_ok) return 3;
+  const bool all_ok =
+      std::all_of(results.begin(), results.end(), [](const spt::ScenarioResult& r) { return r.success; });
+  return all_ok ? 0 : 1;
+}
+
+/// Runs a study and prints its table; the exit code as the command's (2 bad input, 3 outputs).
+int run_and_report(const spt::Config& cfg, const std::vector<spt::Scenario>& scenarios, const spt::RunOptions& run) {
+  std::vector<spt::ScenarioResult> results;
+  std::vector<std::string> write_errors;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    results = spt::run_study(cfg, scenarios, run, &write_errors);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "mcmotion-spt: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {  // the output folder or the configuration record cannot be written
+    std::fprintf(stderr, "mcmotion-spt: %s\n", e.what());
+    return 3;
+  }
+  const double total = spt::seconds_since(t0);
+  spt::print_table(results);
+  std::printf("study: %zu scenarios in %.1f s; results in %s/\n", results.size(), total, run.output.c_str());
+  return study_exit_code(results, write_errors);
+}
+
+/// The study side of `sweep`: the full configuration check and one case's study.
+spt::sweep::Hooks sweep_hooks() {
+  spt::sweep::Hooks h;
+  h.check = [](const spt::Config& c) { spt::check_config(c); };
+  h.run_case = [](const spt::Config& cfg, const std::vector<std::string>& names, const std::string& folder,
+                  const std::map<std::string, std::string>& initial_for, bool quiet,
+                  const std::function<bool()>& stop) {
+    std::vector<spt::Scenario> scenarios;
+    for (const auto& n : names)
+      for (const auto& s : cfg.scenarios)
+        if (s.name == n) scenarios.push_back(s);
+    spt::RunOptions run;
+    run.output = folder;
+    run.quiet = quiet;
+    run.initial_for = initial_for;
+    run.progress = [stop](const std::string&, const mcmotion::nlp::IterationInfo&) { return !stop(); };
+    run.cancelled = stop;
+    return run_and_report(cfg, scenarios, run);
+  };
+  return h;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   struct {
@@ -46,12 +106,15 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--no-warm-start", opt.no_warm_start, "start every scenario from the initial guess");
   app.add_flag("-q,--quiet", run.quiet, "no progress lines");
+  spt::sweep::Command sweep;
+  spt::sweep::add_commands(app, sweep);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {  // CLI11's own codes (104, 109, ...) would break the documented 2
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
   }
+  if (sweep.sweep->parsed() || sweep.merge->parsed()) return spt::sweep::run_command(sweep, sweep_hooks());
 
   spt::Config cfg;
   std::vector<spt::Scenario> scenarios;
@@ -91,27 +154,5 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "mcmotion-spt: %s\n", e.what());
     return 2;
   }
-  std::vector<spt::ScenarioResult> results;
-  std::vector<std::string> write_errors;
-  const auto t0 = std::chrono::steady_clock::now();
-  try {
-    results = spt::run_study(cfg, scenarios, run, &write_errors);
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "mcmotion-spt: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {  // the output folder or the configuration record cannot be written
-    std::fprintf(stderr, "mcmotion-spt: %s\n", e.what());
-    return 3;
-  }
-  const double total = spt::seconds_since(t0);
-  spt::print_table(results);
-  std::printf("study: %zu scenarios in %.1f s; results in %s/\n", results.size(), total, run.output.c_str());
-  for (const auto& e : write_errors) std::fprintf(stderr, "mcmotion-spt: %s\n", e.c_str());
-  const bool outputs_ok =
-      write_errors.empty() &&
-      std::none_of(results.begin(), results.end(), [](const spt::ScenarioResult& r) { return !r.write_error.empty(); });
-  if (!outputs_ok) return 3;
-  const bool all_ok =
-      std::all_of(results.begin(), results.end(), [](const spt::ScenarioResult& r) { return r.success; });
-  return all_ok ? 0 : 1;
+  return run_and_report(cfg, scenarios, run);
 }

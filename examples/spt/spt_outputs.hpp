@@ -10,6 +10,7 @@
 #include <mcmotion/nlp/report.hpp>
 #include <mcmotion/nlp/solve_result.hpp>
 
+#include "spt_files.hpp"
 #include "spt_problem.hpp"
 
 namespace spt {
@@ -345,13 +346,6 @@ inline bool read_multipliers(const std::string& path, const Eigen::VectorXd& x, 
   return true;
 }
 
-/// A CSV field in quotes, inner quotes doubled (RFC 4180).
-inline std::string csv_quoted(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
-
 inline std::string study_csv(const std::vector<ScenarioResult>& results) {
   std::ostringstream os;
   os << std::setprecision(8)
@@ -369,12 +363,6 @@ inline std::string study_csv(const std::vector<ScenarioResult>& results) {
        << r.knee_torque_error << ',' << r.iterations << ',' << r.solve_time << '\n';
   }
   return os.str();
-}
-
-inline void write_json(const std::string& path, const nlohmann::json& j) {
-  // Invalid UTF-8 in a string (a file name given on the command line) becomes U+FFFD instead of making
-  // dump() throw, which once lost every summary of the study.
-  mcmotion::io::write_file_atomically(path, j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
 }
 
 }  // namespace spt

@@ -14,7 +14,11 @@ namespace spt {
 
 struct RunOptions {
   std::string output = "results";
-  std::string initial;      ///< start every scenario from this solution file
+  std::string initial;  ///< start every scenario from this solution file
+  /// Start these scenarios from these solution files (a sweep's neighbouring case, docs/sweeps.md); unlike
+  /// `initial`, a start that fails is solved again from the guess, and a file of another problem size is
+  /// ignored (the scenario then starts as without it).
+  std::map<std::string, std::string> initial_for;
   int progress_every = 25;  ///< Ipopt iterations between progress lines
   bool quiet = false;
   bool write_files = true;  ///< false: nothing is written (no folder, scenario files or summaries)
@@ -60,11 +64,21 @@ inline StartPoint choose_start(const Config& cfg, const Scenario& sc, const RunO
   StartPoint start;
   const Solved* source = nullptr;
   Solved from_file;
+  const auto given = opt.initial_for.find(sc.name);
   if (!opt.initial.empty()) {
     start.x = read_solution(opt.initial, p);
     start.from = opt.initial;
     if (read_multipliers(opt.initial, start.x, from_file.result, from_file.row_keys)) source = &from_file;
-  } else if (cfg.warm_start) {
+  } else if (given != opt.initial_for.end()) {
+    try {
+      start.x = read_solution(given->second, p);
+      start.from = given->second;
+      if (read_multipliers(given->second, start.x, from_file.result, from_file.row_keys)) source = &from_file;
+    } catch (const std::invalid_argument&) {  // another problem size: start as without it
+      start.x.resize(0);
+    }
+  }
+  if (start.x.size() == 0 && cfg.warm_start) {
     double best = 1e300;
     for (const auto& other : all) {
       const auto it = solved.find(other.name);
@@ -282,10 +296,18 @@ inline void check_run(const Config& cfg, const std::vector<Scenario>& scenarios,
       throw std::invalid_argument("output '" + Config::printable(opt.output) + "' exists and is not a folder");
   }
   if (opt.progress_every < 1) throw std::invalid_argument("--progress-every must be >= 1");
-  if (!opt.initial.empty()) {
-    const nlohmann::json j = read_json_file(opt.initial, "solution");
+  std::vector<std::string> files;
+  if (!opt.initial.empty()) files.push_back(opt.initial);
+  for (const auto& [name, file] : opt.initial_for) {
+    if (std::none_of(scenarios.begin(), scenarios.end(), [&](const Scenario& s) { return s.name == name; }))
+      throw std::invalid_argument("a start is given for scenario '" + Config::printable(name) +
+                                  "', which does not run");
+    files.push_back(file);
+  }
+  for (const auto& f : files) {
+    const nlohmann::json j = read_json_file(f, "solution");
     if (!j.is_object() || !j.contains("x") || !j.at("x").is_array())
-      throw std::invalid_argument("solution '" + Config::printable(opt.initial) + "' has no array \"x\"");
+      throw std::invalid_argument("solution '" + Config::printable(f) + "' has no array \"x\"");
   }
 }
 

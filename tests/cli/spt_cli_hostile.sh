@@ -3,27 +3,8 @@
 # reason, and writes nothing (the output folder is not even created). Then a run whose outputs cannot be
 # written: exit 3, the table printed, the scenario's own status kept, no stray .tmp file.
 # Usage: spt_cli_hostile.sh path/to/mcmotion-spt scratch-folder
-set -u
-exe="$1"
-work="$2"
-rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
-failures=0
-# expect_bad "fragment of stderr" args...
-expect_bad() {
-  local fragment="$1"
-  shift
-  rm -rf out
-  "$exe" -q -o out "$@" > stdout.txt 2> stderr.txt
-  local rc=$?
-  if [ "$rc" -ne 2 ]; then
-    echo "FAIL (exit $rc, expected 2): $*"; cat stderr.txt; failures=$((failures + 1)); return
-  fi
-  if ! grep -qF -- "$fragment" stderr.txt; then
-    echo "FAIL (message): $* -> $(cat stderr.txt) (expected: $fragment)"; failures=$((failures + 1)); return
-  fi
-  if [ -e out ]; then echo "FAIL (wrote output): $*"; failures=$((failures + 1)); return; fi
-  echo "ok: $* -> $(head -c 160 stderr.txt | tr '\n' ' ')"
-}
+source "$(cd "$(dirname "$0")" && pwd)/expect_bad.sh" "$1" "$2"
+expect_bad() { expect_bad_run "$1" "$exe" -q -o out "${@:2}"; }
 cfg() { printf '%s' "$2" > "$1"; }
 
 cfg escape.json '{"scenarios": [{"name": "../escaped_Sc1", "knee_torque": 10}]}'

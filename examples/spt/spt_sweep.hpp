@@ -1,0 +1,556 @@
+#pragma once
+// Parameter sweeps of the SPT study (docs/sweeps.md): the sweep file, its cases (axis values, stable
+// file-safe names, configuration and its hash), each case's record, which cases are complete, the
+// warm-start source of a case and the merged summary. No solver here: running a case is the study's
+// (spt_study.hpp), running many is spt_sweep_run.hpp.
+#include <cmath>
+#include <cstdint>
+#include <ctime>
+#include <filesystem>
+
+#include "spt_config.hpp"
+#include "spt_files.hpp"
+
+namespace spt {
+namespace sweep {
+
+using json = nlohmann::json;
+
+/// The axis that sets every passive-knee scenario's torque (what --knee-torque does).
+inline const std::string kKneeTorque = "knee_torque";
+/// No sweep has more cases than this, --yes or not (each is a folder and a Slurm array task).
+constexpr std::size_t kMaxCases = 100000;
+constexpr std::size_t kMaxNameLength = 128;
+
+struct Axis {
+  std::string key;  ///< "knee_torque" or a dotted configuration path ("subject.mass", "contacts.left_hand.position.1")
+  std::vector<json> values;
+  std::string label;  ///< the key's part in case names: its shortest dotted suffix unique among the axes
+};
+
+struct Spec {
+  std::string source;  ///< names the sweep in messages: "sweep 'file.json'"
+  json base;           ///< the configuration after the overrides, every key (config_to_json)
+  std::vector<std::string> scenarios;
+  std::vector<Axis> axes;
+  bool zip = false;  ///< "combine": "zip" (the i-th value of every axis) instead of the product
+};
+
+struct Case {
+  std::size_t index = 0;
+  std::string name;
+  std::vector<json> values;  ///< one per axis
+  Config config;
+  std::string hash;  ///< of the configuration and the scenarios (config_hash)
+};
+
+[[noreturn]] inline void fail(const std::string& source, const std::string& why) {
+  throw std::invalid_argument(source + ": " + why);
+}
+
+inline std::string strip_prefix(std::string m, const std::string& prefix) {
+  if (m.rfind(prefix, 0) == 0) m.erase(0, prefix.size());
+  return m;
+}
+
+inline std::vector<std::string> split_path(const std::string& key) {
+  std::vector<std::string> parts;
+  std::size_t from = 0;
+  for (;;) {
+    const std::size_t dot = key.find('.', from);
+    parts.push_back(key.substr(from, dot - from));
+    if (dot == std::string::npos) return parts;
+    from = dot + 1;
+  }
+}
+
+inline bool all_digits(const std::string& s) {
+  return !s.empty() && s.size() <= 9 && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+/// The configuration's name -> value maps: a sweep may set a key they do not hold yet (the reader
+/// checks the name: Ipopt's options, the model's coordinates, the constraint terms).
+inline bool open_map(const std::string& path) {
+  return path == "subject.effort_override" || path == "solver.ipopt_options" ||
+         path == "constraints.term_truncation_tolerance" || path == "constraints.term_focus_margin";
+}
+
+/// The node a dotted path names in the configuration JSON; nullptr when a part is missing. `open_leaf`
+/// is set when only the last part is missing, under an open_map.
+inline const json* find_path(const json& root, const std::vector<std::string>& parts, bool* open_leaf = nullptr) {
+  const json* node = &root;
+  std::string walked;
+  if (open_leaf) *open_leaf = false;
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    const std::string& p = parts[k];
+    if (node->is_object() && node->contains(p)) {
+      node = &node->at(p);
+    } else if (node->is_array() && all_digits(p) && std::stoul(p) < node->size()) {
+      node = &(*node)[std::stoul(p)];
+    } else {
+      if (open_leaf && k + 1 == parts.size() && open_map(walked)) *open_leaf = true;
+      return nullptr;
+    }
+    walked += (k ? "." : "") + p;
+  }
+  return node;
+}
+
+/// Sets the value at a dotted path (objects are merged into an object, as the overrides are).
+inline void set_path(json& root, const std::vector<std::string>& parts, const json& value) {
+  json* node = &root;
+  for (const auto& p : parts) node = node->is_array() ? &(*node)[std::stoul(p)] : &(*node)[p];
+  if (node->is_object() && value.is_object()) node->merge_patch(value);
+  else *node = value;
+}
+
+/// A value as it appears in case names: integral numbers as integers, others in their shortest exact form, strings with
+/// every byte outside [A-Za-z0-9._-] as '_', array elements joined by '_'.
+inline std::string name_part(const json& v) {
+  if (v.is_number_integer()) return v.dump();
+  if (v.is_number()) {
+    const double x = v.get<double>();
+    char buf[40];
+    if (x == std::floor(x) && std::abs(x) < 1e15) {  // 100.0 is "100", not "1e02"
+      std::snprintf(buf, sizeof buf, "%.0f", x);
+      return buf;
+    }
+    for (int digits = 1; digits <= 17; ++digits) {
+      std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+      if (std::strtod(buf, nullptr) == x) break;
+    }
+    std::string s = buf;
+    const auto e = s.find("e+");
+    if (e != std::string::npos) s.erase(e + 1, 1);
+    return s;
+  }
+  if (v.is_string()) {
+    std::string s = v.get<std::string>();
+    for (char& c : s)
+      if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' || c == '-'))
+        c = '_';
+    return s.empty() ? "empty" : s;
+  }
+  if (v.is_array()) {
+    std::string s;
+    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? "_" : "") + name_part(v[i]);
+    return s.empty() ? "empty" : s;
+  }
+  if (v.is_object()) {
+    std::string s;
+    for (auto it = v.begin(); it != v.end(); ++it)
+      s += (it == v.begin() ? "" : "_") + name_part(json(it.key())) + "-" + name_part(it.value());
+    return s.empty() ? "empty" : s;
+  }
+  return v.dump();  // true, false, null
+}
+
+/// 64-bit FNV-1a, as 16 hex digits.
+inline std::string fnv1a_hex(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  char buf[24];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+/// What a case's results depend on: its configuration without the thread count (an execution setting:
+/// a case solved with 1 or 4 threads is the same case) and the scenarios it runs.
+inline std::string config_hash(const Config& c, const std::vector<std::string>& scenarios) {
+  json j = config_to_json(c);
+  j["solver"].erase("threads");
+  std::string text = j.dump();
+  for (const auto& s : scenarios) text += "|" + s;
+  return fnv1a_hex(text);
+}
+
+/// An axis's values: a non-empty array, or {"from", "to", "step"} (to included; integers when from and
+/// step are integers).
+inline std::vector<json> axis_values(const json& a, const std::string& where, const std::string& source) {
+  if (a.is_array()) {
+    if (a.empty()) fail(source, where + " is empty: give at least one value");
+    if (a.size() > kMaxCases) fail(source, where + " has " + std::to_string(a.size()) + " values (at most 100000)");
+    std::vector<json> v(a.begin(), a.end());
+    std::set<std::string> seen;
+    for (const auto& x : v)
+      if (!seen.insert(x.dump()).second)
+        fail(source, where + " lists " + x.dump() + " twice (two cases would have the same name)");
+    return v;
+  }
+  if (!a.is_object()) fail(source, where + " must be an array of values or {\"from\", \"to\", \"step\"}");
+  for (auto it = a.begin(); it != a.end(); ++it)
+    if (it.key() != "from" && it.key() != "to" && it.key() != "step")
+      fail(source, where + ": unknown key '" + Config::printable(it.key()) + "' (from, to, step)");
+  double r[3];
+  const char* names[3] = {"from", "to", "step"};
+  for (int k = 0; k < 3; ++k) {
+    if (!a.contains(names[k])) fail(source, where + " needs \"" + names[k] + "\"");
+    const json& x = a.at(names[k]);
+    if (!x.is_number() || !std::isfinite(x.get<double>()))
+      fail(source, where + "." + names[k] + " must be a finite number, not " + x.dump());
+    r[k] = x.get<double>();
+  }
+  const double from = r[0], to = r[1], step = r[2];
+  if (step == 0) fail(source, where + ".step is 0");
+  if ((to - from) * step < 0)
+    fail(source, where + ".step " + a.at("step").dump() + " has the wrong sign to go from " + a.at("from").dump() +
+                     " to " + a.at("to").dump());
+  const double n = std::floor((to - from) / step * (1 + 1e-12) + 1e-9);
+  if (!(n + 1 <= double(kMaxCases)))
+    fail(source, where + " has more than 100000 values (from " + a.at("from").dump() + " to " + a.at("to").dump() +
+                     " by " + a.at("step").dump() + ")");
+  const bool integers = a.at("from").is_number_integer() && a.at("step").is_number_integer();
+  std::vector<json> v;
+  for (long k = 0; k <= static_cast<long>(n); ++k) {
+    if (integers) {
+      v.emplace_back(a.at("from").get<std::int64_t>() + k * a.at("step").get<std::int64_t>());
+    } else {  // 12 significant digits: 0.1 * 3 is 0.3, as the file means
+      char buf[40];
+      std::snprintf(buf, sizeof buf, "%.12g", from + static_cast<double>(k) * step);
+      v.emplace_back(std::strtod(buf, nullptr));
+    }
+  }
+  return v;
+}
+
+/// The label of each axis in case names: the shortest dotted suffix of its key that is not a bare index
+/// and that no other axis shares.
+inline void set_labels(std::vector<Axis>& axes) {
+  for (auto& a : axes) {
+    const auto parts = split_path(a.key);
+    for (std::size_t take = 1; take <= parts.size(); ++take) {
+      std::string label;
+      for (std::size_t k = parts.size() - take; k < parts.size(); ++k) label += (label.empty() ? "" : ".") + parts[k];
+      if (all_digits(label)) continue;
+      const bool shared = std::any_of(axes.begin(), axes.end(), [&](const Axis& o) {
+        const bool suffix = o.key.size() > label.size() && o.key[o.key.size() - label.size() - 1] == '.' &&
+                            o.key.compare(o.key.size() - label.size(), label.size(), label) == 0;
+        return &o != &a && (o.key == label || suffix);
+      });
+      if (!shared || take == parts.size()) {
+        a.label = label;
+        break;
+      }
+    }
+  }
+}
+
+/// \brief Reads a sweep file's text (`source` names it in errors; `folder` resolves a relative "base"
+/// path). Checks everything that does not need the cases themselves; throws std::invalid_argument.
+inline Spec spec_from_text(const std::string& text, const std::string& source, const std::filesystem::path& folder) {
+  Spec s;
+  s.source = source;
+  const json j = parse_json_text(text, source);                                // strict: UTF-8, no key twice
+  const nlohmann::ordered_json ordered = nlohmann::ordered_json::parse(text);  // the axes in the file's order
+  if (!j.is_object())
+    fail(source, "a sweep is a JSON object {\"base\", \"overrides\", \"scenarios\", \"axes\", \"combine\"}");
+  for (auto it = j.begin(); it != j.end(); ++it)
+    if (it.key() != "base" && it.key() != "overrides" && it.key() != "scenarios" && it.key() != "axes" &&
+        it.key() != "combine" && it.key() != "comment")
+      fail(source,
+           "unknown key '" + Config::printable(it.key()) + "' (base, overrides, scenarios, axes, combine, comment)");
+  Config base;
+  if (j.contains("base")) {
+    const json& b = j.at("base");
+    if (b.is_string()) {
+      std::filesystem::path p = b.get<std::string>();
+      if (p.empty()) fail(source, "base: the configuration file name is empty");
+      if (p.is_relative()) p = folder / p;
+      try {
+        base = load_config(p.string());
+      } catch (const std::invalid_argument& e) {
+        fail(source, std::string("base: ") + e.what());
+      }
+    } else if (b.is_object()) {
+      try {
+        base = config_from_json(b);
+      } catch (const std::exception& e) {
+        fail(source, "base: " + strip_prefix(e.what(), "spt config: "));
+      }
+    } else {
+      fail(source, "base must be a configuration object or the path of a configuration file");
+    }
+  }
+  json merged = config_to_json(base);
+  if (j.contains("overrides")) {
+    if (!j.at("overrides").is_object()) fail(source, "overrides must be an object (a partial configuration)");
+    merged.merge_patch(j.at("overrides"));
+  }
+  Config config;
+  try {
+    config = config_from_json(merged);
+  } catch (const std::exception& e) {
+    fail(source, "overrides: " + strip_prefix(e.what(), "spt config: "));
+  }
+  s.base = config_to_json(config);
+  if (j.contains("scenarios")) {
+    const json& list = j.at("scenarios");
+    if (!list.is_array() || list.empty()) fail(source, "scenarios must be a non-empty array of scenario names");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string where = "scenarios[" + std::to_string(i) + "]";
+      if (!list[i].is_string()) fail(source, where + " must be a scenario name");
+      const std::string n = list[i].get<std::string>();
+      if (std::none_of(config.scenarios.begin(), config.scenarios.end(),
+                       [&](const Scenario& c) { return c.name == n; })) {
+        std::string known;
+        for (const auto& c : config.scenarios) known += (known.empty() ? "" : ", ") + c.name;
+        fail(source, where + ": no scenario '" + Config::printable(n) + "' in the configuration (" + known + ")");
+      }
+      if (std::find(s.scenarios.begin(), s.scenarios.end(), n) != s.scenarios.end())
+        fail(source, where + ": '" + n + "' is listed twice");
+      s.scenarios.push_back(n);
+    }
+  } else {
+    for (const auto& c : config.scenarios) s.scenarios.push_back(c.name);
+  }
+  if (j.contains("combine")) {
+    const json& c = j.at("combine");
+    if (!c.is_string() || (c != "product" && c != "zip")) fail(source, "combine must be \"product\" or \"zip\"");
+    s.zip = c == "zip";
+  }
+  if (j.contains("axes")) {
+    if (!j.at("axes").is_object()) fail(source, "axes must be an object {key: values}");
+    for (auto it = ordered.at("axes").begin(); it != ordered.at("axes").end(); ++it) {
+      Axis a;
+      a.key = it.key();
+      const std::string where = "axes." + Config::printable(a.key);
+      if (a.key == kKneeTorque) {
+        int passive = 0;
+        for (const auto& c : config.scenarios)
+          if (c.knee_torque && std::find(s.scenarios.begin(), s.scenarios.end(), c.name) != s.scenarios.end())
+            ++passive;
+        if (passive != 1)
+          fail(source, where + " sets every passive-knee scenario's torque: run exactly one of them (now " +
+                           std::to_string(passive) + "), with the healthy one if wanted");
+      } else {
+        const auto parts = split_path(a.key);
+        bool open_leaf = false;
+        if (a.key.empty() || parts.front() == "scenarios" || parts.front() == "comment" ||
+            std::any_of(parts.begin(), parts.end(), [](const std::string& p) { return p.empty(); }) ||
+            (!find_path(s.base, parts, &open_leaf) && !open_leaf))
+          fail(source, where +
+                           ": unknown key path (knee_torque, or a configuration key by its dotted path, e.g. "
+                           "subject.mass, friction.hands, contacts.left_hand.position.1)");
+      }
+      a.values = axis_values(j.at("axes").at(a.key), where, source);
+      if (a.key == kKneeTorque)
+        for (const auto& v : a.values)
+          if (!v.is_number() || std::abs(v.get<double>()) > Config::kMaxKneeTorque)
+            fail(source, where + ": " + v.dump() + " is not a knee torque (a number within ±1000 N·m)");
+      s.axes.push_back(std::move(a));
+    }
+  }
+  if (s.zip)
+    for (const auto& a : s.axes)
+      if (a.values.size() != s.axes.front().values.size())
+        fail(source, "combine \"zip\" needs axes of one length: " + s.axes.front().key + " has " +
+                         std::to_string(s.axes.front().values.size()) + " values, " + a.key + " " +
+                         std::to_string(a.values.size()));
+  set_labels(s.axes);
+  return s;
+}
+
+inline Spec load_spec(const std::string& path) {
+  return spec_from_text(read_text_file(path, "sweep"), "sweep '" + Config::printable(path) + "'",
+                        std::filesystem::path(path).parent_path());
+}
+
+/// Number of cases (the product or the common length); kMaxCases + 1 when above kMaxCases.
+inline std::size_t case_count(const Spec& s) {
+  if (s.axes.empty()) return 1;
+  if (s.zip) return s.axes.front().values.size();
+  std::size_t n = 1;
+  for (const auto& a : s.axes) {
+    n *= a.values.size();
+    if (n > kMaxCases) return kMaxCases + 1;
+  }
+  return n;
+}
+
+/// The case's axis values: the product with the first axis slowest, or the i-th of every axis.
+inline std::vector<json> case_values(const Spec& s, std::size_t index) {
+  std::vector<json> v(s.axes.size());
+  for (std::size_t k = s.axes.size(); k-- > 0;) {
+    const auto& vals = s.axes[k].values;
+    v[k] = vals[s.zip ? index : index % vals.size()];
+    if (!s.zip) index /= vals.size();
+  }
+  return v;
+}
+
+inline std::string case_name(const Spec& s, const std::vector<json>& values) {
+  if (s.axes.empty()) return "base";
+  std::string n;
+  for (std::size_t k = 0; k < s.axes.size(); ++k) n += (k ? "__" : "") + s.axes[k].label + "-" + name_part(values[k]);
+  return n;
+}
+
+/// The configuration of a case: the base with the case's values set (knee_torque: every passive scenario).
+inline json case_config_json(const Spec& s, const std::vector<json>& values) {
+  json j = s.base;
+  for (std::size_t k = 0; k < s.axes.size(); ++k) {
+    if (s.axes[k].key == kKneeTorque) {
+      for (auto& sc : j["scenarios"])
+        if (!sc["knee_torque"].is_null()) sc["knee_torque"] = values[k];
+    } else {
+      set_path(j, split_path(s.axes[k].key), values[k]);
+    }
+  }
+  return j;
+}
+
+inline std::string describe_values(const Spec& s, const std::vector<json>& values) {
+  std::string d;
+  for (std::size_t k = 0; k < s.axes.size(); ++k) d += (k ? ", " : "") + s.axes[k].key + " = " + values[k].dump();
+  return d;
+}
+
+/// \brief Every case, each configuration read and validated (Config::validate); throws
+/// std::invalid_argument naming the case, its values and the reason. Names are checked unique and
+/// file-safe; more than `max_cases` cases is an error unless `allow_more` (never above kMaxCases).
+inline std::vector<Case> expand(const Spec& s, std::size_t max_cases, bool allow_more) {
+  const std::size_t n = case_count(s);
+  if (n > kMaxCases) fail(s.source, "more than 100000 cases: split the sweep");
+  if (n > max_cases && !allow_more)
+    fail(s.source, std::to_string(n) + " cases, more than --max-cases " + std::to_string(max_cases) +
+                       ": pass --yes to run them all");
+  std::vector<Case> cases(n);
+  std::map<std::string, std::size_t> names;
+  for (std::size_t i = 0; i < n; ++i) {
+    Case& c = cases[i];
+    c.index = i;
+    c.values = case_values(s, i);
+    c.name = case_name(s, c.values);
+    const std::string what = "case " + std::to_string(i) + " (" + describe_values(s, c.values) + ")";
+    if (c.name.size() > kMaxNameLength)
+      fail(s.source, what + ": its name '" + c.name + "' is longer than 128 characters (shorter values or keys)");
+    const auto [it, fresh] = names.emplace(c.name, i);
+    if (!fresh)
+      fail(s.source, "duplicate case name '" + c.name + "': case " + std::to_string(it->second) + " (" +
+                         describe_values(s, cases[it->second].values) + ") and " + what);
+    try {
+      c.config = config_from_json(case_config_json(s, c.values));
+    } catch (const std::exception& e) {
+      fail(s.source, what + ": " + strip_prefix(e.what(), "spt config: "));
+    }
+    c.hash = config_hash(c.config, s.scenarios);
+  }
+  return cases;
+}
+
+/// The sweep as written into its output folder (DIR/sweep.json): the base inline with the overrides
+/// applied and the axes as explicit values in their order (the order makes the case names), so each task
+/// reads exactly the sweep it was planned from.
+inline std::string resolved_text(const Spec& s) {
+  nlohmann::ordered_json axes = nlohmann::ordered_json::object();
+  for (const auto& a : s.axes) axes[a.key] = a.values;
+  nlohmann::ordered_json j;
+  j["comment"] = "written by mcmotion-spt sweep: the sweep with its base configuration inline";
+  j["base"] = s.base;
+  j["scenarios"] = s.scenarios;
+  j["combine"] = s.zip ? "zip" : "product";
+  j["axes"] = axes;
+  return j.dump(2) + "\n";
+}
+
+// ---- A case's folder and record ----
+
+inline std::string case_folder(const std::string& dir, const Case& c) { return dir + "/cases/" + c.name; }
+inline std::string record_path(const std::string& dir, const Case& c) { return case_folder(dir, c) + "/case.json"; }
+
+/// What a case's record says, when it has one (`exists`).
+struct Record {
+  bool exists = false;
+  bool readable = false;
+  json data;
+  std::string hash;
+  int exit_code = -1;
+};
+
+inline Record read_record(const std::string& dir, const Case& c) {
+  Record r;
+  std::error_code ec;
+  if (!std::filesystem::exists(record_path(dir, c), ec)) return r;
+  r.exists = true;
+  try {
+    r.data = read_json_file(record_path(dir, c), "case record");
+    r.hash = r.data.at("config_hash").get<std::string>();
+    r.exit_code = r.data.at("exit_code").get<int>();
+    r.readable = true;
+  } catch (const std::exception&) {  // a truncated or foreign file: the case runs again
+  }
+  return r;
+}
+
+/// Complete: its record has this configuration's hash and says the study ran (exit 0, or 1 when some
+/// scenario was not accepted), and its summary exists. With `rerun_failed`, 1 does not count.
+inline bool complete(const std::string& dir, const Case& c, bool rerun_failed = false) {
+  const Record r = read_record(dir, c);
+  std::error_code ec;
+  return r.readable && r.hash == c.hash && (r.exit_code == 0 || (r.exit_code == 1 && !rerun_failed)) &&
+         std::filesystem::exists(case_folder(dir, c) + "/study_summary.json", ec);
+}
+
+inline std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+inline json values_json(const Spec& s, const std::vector<json>& values) {
+  json v = json::object();
+  for (std::size_t k = 0; k < s.axes.size(); ++k) v[s.axes[k].key] = values[k];
+  return v;
+}
+
+/// The accepted scenarios of a complete case's study summary, by name.
+inline std::set<std::string> accepted_scenarios(const std::string& dir, const Case& c) {
+  std::set<std::string> ok;
+  try {
+    const json st = read_json_file(case_folder(dir, c) + "/study_summary.json", "study summary");
+    for (const auto& e : st.at("scenarios"))
+      if (e.at("success").get<bool>()) ok.insert(e.at("name").get<std::string>());
+  } catch (const std::exception&) {
+  }
+  return ok;
+}
+
+/// The scenario a warm start from another case applies to: the case's passive-knee scenario.
+inline std::string passive_scenario(const Spec& s, const Case& c) {
+  for (const auto& sc : c.config.scenarios)
+    if (sc.knee_torque && std::find(s.scenarios.begin(), s.scenarios.end(), sc.name) != s.scenarios.end())
+      return sc.name;
+  return {};
+}
+
+/// \brief The warm-start source of a case (docs/sweeps.md): the complete case nearest along the
+/// knee-torque axis with every other axis value equal and its passive scenario accepted (the higher
+/// torque on a tie, the study's continuation direction); -1 without one or without a knee-torque axis.
+/// `is_complete[i]` says which cases count (those complete when the sweep was planned).
+inline long warm_start_source(const Spec& s, const std::vector<Case>& cases, std::size_t i,
+                              const std::vector<bool>& is_complete, const std::string& dir) {
+  std::size_t kt = s.axes.size();
+  for (std::size_t k = 0; k < s.axes.size(); ++k)
+    if (s.axes[k].key == kKneeTorque) kt = k;
+  if (kt == s.axes.size()) return -1;
+  const std::string passive = passive_scenario(s, cases[i]);
+  const double mine = cases[i].values[kt].get<double>();
+  long best = -1;
+  double best_d = 0, best_t = 0;
+  for (std::size_t o = 0; o < cases.size(); ++o) {
+    if (o == i || !is_complete[o]) continue;
+    bool same = true;
+    for (std::size_t k = 0; k < s.axes.size() && same; ++k)
+      if (k != kt && cases[o].values[k] != cases[i].values[k]) same = false;
+    if (!same) continue;
+    const double t = cases[o].values[kt].get<double>(), d = std::abs(t - mine);
+    if (best >= 0 && (d > best_d || (d == best_d && t < best_t))) continue;
+    if (!accepted_scenarios(dir, cases[o]).count(passive)) continue;
+    best = static_cast<long>(o), best_d = d, best_t = t;
+  }
+  return best;
+}
+
+}  // namespace sweep
+}  // namespace spt

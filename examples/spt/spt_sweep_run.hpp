@@ -1,0 +1,370 @@
+#pragma once
+// Running a sweep's cases (docs/sweeps.md): locks, child processes (`--jobs`, one `--case I` process per
+// case), the Slurm array and merge job (`--slurm`), and the merge (summary, CSV, figures). POSIX only.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/file.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+
+#include "spt_sweep_summary.hpp"
+
+extern char** environ;
+
+namespace spt {
+namespace sweep {
+
+/// An exclusive lock on a file (flock, released when the descriptor closes, also when the process dies).
+class FileLock {
+ public:
+  /// Locks `path` (created if needed); `wait` false: returns unlocked when another process holds it.
+  FileLock(const std::string& path, bool wait) {
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw std::runtime_error("cannot open the lock file '" + path + "': " + std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | (wait ? 0 : LOCK_NB)) != 0) {
+      ::close(fd_);
+      fd_ = -1;
+    }
+  }
+  ~FileLock() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  FileLock(const FileLock&) = delete;
+  FileLock& operator=(const FileLock&) = delete;
+  bool locked() const { return fd_ >= 0; }
+
+ private:
+  int fd_ = -1;
+};
+
+/// This program's own file (what children and Slurm tasks run).
+inline std::string self_executable() {
+  std::error_code ec;
+  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) throw std::runtime_error("cannot find this program's file (/proc/self/exe): " + ec.message());
+  return p.string();
+}
+
+/// The full path of `program` on the PATH; empty when it is not there.
+inline std::string find_on_path(const std::string& program) {
+  const char* path = std::getenv("PATH");
+  if (!path) return {};
+  std::string all = path;
+  std::size_t from = 0;
+  for (;;) {
+    const std::size_t colon = all.find(':', from);
+    const std::string dir = all.substr(from, colon - from);
+    const std::string candidate = (dir.empty() ? std::string(".") : dir) + "/" + program;
+    if (::access(candidate.c_str(), X_OK) == 0 && !std::filesystem::is_directory(candidate)) return candidate;
+    if (colon == std::string::npos) return {};
+    from = colon + 1;
+  }
+}
+
+inline std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (const char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+/// Starts `args` with stdout and stderr into `log` (truncated); returns the child's pid.
+inline pid_t spawn_logged(const std::vector<std::string>& args, const std::string& log) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) throw std::runtime_error("cannot start '" + args[0] + "': " + std::strerror(rc));
+  return pid;
+}
+
+/// Runs a command through the shell and returns its standard output and exit status (stderr passes).
+inline std::pair<std::string, int> run_capture(const std::vector<std::string>& args) {
+  std::string cmd;
+  for (const auto& a : args) cmd += (cmd.empty() ? "" : " ") + shell_quote(a);
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) throw std::runtime_error("cannot run '" + args.front() + "': " + std::strerror(errno));
+  std::string out;
+  char buf[4096];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
+  const int st = ::pclose(p);
+  return {out, WIFEXITED(st) ? WEXITSTATUS(st) : 128 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0)};
+}
+
+inline std::string clock_text(double seconds) {
+  const long s = std::lround(std::max(0.0, seconds));
+  char buf[32];
+  if (s >= 3600) std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", s / 3600, s / 60 % 60, s % 60);
+  else std::snprintf(buf, sizeof buf, "%ld:%02ld", s / 60, s % 60);
+  return buf;
+}
+
+/// One case to run: its index and where its warm start comes from ("-": none).
+struct Planned {
+  std::size_t index;
+  std::string warm_from;
+};
+
+/// What a child's exit code means for its case.
+inline std::string outcome(int code) {
+  switch (code) {
+    case 0:
+      return "every scenario accepted";
+    case 1:
+      return "some scenario not accepted";
+    case 2:
+      return "bad input";
+    case 3:
+      return "outputs not written";
+    case 4:
+      return "running in another process";
+    case 130:
+      return "stopped by a signal";
+    default:
+      return code >= 128 ? "killed by signal " + std::to_string(code - 128) : "exit " + std::to_string(code);
+  }
+}
+
+namespace detail {
+inline volatile std::sig_atomic_t g_stop = 0;
+inline void on_stop_signal(int) { g_stop = 1; }
+}  // namespace detail
+
+/// \brief Runs the planned cases, `jobs` at a time, each as `self sweep SWEEP -o DIR --case I --warm-from W
+/// --threads T` with its output in DIR/logs/<case>.log; prints a progress line with an ETA after each.
+/// SIGINT/SIGTERM stop the children (SIGTERM: they end their solve and write no record, so their cases
+/// stay missing). Returns the number of cases that did not
+/// end with exit 0 or 1; -1 when interrupted.
+inline long run_local(const std::vector<Case>& cases, const std::vector<Planned>& plan, const std::string& dir,
+                      int jobs, int threads, bool quiet) {
+  const std::string self = self_executable(), sweep_file = dir + "/sweep.json";
+  std::filesystem::create_directories(dir + "/logs");
+  struct sigaction sa {
+  }, old_int{}, old_term{};
+  sa.sa_handler = detail::on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  ::sigaction(SIGINT, &sa, &old_int), ::sigaction(SIGTERM, &sa, &old_term);
+  detail::g_stop = 0;
+  std::map<pid_t, std::pair<std::size_t, std::chrono::steady_clock::time_point>> running;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::size_t next = 0, done = 0;
+  long bad = 0, not_accepted = 0;
+  double busy = 0;  // seconds of finished cases
+  while ((next < plan.size() || !running.empty()) && !detail::g_stop) {
+    while (next < plan.size() && static_cast<int>(running.size()) < jobs && !detail::g_stop) {
+      const Case& c = cases[plan[next].index];
+      const std::vector<std::string> args = {self,
+                                             "sweep",
+                                             sweep_file,
+                                             "-o",
+                                             dir,
+                                             "--case",
+                                             std::to_string(c.index),
+                                             "--warm-from",
+                                             plan[next].warm_from,
+                                             "--threads",
+                                             std::to_string(threads)};
+      running[spawn_logged(args, dir + "/logs/" + c.name + ".log")] = {next, std::chrono::steady_clock::now()};
+      ++next;
+    }
+    int st = 0;
+    const pid_t pid = ::waitpid(-1, &st, 0);
+    if (pid < 0) continue;  // EINTR: a signal, looked at above
+    const auto it = running.find(pid);
+    if (it == running.end()) continue;
+    const Case& c = cases[plan[it->second.first].index];
+    const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second.second).count();
+    running.erase(it);
+    const int code = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
+    ++done, busy += took;
+    if (code == 1) ++not_accepted;
+    else if (code != 0) ++bad;
+    if (!quiet) {
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double eta = busy / done * static_cast<double>(plan.size() - done) / std::max(1, jobs);
+      std::printf("[%zu/%zu] %s: %s (%.1f s)  |  %ld not accepted, %ld failed, %zu running  |  %s elapsed, ETA %s\n",
+                  done, plan.size(), c.name.c_str(), outcome(code).c_str(), took, not_accepted, bad, running.size(),
+                  clock_text(elapsed).c_str(), done < plan.size() ? clock_text(eta).c_str() : "0:00");
+      std::fflush(stdout);
+    }
+  }
+  if (detail::g_stop) {
+    for (const auto& [pid, what] : running) ::kill(pid, SIGTERM);
+    for (const auto& [pid, what] : running) ::waitpid(pid, nullptr, 0);
+    std::fprintf(stderr, "mcmotion-spt: sweep interrupted: %zu cases stopped, they run again with the next sweep\n",
+                 running.size());
+  }
+  ::sigaction(SIGINT, &old_int, nullptr), ::sigaction(SIGTERM, &old_term, nullptr);
+  return detail::g_stop ? -1 : bad;
+}
+
+/// Slurm settings of `--slurm` (sbatch options; empty: Slurm's defaults).
+struct SlurmOptions {
+  std::string partition, time, mem, job_name = "mcmotion-sweep";
+  int max_parallel = 0;  ///< the array's %M (0: no limit)
+  std::vector<std::string> extra;
+};
+
+/// Checks `--slurm` before anything is written: sbatch on the PATH and options that sbatch can take as
+/// one argument each. Returns sbatch's path.
+inline std::string check_slurm(const SlurmOptions& o) {
+  const std::string sbatch = find_on_path("sbatch");
+  if (sbatch.empty()) throw std::invalid_argument("--slurm: no 'sbatch' on the PATH (is this a Slurm login node?)");
+  auto plain = [](const std::string& v, const std::string& what) {
+    if (std::any_of(v.begin(), v.end(), [](unsigned char c) { return c <= 0x20 || c >= 0x7f; }))
+      throw std::invalid_argument(what + " '" + Config::printable(v) + "' has a blank or a control character");
+  };
+  plain(o.partition, "--partition"), plain(o.time, "--time"), plain(o.mem, "--mem"), plain(o.job_name, "--job-name");
+  if (o.job_name.empty()) throw std::invalid_argument("--job-name is empty");
+  if (o.max_parallel < 0) throw std::invalid_argument("--max-parallel must be >= 0");
+  for (const auto& e : o.extra) {
+    if (e.size() < 2 || e[0] != '-')
+      throw std::invalid_argument("--sbatch-arg '" + Config::printable(e) +
+                                  "' is not an sbatch option (-x or --name=value)");
+    if (std::any_of(e.begin(), e.end(), [](unsigned char c) { return c < 0x20 || c == 0x7f; }))
+      throw std::invalid_argument("--sbatch-arg '" + Config::printable(e) + "' has a control character");
+  }
+  return sbatch;
+}
+
+struct Submitted {
+  std::string array_job, merge_job;
+};
+
+/// The job id `sbatch --parsable` printed ("123" or "123;cluster").
+inline std::string job_id(const std::string& out) {
+  std::string id;
+  for (const char c : out) {
+    if (c >= '0' && c <= '9') id += c;
+    else if (!id.empty()) break;
+  }
+  return id;
+}
+
+/// \brief Writes DIR/slurm/{sweep_array.sh, sweep_merge.sh}, submits the array (one planned case per task)
+/// and the merge job after it (afterany), records both in DIR/slurm/jobs.json. Throws std::runtime_error
+/// when sbatch refuses (its message is on stderr).
+inline Submitted submit_slurm(const std::string& sbatch, const std::vector<Case>& cases,
+                              const std::vector<Planned>& plan, const std::string& folder, int threads,
+                              const SlurmOptions& o, bool figures, const std::string& heatmap) {
+  const std::string self = self_executable();
+  // The tasks run elsewhere, perhaps in another folder: every path in the scripts is absolute.
+  const std::string dir = std::filesystem::absolute(folder).lexically_normal().string();
+  std::filesystem::create_directories(dir + "/slurm");
+  std::filesystem::create_directories(dir + "/logs");
+  std::string idx, warm;
+  for (const auto& p : plan) idx += " " + std::to_string(p.index), warm += " " + p.warm_from;
+  const std::string array_script = dir + "/slurm/sweep_array.sh", merge_script = dir + "/slurm/sweep_merge.sh";
+  mcmotion::io::write_file_atomically(
+      array_script,
+      "#!/bin/bash\n# One case of the sweep per array task (docs/sweeps.md), written by mcmotion-spt sweep --slurm.\n"
+      "CASES=(" +
+          idx.substr(1) + ")\nWARM=(" + warm.substr(1) +
+          ")\ni=${SLURM_ARRAY_TASK_ID:?run by sbatch --array}\n"
+          "exec " +
+          shell_quote(self) + " sweep " + shell_quote(dir + "/sweep.json") + " -o " + shell_quote(dir) +
+          " --case \"${CASES[$i]}\" --warm-from \"${WARM[$i]}\" --threads " + std::to_string(threads) + "\n");
+  mcmotion::io::write_file_atomically(
+      merge_script, "#!/bin/bash\n# The sweep's summary and figures from whatever cases finished.\nexec " +
+                        shell_quote(self) + " merge " + shell_quote(dir) + (figures ? "" : " --no-figures") +
+                        (heatmap.empty() ? "" : " --heatmap " + shell_quote(heatmap)) + "\n");
+  std::vector<std::string> common;
+  if (!o.partition.empty()) common.push_back("--partition=" + o.partition);
+  if (!o.time.empty()) common.push_back("--time=" + o.time);
+  if (!o.mem.empty()) common.push_back("--mem=" + o.mem);
+  common.insert(common.end(), o.extra.begin(), o.extra.end());
+  std::vector<std::string> array = {
+      sbatch,
+      "--parsable",
+      "--job-name=" + o.job_name,
+      "--array=0-" + std::to_string(plan.size() - 1) + (o.max_parallel > 0 ? "%" + std::to_string(o.max_parallel) : ""),
+      "--cpus-per-task=" + std::to_string(threads),
+      "--output=" + dir + "/logs/slurm-%A_%a.out"};
+  array.insert(array.end(), common.begin(), common.end());
+  array.push_back(array_script);
+  Submitted s;
+  auto [out, rc] = run_capture(array);
+  s.array_job = job_id(out);
+  if (rc != 0 || s.array_job.empty())
+    throw std::runtime_error("sbatch did not take the array job (exit " + std::to_string(rc) + ")");
+  std::vector<std::string> merge = {sbatch, "--parsable", "--job-name=" + o.job_name + "-merge",
+                                    "--dependency=afterany:" + s.array_job,
+                                    "--output=" + dir + "/logs/slurm-%j-merge.out"};
+  merge.insert(merge.end(), common.begin(), common.end());
+  merge.push_back(merge_script);
+  auto [mout, mrc] = run_capture(merge);
+  s.merge_job = job_id(mout);
+  json cases_run = json::array();
+  for (const auto& p : plan) cases_run.push_back(cases[p.index].name);
+  write_json(dir + "/slurm/jobs.json",
+             {{"array_job", s.array_job}, {"merge_job", s.merge_job}, {"submitted", utc_now()}, {"cases", cases_run}});
+  if (mrc != 0 || s.merge_job.empty())
+    throw std::runtime_error("sbatch took the array job " + s.array_job + " but not the merge job (exit " +
+                             std::to_string(mrc) + "): run `mcmotion-spt merge " + dir + "` when it ends");
+  return s;
+}
+
+/// `--heatmap A,B`: two axis keys of the sweep (empty: plot_sweep.py chooses).
+inline void check_heatmap(const Spec& s, const std::string& heatmap) {
+  if (heatmap.empty()) return;
+  const auto comma = heatmap.find(',');
+  const std::string a = heatmap.substr(0, comma), b = comma == std::string::npos ? "" : heatmap.substr(comma + 1);
+  for (const auto& k : {a, b})
+    if (std::none_of(s.axes.begin(), s.axes.end(), [&](const Axis& x) { return x.key == k; }))
+      throw std::invalid_argument("--heatmap '" + Config::printable(heatmap) + "': '" + Config::printable(k) +
+                                  "' is not an axis of the sweep (give two axis keys: A,B)");
+}
+
+/// The figure script: next to this program (build tree) or in ../share/mcmotion (installed).
+inline std::string plot_script() {
+  const std::filesystem::path exe_dir = std::filesystem::path(self_executable()).parent_path();
+  for (const auto& p : {exe_dir / "plot_sweep.py", exe_dir / ".." / "share" / "mcmotion" / "plot_sweep.py"}) {
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(p, ec)) return p.string();
+  }
+  return {};
+}
+
+/// \brief Writes DIR/sweep_summary.json and .csv (under DIR/.merge.lock: one merge at a time) and, with
+/// `figures`, runs plot_sweep.py. Returns the summary; `errors` gets what could not be written or drawn.
+inline json merge(const Spec& s, const std::vector<Case>& cases, const std::string& dir, bool figures,
+                  const std::string& heatmap, std::vector<std::string>& errors) {
+  json summary;
+  {
+    FileLock lock(dir + "/.merge.lock", true);
+    summary = summary_json(s, cases, dir);
+    try {
+      write_json(dir + "/sweep_summary.json", summary);
+      mcmotion::io::write_file_atomically(dir + "/sweep_summary.csv", summary_csv(s, summary));
+    } catch (const std::exception& e) {
+      errors.push_back(e.what());
+    }
+    if (figures && errors.empty()) {
+      const std::string script = plot_script();
+      const std::string python = ::access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : find_on_path("python3");
+      if (script.empty() || python.empty()) {
+        errors.push_back("figures not drawn: " + std::string(script.empty() ? "plot_sweep.py" : "python3") +
+                         " not found (merge --no-figures skips them)");
+      } else {
+        std::vector<std::string> args = {python, script, dir};
+        if (!heatmap.empty()) args.insert(args.end(), {"--heatmap", heatmap});
+        const auto [out, rc] = run_capture(args);
+        std::fputs(out.c_str(), stdout);
+        if (rc != 0) errors.push_back("figures not drawn: plot_sweep.py exit " + std::to_string(rc));
+      }
+    }
+  }
+  return summary;
+}
+
+}  // namespace sweep
+}  // namespace spt

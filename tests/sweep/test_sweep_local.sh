@@ -1,0 +1,100 @@
+#!/usr/bin/env bash
+# `mcmotion-spt sweep --jobs` on this machine (docs/sweeps.md): a case that fails does not stop the others
+# and is the only one run again; a stopped sweep leaves its running cases missing and no .tmp; merge is
+# repeatable; the figures are drawn; a case run again starts from its solved knee-torque neighbour.
+# Usage: test_sweep_local.sh path/to/mcmotion-spt scratch-folder
+set -u
+exe="$1"
+work="$2"
+rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
+fail() { echo "FAIL: $*"; exit 1; }
+cat > small.json <<'JSON'
+{"overrides": {"solver": {"max_iterations": 3}}, "scenarios": ["Sc5"],
+ "axes": {"knee_torque": [20, 30], "subject.mass": [70, 80]}}
+JSON
+
+# 1. A case whose folder cannot be made fails alone.
+mkdir -p out/cases && : > out/cases/knee_torque-20__mass-80
+"$exe" sweep small.json -o out --jobs 2 --threads 1 > run1.txt 2>&1
+rc=$?
+cat run1.txt
+[ "$rc" -eq 1 ] || fail "exit $rc, expected 1"
+grep -q "knee_torque-20__mass-80: outputs not written" run1.txt || fail "the failed case is not reported"
+grep -q "merged: 4 cases (3 complete, 1 missing, 0 failed)" run1.txt || fail "not 3 complete and 1 missing"
+grep -q "knee_torque-20__mass-80" out/logs/knee_torque-20__mass-80.log || fail "no error in the case's log"
+[ -s out/figures/sweep_peak_forces.png ] && [ -s out/figures/sweep_heatmap_Sc5.png ] || fail "figures missing"
+md5sum out/cases/*/case.json out/cases/*/study_summary.json > before.md5
+
+# 2. Running the sweep again runs the missing case only.
+rm out/cases/knee_torque-20__mass-80
+"$exe" sweep small.json -o out --jobs 2 --threads 1 --no-figures > run2.txt 2>&1
+cat run2.txt
+grep -q "4 cases, 3 complete, 1 to run" run2.txt || fail "not 1 case to run"
+grep -q "merged: 4 cases (4 complete, 0 missing, 0 failed)" run2.txt || fail "not 4 complete"
+md5sum -c --quiet before.md5 || fail "a complete case ran again"
+[ "$(grep -c '^\[' run2.txt)" -eq 1 ] || fail "more than one case ran"
+
+# 3. merge again: the same summary, byte for byte.
+cp out/sweep_summary.json first.json
+"$exe" merge out --no-figures > merge.txt 2>&1 || fail "merge: $(cat merge.txt)"
+cmp -s first.json out/sweep_summary.json || fail "merge changed the summary"
+/usr/bin/python3 - <<'PY' || fail "summary content"
+import csv, json
+s = json.load(open("out/sweep_summary.json"))
+assert [e["name"] for e in s["cases"]] == ["knee_torque-20__mass-70", "knee_torque-20__mass-80",
+                                          "knee_torque-30__mass-70", "knee_torque-30__mass-80"], s["cases"]
+for e in s["cases"]:
+    assert e["scenario"] == "Sc5" and e["iterations"] == 3 and e["success"] is False, e
+    assert e["knee_torque"] == e["values"]["knee_torque"], e
+    assert abs(e["body_weight"] - e["values"]["subject.mass"] * 9.81) < 1e-9, e
+rows = list(csv.DictReader(open("out/sweep_summary.csv")))
+assert len(rows) == 4 and rows[3]["values.subject.mass"] == "80", rows[3]
+assert abs(float(rows[3]["peak_force_leading_hand"]) - s["cases"][3]["peak_force_leading_hand"]) < 1e-6
+print("summary: 4 entries, CSV = JSON")
+PY
+
+# 4. SIGTERM to a running sweep (a long solve): exit 130 within seconds, the stopped case without a record
+# (missing: it runs with the next sweep), no .tmp, no case process left.
+cat > long.json <<'JSON'
+{"overrides": {"solver": {"max_iterations": 500}}, "scenarios": ["Sc5"], "axes": {"knee_torque": [25]}}
+JSON
+"$exe" sweep long.json -o long --jobs 1 --threads 1 --no-figures > run3.txt 2>&1 &
+sweep=$!
+for _ in $(seq 300); do grep -q "iter     0" long/logs/knee_torque-25.log 2>/dev/null && break; sleep 0.1; done
+grep -q "iter     0" long/logs/knee_torque-25.log || fail "the long case did not start: $(cat run3.txt)"
+kill -TERM "$sweep"
+stopped=$(date +%s)
+wait "$sweep"
+rc=$?
+cat run3.txt
+[ "$rc" -eq 130 ] || fail "stopped sweep: exit $rc, expected 130"
+[ $(( $(date +%s) - stopped )) -lt 60 ] || fail "the sweep took more than 60 s to stop"
+grep -q "stopped by a signal" long/logs/knee_torque-25.log || fail "the case did not stop itself: $(tail -3 long/logs/knee_torque-25.log)"
+[ ! -e long/cases/knee_torque-25/case.json ] || fail "a stopped case has a record"
+[ -z "$(pgrep -f "mcmotion-spt sweep .*-o long --case")" ] || fail "a case process outlived the sweep"
+[ -z "$(find . -name '*.tmp')" ] || fail "stray .tmp files: $(find . -name '*.tmp')"
+"$exe" sweep long.json -o long --dry-run > plan_long.txt 2>&1
+grep -q "knee_torque-25 .*to run" plan_long.txt || fail "the stopped case is not to run: $(cat plan_long.txt)"
+
+# 5. Warm starts: with a stall rule that accepts after a few iterations, case 35 N·m run again starts
+# from the solved 30 N·m case (its first iterate is not the initial guess).
+cat > warm.json <<'JSON'
+{"overrides": {"solver": {"max_iterations": 6, "stall_iterations": 2, "stall_relative_change": 10,
+                          "stall_violation": 1e9, "acceptable_violation": 1e9}},
+ "scenarios": ["Sc5"], "axes": {"knee_torque": [30, 35]}}
+JSON
+"$exe" sweep warm.json -o warm --jobs 2 --threads 1 --no-figures > warm1.txt 2>&1 || fail "warm sweep: $(cat warm1.txt)"
+guess_cost=$(sed -n 's/.*iter     0  cost *\([0-9.]*\).*/\1/p' warm/logs/knee_torque-35.log)
+rm -rf warm/cases/knee_torque-35
+"$exe" sweep warm.json -o warm --jobs 2 --threads 1 --no-figures --dry-run > plan.txt 2>&1
+grep -q "knee_torque-35 .*to run, warm start from knee_torque-30" plan.txt || fail "no warm start planned: $(cat plan.txt)"
+"$exe" sweep warm.json -o warm --jobs 2 --threads 1 --no-figures > warm2.txt 2>&1 || fail "warm re-run: $(cat warm2.txt)"
+warm_cost=$(sed -n 's/.*iter     0  cost *\([0-9.]*\).*/\1/p' warm/logs/knee_torque-35.log)
+grep -q '"warm_start_from": "knee_torque-30"' warm/cases/knee_torque-35/case.json || fail "record: no warm start"
+grep -q '"warm_start_from": "warm/cases/knee_torque-30/Sc5_solution.json"' warm/sweep_summary.json ||
+  fail "summary: the solve did not start from case 30's solution"
+[ -n "$guess_cost" ] && [ -n "$warm_cost" ] && [ "$guess_cost" != "$warm_cost" ] ||
+  fail "the first iterate is the guess's (cost $guess_cost vs $warm_cost)"
+echo "warm start: first cost $warm_cost (from the guess: $guess_cost)"
+[ -z "$(find . -name '*.tmp')" ] || fail "stray .tmp files: $(find . -name '*.tmp')"
+echo "PASS"
