@@ -222,6 +222,7 @@ int run_command(const Command& cmd, const Hooks& hooks) {
   std::printf("sweep %s: %zu cases, %zu complete, %zu to run (%s, %d threads per solve)\n", cmd.output.c_str(),
               cases.size(), cases.size() - plan.size(), plan.size(),
               cmd.slurm ? "Slurm array" : (std::to_string(cmd.jobs) + " at a time").c_str(), threads);
+  std::fflush(stdout);  // before the cases' lines, also into a file
   if (cmd.dry_run) {
     for (const auto& c : cases) {
       const auto p = std::find_if(plan.begin(), plan.end(), [&](const Planned& q) { return q.index == c.index; });
