@@ -261,6 +261,10 @@ TEST_F(SweepFolder, WarmStartsComeFromTheNearestAcceptedKneeTorqueOfTheSameSubje
   EXPECT_EQ(spt::sweep::passive_scenario(spec, cases[3]), "Sc5");
   done[2] = false;  // not complete when the sweep was planned
   EXPECT_EQ(spt::sweep::warm_start_source(spec, cases, 1, done, dir), 0);
+  Spec cold = spec;  // solver.warm_start false: every case from the guess
+  auto cold_cases = cases;
+  for (auto& c : cold_cases) c.config.warm_start = false;
+  EXPECT_EQ(spt::sweep::warm_start_source(cold, cold_cases, 1, std::vector<bool>(cases.size(), true), dir), -1);
   const Spec no_knee = spec_of(R"({"axes": {"subject.mass": [70, 80]}})");
   const auto nk = spt::sweep::expand(no_knee, 500, false);
   EXPECT_EQ(spt::sweep::warm_start_source(no_knee, nk, 0, std::vector<bool>(2, true), dir), -1);

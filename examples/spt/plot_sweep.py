@@ -90,7 +90,7 @@ def plot_peak_forces(axes, entries, out):
         panel.set_xlabel("knee torque (N·m)")
         panel.grid(alpha=0.3)
     panels[0].set_ylabel("N   (dashed: healthy; hollow: not accepted)")
-    if len(groups) > 1:
+    if len(groups) > 1 and drawn:
         panels[1].legend(fontsize=7, loc="best")
     fig.tight_layout()
     path = os.path.join(out, "sweep_peak_forces.png")

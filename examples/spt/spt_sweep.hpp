@@ -526,14 +526,15 @@ inline std::string passive_scenario(const Spec& s, const Case& c) {
 
 /// \brief The warm-start source of a case (docs/sweeps.md): the complete case nearest along the
 /// knee-torque axis with every other axis value equal and its passive scenario accepted (the higher
-/// torque on a tie, the study's continuation direction); -1 without one or without a knee-torque axis.
+/// torque on a tie, the study's continuation direction); -1 without one, without a knee-torque axis or
+/// when the case's solver.warm_start is false.
 /// `is_complete[i]` says which cases count (those complete when the sweep was planned).
 inline long warm_start_source(const Spec& s, const std::vector<Case>& cases, std::size_t i,
                               const std::vector<bool>& is_complete, const std::string& dir) {
   std::size_t kt = s.axes.size();
   for (std::size_t k = 0; k < s.axes.size(); ++k)
     if (s.axes[k].key == kKneeTorque) kt = k;
-  if (kt == s.axes.size()) return -1;
+  if (kt == s.axes.size() || !cases[i].config.warm_start) return -1;  // solver.warm_start false: from the guess
   const std::string passive = passive_scenario(s, cases[i]);
   const double mine = cases[i].values[kt].get<double>();
   long best = -1;

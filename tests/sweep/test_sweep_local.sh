@@ -71,7 +71,10 @@ cat run3.txt
 [ $(( $(date +%s) - stopped )) -lt 60 ] || fail "the sweep took more than 60 s to stop"
 grep -q "stopped by a signal" long/logs/knee_torque-25.log || fail "the case did not stop itself: $(tail -3 long/logs/knee_torque-25.log)"
 [ ! -e long/cases/knee_torque-25/case.json ] || fail "a stopped case has a record"
-[ -z "$(pgrep -f "mcmotion-spt sweep .*-o long --case")" ] || fail "a case process outlived the sweep"
+# (from /proc: procps, and so pgrep, is not on every machine)
+for cmdline in /proc/[0-9]*/cmdline; do
+  tr '\0' ' ' < "$cmdline" 2>/dev/null | grep -q "sweep long/sweep.json -o long --case" && fail "a case process outlived the sweep"
+done
 [ -z "$(find . -name '*.tmp')" ] || fail "stray .tmp files: $(find . -name '*.tmp')"
 "$exe" sweep long.json -o long --dry-run > plan_long.txt 2>&1
 grep -q "knee_torque-25 .*to run" plan_long.txt || fail "the stopped case is not to run: $(cat plan_long.txt)"
