@@ -7,7 +7,7 @@
 
 #include <fstream>
 
-#include "spt_sweep_summary.hpp"
+#include "spt_sweep_run.hpp"
 
 namespace {
 
@@ -268,6 +268,43 @@ TEST_F(SweepFolder, WarmStartsComeFromTheNearestAcceptedKneeTorqueOfTheSameSubje
   const Spec no_knee = spec_of(R"({"axes": {"subject.mass": [70, 80]}})");
   const auto nk = spt::sweep::expand(no_knee, 500, false);
   EXPECT_EQ(spt::sweep::warm_start_source(no_knee, nk, 0, std::vector<bool>(2, true), dir), -1);
+}
+
+TEST_F(SweepFolder, APlanFixesEveryWarmStartAndChainsRunByDecreasingKneeTorque) {
+  // cases: 0..2 mass 70 at 20/30/40 N·m, 3..5 mass 80.
+  std::vector<bool> none(cases.size(), false);
+  const auto flat = spt::sweep::plan_cases(spec, cases, none, dir, false);
+  ASSERT_EQ(flat.size(), 6u);
+  for (std::size_t k = 0; k < flat.size(); ++k) {
+    EXPECT_EQ(flat[k].index, k);  // case order, all from the guess
+    EXPECT_EQ(flat[k].source, -1);
+  }
+  EXPECT_EQ(spt::sweep::array_tasks(flat).size(), 6u);
+  const auto chained = spt::sweep::plan_cases(spec, cases, none, dir, true);
+  const std::vector<std::size_t> order = {2, 1, 0, 5, 4, 3};
+  const std::vector<long> source = {-1, 2, 1, -1, 5, 4};
+  for (std::size_t k = 0; k < chained.size(); ++k) {
+    EXPECT_EQ(chained[k].index, order[k]);
+    EXPECT_EQ(chained[k].source, source[k]);
+    EXPECT_EQ(chained[k].source_runs, source[k] >= 0);
+  }
+  const auto tasks = spt::sweep::array_tasks(chained);
+  ASSERT_EQ(tasks.size(), 2u);  // one chain per subject group, in order
+  EXPECT_EQ(tasks[1][0]->index, 5u);
+  EXPECT_EQ(tasks[1][2]->index, 3u);
+  // A complete, accepted neighbour is nearer than a case of this run: no waiting.
+  finish(1, 0, true);
+  std::vector<bool> done(cases.size(), false);
+  done[1] = spt::sweep::complete(dir, cases[1]);
+  const auto partial = spt::sweep::plan_cases(spec, cases, done, dir, true);
+  ASSERT_EQ(partial.size(), 5u);
+  EXPECT_EQ(partial[0].index, 2u);
+  EXPECT_EQ(partial[0].source, 1);
+  EXPECT_FALSE(partial[0].source_runs);
+  EXPECT_EQ(partial[1].index, 0u);
+  EXPECT_EQ(partial[1].source, 1);  // 30 N·m (complete) is nearer than 40 (in this run)
+  EXPECT_FALSE(partial[1].source_runs);
+  EXPECT_EQ(spt::sweep::array_tasks(partial).size(), 3u);  // 2, 0, and the mass-80 chain
 }
 
 TEST_F(SweepFolder, TheSummaryListsEveryCaseAndScenarioWithItsState) {

@@ -524,33 +524,90 @@ inline std::string passive_scenario(const Spec& s, const Case& c) {
   return {};
 }
 
+/// The index of the knee_torque axis; axes.size() without one.
+inline std::size_t knee_axis(const Spec& s) {
+  for (std::size_t k = 0; k < s.axes.size(); ++k)
+    if (s.axes[k].key == kKneeTorque) return k;
+  return s.axes.size();
+}
+
 /// \brief The warm-start source of a case (docs/sweeps.md): the complete case nearest along the
 /// knee-torque axis with every other axis value equal and its passive scenario accepted (the higher
 /// torque on a tie, the study's continuation direction); -1 without one, without a knee-torque axis or
 /// when the case's solver.warm_start is false.
-/// `is_complete[i]` says which cases count (those complete when the sweep was planned).
+/// `is_complete[i]` says which cases count (those complete when the sweep was planned); `pending[i]`
+/// adds cases that run before this one (`--chain`), taken without the acceptance check (made when this
+/// case starts).
 inline long warm_start_source(const Spec& s, const std::vector<Case>& cases, std::size_t i,
-                              const std::vector<bool>& is_complete, const std::string& dir) {
-  std::size_t kt = s.axes.size();
-  for (std::size_t k = 0; k < s.axes.size(); ++k)
-    if (s.axes[k].key == kKneeTorque) kt = k;
+                              const std::vector<bool>& is_complete, const std::string& dir,
+                              const std::vector<bool>* pending = nullptr) {
+  const std::size_t kt = knee_axis(s);
   if (kt == s.axes.size() || !cases[i].config.warm_start) return -1;  // solver.warm_start false: from the guess
   const std::string passive = passive_scenario(s, cases[i]);
   const double mine = cases[i].values[kt].get<double>();
   long best = -1;
   double best_d = 0, best_t = 0;
   for (std::size_t o = 0; o < cases.size(); ++o) {
-    if (o == i || !is_complete[o]) continue;
+    const bool waits = pending && (*pending)[o];
+    if (o == i || (!is_complete[o] && !waits)) continue;
     bool same = true;
     for (std::size_t k = 0; k < s.axes.size() && same; ++k)
       if (k != kt && cases[o].values[k] != cases[i].values[k]) same = false;
     if (!same) continue;
     const double t = cases[o].values[kt].get<double>(), d = std::abs(t - mine);
     if (best >= 0 && (d > best_d || (d == best_d && t < best_t))) continue;
-    if (!accepted_scenarios(dir, cases[o]).count(passive)) continue;
+    if (!waits && !accepted_scenarios(dir, cases[o]).count(passive)) continue;
     best = static_cast<long>(o), best_d = d, best_t = t;
   }
   return best;
+}
+
+/// One case to run: its index, its warm-start source (a case index, -1: none) and whether that source
+/// runs in this sweep too (`--chain`: this case waits for it, and starts from it if it is accepted).
+struct PlanEntry {
+  std::size_t index = 0;
+  long source = -1;
+  bool source_runs = false;
+};
+
+/// \brief The cases to run (those not `done`) and their warm starts, fixed now so that the results do not
+/// depend on the order in which parallel cases finish. Without `chain`, sources are complete cases only,
+/// in case order. With `chain` (and a knee_torque axis), each subject group runs by decreasing knee torque
+/// (the study's continuation) and a case may also start from a case of this run with a higher torque: it
+/// then waits for it (a linear chain per group: the nearest such case is always the next higher one).
+inline std::vector<PlanEntry> plan_cases(const Spec& s, const std::vector<Case>& cases, const std::vector<bool>& done,
+                                         const std::string& dir, bool chain) {
+  std::vector<std::size_t> order;
+  for (const auto& c : cases)
+    if (!done[c.index]) order.push_back(c.index);
+  const std::size_t kt = knee_axis(s);
+  chain = chain && kt < s.axes.size();
+  if (chain) {
+    auto group = [&](std::size_t i) {
+      std::string g;
+      for (std::size_t k = 0; k < s.axes.size(); ++k)
+        if (k != kt) g += cases[i].values[k].dump() + "|";
+      return g;
+    };
+    std::map<std::string, std::size_t> first;  // groups in the order of their first case
+    for (const auto i : order) first.emplace(group(i), first.size());
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      const std::size_t ga = first.at(group(a)), gb = first.at(group(b));
+      if (ga != gb) return ga < gb;
+      return cases[a].values[kt].get<double>() > cases[b].values[kt].get<double>();
+    });
+  }
+  std::vector<PlanEntry> plan;
+  std::vector<bool> pending(cases.size(), false);
+  for (const auto i : order) {
+    PlanEntry e;
+    e.index = i;
+    e.source = warm_start_source(s, cases, i, done, dir, chain ? &pending : nullptr);
+    e.source_runs = e.source >= 0 && pending[static_cast<std::size_t>(e.source)];
+    plan.push_back(e);
+    pending[i] = true;
+  }
+  return plan;
 }
 
 }  // namespace sweep

@@ -108,11 +108,10 @@ inline std::string clock_text(double seconds) {
   return buf;
 }
 
-/// One case to run: its index and where its warm start comes from ("-": none).
-struct Planned {
-  std::size_t index;
-  std::string warm_from;
-};
+/// The `--warm-from` argument of a planned case: its source's name, or "-".
+inline std::string warm_from_arg(const std::vector<Case>& cases, const PlanEntry& e) {
+  return e.source >= 0 ? cases[static_cast<std::size_t>(e.source)].name : std::string("-");
+}
 
 /// What a child's exit code means for its case.
 inline std::string outcome(int code) {
@@ -140,11 +139,12 @@ inline void on_stop_signal(int) { g_stop = 1; }
 }  // namespace detail
 
 /// \brief Runs the planned cases, `jobs` at a time, each as `self sweep SWEEP -o DIR --case I --warm-from W
-/// --threads T` with its output in DIR/logs/<case>.log; prints a progress line with an ETA after each.
+/// --threads T` with its output in DIR/logs/<case>.log, a case whose source runs too (`--chain`) after
+/// that source ended; prints a progress line with an ETA after each.
 /// SIGINT/SIGTERM stop the children (SIGTERM: they end their solve and write no record, so their cases
 /// stay missing). Returns the number of cases that did not
 /// end with exit 0 or 1; -1 when interrupted.
-inline long run_local(const std::vector<Case>& cases, const std::vector<Planned>& plan, const std::string& dir,
+inline long run_local(const std::vector<Case>& cases, const std::vector<PlanEntry>& plan, const std::string& dir,
                       int jobs, int threads, bool quiet) {
   const std::string self = self_executable(), sweep_file = dir + "/sweep.json";
   std::filesystem::create_directories(dir + "/logs");
@@ -156,11 +156,18 @@ inline long run_local(const std::vector<Case>& cases, const std::vector<Planned>
   detail::g_stop = 0;
   std::map<pid_t, std::pair<std::size_t, std::chrono::steady_clock::time_point>> running;
   const auto t0 = std::chrono::steady_clock::now();
-  std::size_t next = 0, done = 0;
+  std::size_t started = 0, done = 0;
   long bad = 0, not_accepted = 0;
-  double busy = 0;  // seconds of finished cases
-  while ((next < plan.size() || !running.empty()) && !detail::g_stop) {
-    while (next < plan.size() && static_cast<int>(running.size()) < jobs && !detail::g_stop) {
+  double busy = 0;                          // seconds of finished cases
+  std::vector<int> state(cases.size(), 2);  // per case: 0 planned, 1 running, 2 ended (or not planned)
+  for (const auto& e : plan) state[e.index] = 0;
+  auto ready = [&](const PlanEntry& e) {
+    return state[e.index] == 0 && (!e.source_runs || state[static_cast<std::size_t>(e.source)] == 2);
+  };
+  while ((started < plan.size() || !running.empty()) && !detail::g_stop) {
+    for (std::size_t next = 0; next < plan.size() && static_cast<int>(running.size()) < jobs && !detail::g_stop;
+         ++next) {
+      if (!ready(plan[next])) continue;
       const Case& c = cases[plan[next].index];
       const std::vector<std::string> args = {self,
                                              "sweep",
@@ -170,11 +177,11 @@ inline long run_local(const std::vector<Case>& cases, const std::vector<Planned>
                                              "--case",
                                              std::to_string(c.index),
                                              "--warm-from",
-                                             plan[next].warm_from,
+                                             warm_from_arg(cases, plan[next]),
                                              "--threads",
                                              std::to_string(threads)};
       running[spawn_logged(args, dir + "/logs/" + c.name + ".log")] = {next, std::chrono::steady_clock::now()};
-      ++next;
+      state[c.index] = 1, ++started;
     }
     int st = 0;
     const pid_t pid = ::waitpid(-1, &st, 0);
@@ -184,6 +191,7 @@ inline long run_local(const std::vector<Case>& cases, const std::vector<Planned>
     const Case& c = cases[plan[it->second.first].index];
     const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second.second).count();
     running.erase(it);
+    state[c.index] = 2;
     const int code = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
     ++done, busy += took;
     if (code == 1) ++not_accepted;
@@ -238,6 +246,7 @@ inline std::string check_slurm(const SlurmOptions& o) {
 
 struct Submitted {
   std::string array_job, merge_job;
+  std::size_t tasks = 0;
 };
 
 /// The job id `sbatch --parsable` printed ("123" or "123;cluster").
@@ -250,29 +259,52 @@ inline std::string job_id(const std::string& out) {
   return id;
 }
 
-/// \brief Writes DIR/slurm/{sweep_array.sh, sweep_merge.sh}, submits the array (one planned case per task)
-/// and the merge job after it (afterany), records both in DIR/slurm/jobs.json. Throws std::runtime_error
-/// when sbatch refuses (its message is on stderr).
+/// The planned cases as array tasks: one case each, or with `--chain` one chain each (a case and the cases
+/// that wait for it, in order).
+inline std::vector<std::vector<const PlanEntry*>> array_tasks(const std::vector<PlanEntry>& plan) {
+  std::vector<std::vector<const PlanEntry*>> tasks;
+  std::map<long, std::size_t> task_of;  // case index -> its task
+  for (const auto& e : plan) {
+    std::size_t t = tasks.size();
+    if (e.source_runs) t = task_of.at(e.source);
+    else tasks.emplace_back();
+    tasks[t].push_back(&e);
+    task_of[static_cast<long>(e.index)] = t;
+  }
+  return tasks;
+}
+
+/// \brief Writes DIR/slurm/{sweep_array.sh, sweep_merge.sh}, submits the array (one task per entry of
+/// array_tasks: a case, or a chain of cases run in order) and the merge job after it (afterany), records
+/// both in DIR/slurm/jobs.json. Throws std::runtime_error when sbatch refuses (its message is on stderr).
 inline Submitted submit_slurm(const std::string& sbatch, const std::vector<Case>& cases,
-                              const std::vector<Planned>& plan, const std::string& folder, int threads,
+                              const std::vector<PlanEntry>& plan, const std::string& folder, int threads,
                               const SlurmOptions& o, bool figures, const std::string& heatmap) {
   const std::string self = self_executable();
   // The tasks run elsewhere, perhaps in another folder: every path in the scripts is absolute.
   const std::string dir = std::filesystem::absolute(folder).lexically_normal().string();
   std::filesystem::create_directories(dir + "/slurm");
   std::filesystem::create_directories(dir + "/logs");
-  std::string idx, warm;
-  for (const auto& p : plan) idx += " " + std::to_string(p.index), warm += " " + p.warm_from;
+  const auto tasks = array_tasks(plan);
+  std::string idx, warm;  // one word per task: its cases (and their sources) joined by ','
+  for (const auto& t : tasks) {
+    std::string i, w;
+    for (const auto* e : t)
+      i += (i.empty() ? "" : ",") + std::to_string(e->index), w += (w.empty() ? "" : ",") + warm_from_arg(cases, *e);
+    idx += " " + i, warm += " " + w;
+  }
   const std::string array_script = dir + "/slurm/sweep_array.sh", merge_script = dir + "/slurm/sweep_merge.sh";
   mcmotion::io::write_file_atomically(
       array_script,
-      "#!/bin/bash\n# One case of the sweep per array task (docs/sweeps.md), written by mcmotion-spt sweep --slurm.\n"
-      "CASES=(" +
+      "#!/bin/bash\n# The sweep's cases, one array task each (with --chain: a chain of cases, in order), written by\n"
+      "# mcmotion-spt sweep --slurm (docs/sweeps.md). A failed case does not stop its chain: the next starts\n"
+      "# from the guess.\nCASES=(" +
           idx.substr(1) + ")\nWARM=(" + warm.substr(1) +
-          ")\ni=${SLURM_ARRAY_TASK_ID:?run by sbatch --array}\n"
-          "exec " +
+          ")\ni=${SLURM_ARRAY_TASK_ID:?run by sbatch --array}\nIFS=, read -r -a cases <<< \"${CASES[$i]}\"\n"
+          "IFS=, read -r -a warm <<< \"${WARM[$i]}\"\nrc=0\nfor k in \"${!cases[@]}\"; do\n  " +
           shell_quote(self) + " sweep " + shell_quote(dir + "/sweep.json") + " -o " + shell_quote(dir) +
-          " --case \"${CASES[$i]}\" --warm-from \"${WARM[$i]}\" --threads " + std::to_string(threads) + "\n");
+          " --case \"${cases[$k]}\" --warm-from \"${warm[$k]}\" --threads " + std::to_string(threads) +
+          " || rc=$?\ndone\nexit $rc\n");
   mcmotion::io::write_file_atomically(
       merge_script, "#!/bin/bash\n# The sweep's summary and figures from whatever cases finished.\nexec " +
                         shell_quote(self) + " merge " + shell_quote(dir) + (figures ? "" : " --no-figures") +
@@ -282,16 +314,17 @@ inline Submitted submit_slurm(const std::string& sbatch, const std::vector<Case>
   if (!o.time.empty()) common.push_back("--time=" + o.time);
   if (!o.mem.empty()) common.push_back("--mem=" + o.mem);
   common.insert(common.end(), o.extra.begin(), o.extra.end());
-  std::vector<std::string> array = {
-      sbatch,
-      "--parsable",
-      "--job-name=" + o.job_name,
-      "--array=0-" + std::to_string(plan.size() - 1) + (o.max_parallel > 0 ? "%" + std::to_string(o.max_parallel) : ""),
-      "--cpus-per-task=" + std::to_string(threads),
-      "--output=" + dir + "/logs/slurm-%A_%a.out"};
+  std::vector<std::string> array = {sbatch,
+                                    "--parsable",
+                                    "--job-name=" + o.job_name,
+                                    "--array=0-" + std::to_string(tasks.size() - 1) +
+                                        (o.max_parallel > 0 ? "%" + std::to_string(o.max_parallel) : ""),
+                                    "--cpus-per-task=" + std::to_string(threads),
+                                    "--output=" + dir + "/logs/slurm-%A_%a.out"};
   array.insert(array.end(), common.begin(), common.end());
   array.push_back(array_script);
   Submitted s;
+  s.tasks = tasks.size();
   auto [out, rc] = run_capture(array);
   s.array_job = job_id(out);
   if (rc != 0 || s.array_job.empty())

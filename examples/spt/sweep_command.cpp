@@ -22,6 +22,9 @@ void add_commands(CLI::App& app, Command& cmd) {
                 "default: the nearest complete case along knee_torque");
   s->add_option("--max-cases", cmd.max_cases, "more cases than this need --yes")->capture_default_str();
   s->add_flag("--yes", cmd.yes, "run more than --max-cases cases");
+  s->add_flag("--chain", cmd.chain,
+              "run each subject group by decreasing knee torque, each case warm-started from the one before "
+              "(fewer cases at once: one per group)");
   s->add_flag("--rerun-failed", cmd.rerun_failed, "also run again the complete cases with a scenario not accepted");
   s->add_flag("--dry-run", cmd.dry_run, "list the cases and what would run; write nothing");
   s->add_flag("--no-figures", cmd.no_figures, "merge without drawing the figures");
@@ -96,12 +99,13 @@ int run_one(const Command& cmd, const Hooks& hooks, const Spec& spec, const std:
     if (source >= 0 && !passive.empty()) {
       const std::string file = case_folder(cmd.output, cases[source]) + "/" + passive + "_solution.json";
       std::error_code ec;
-      if (complete(cmd.output, cases[source]) && std::filesystem::exists(file, ec)) {
+      if (complete(cmd.output, cases[source]) && accepted_scenarios(cmd.output, cases[source]).count(passive) &&
+          std::filesystem::exists(file, ec)) {
         initial_for[passive] = file;
         warm = cases[source].name;
       } else if (!cmd.quiet) {
-        std::printf("%s: no solution of %s in case %s: %s starts as in a single study\n", c.name.c_str(),
-                    passive.c_str(), cases[source].name.c_str(), passive.c_str());
+        std::printf("%s: no accepted %s in case %s: %s starts as in a single study\n", c.name.c_str(), passive.c_str(),
+                    cases[source].name.c_str(), passive.c_str());
       }
     }
     if (!cmd.quiet)
@@ -209,25 +213,25 @@ int run_command(const Command& cmd, const Hooks& hooks) {
   }
   if (cmd.case_index) return run_one(cmd, hooks, spec, cases);
 
-  // Which cases run, and their warm starts: fixed now, from the cases complete now, so that the results do
-  // not depend on the order in which parallel cases finish.
+  // Which cases run, and their warm starts: fixed now (from the cases complete now and, with --chain, the
+  // cases of this run with a higher knee torque), so that the results do not depend on the order in which
+  // parallel cases finish.
   std::vector<bool> done(cases.size());
   for (std::size_t i = 0; i < cases.size(); ++i) done[i] = complete(cmd.output, cases[i], cmd.rerun_failed);
-  std::vector<Planned> plan;
-  for (const auto& c : cases) {
-    if (done[c.index]) continue;
-    const long w = warm_start_source(spec, cases, c.index, done, cmd.output);
-    plan.push_back({c.index, w >= 0 ? cases[w].name : std::string("-")});
-  }
-  std::printf("sweep %s: %zu cases, %zu complete, %zu to run (%s, %d threads per solve)\n", cmd.output.c_str(),
+  const std::vector<PlanEntry> plan = plan_cases(spec, cases, done, cmd.output, cmd.chain);
+  std::printf("sweep %s: %zu cases, %zu complete, %zu to run (%s, %d threads per solve%s)\n", cmd.output.c_str(),
               cases.size(), cases.size() - plan.size(), plan.size(),
-              cmd.slurm ? "Slurm array" : (std::to_string(cmd.jobs) + " at a time").c_str(), threads);
+              cmd.slurm ? "Slurm array" : (std::to_string(cmd.jobs) + " at a time").c_str(), threads,
+              cmd.chain ? ", chains by knee torque" : "");
   std::fflush(stdout);  // before the cases' lines, also into a file
   if (cmd.dry_run) {
     for (const auto& c : cases) {
-      const auto p = std::find_if(plan.begin(), plan.end(), [&](const Planned& q) { return q.index == c.index; });
-      std::printf("  %4zu %-40s %s%s\n", c.index, c.name.c_str(), p == plan.end() ? "complete" : "to run",
-                  p != plan.end() && p->warm_from != "-" ? (", warm start from " + p->warm_from).c_str() : "");
+      const auto p = std::find_if(plan.begin(), plan.end(), [&](const PlanEntry& q) { return q.index == c.index; });
+      std::string what = p == plan.end() ? "complete" : "to run";
+      if (p != plan.end() && p->source >= 0)
+        what += ", warm start from " + cases[static_cast<std::size_t>(p->source)].name +
+                (p->source_runs ? " (after it runs, if it is accepted)" : "");
+      std::printf("  %4zu %-40s %s\n", c.index, c.name.c_str(), what.c_str());
     }
     return 0;
   }
@@ -256,7 +260,7 @@ int run_command(const Command& cmd, const Hooks& hooks) {
       const Submitted s =
           submit_slurm(sbatch, cases, plan, cmd.output, threads, cmd.slurm_options, !cmd.no_figures, cmd.heatmap);
       std::printf("submitted: array job %s (%zu tasks), merge job %s (after it); logs in %s/logs/\n",
-                  s.array_job.c_str(), plan.size(), s.merge_job.c_str(), cmd.output.c_str());
+                  s.array_job.c_str(), s.tasks, s.merge_job.c_str(), cmd.output.c_str());
       return 0;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "mcmotion-spt: %s\n", e.what());

@@ -36,7 +36,8 @@ struct Command {
   std::optional<int> threads;
   std::optional<long> case_index;  ///< checked >= 0 (CLI11 would wrap -1 into a size_t)
   std::optional<std::string> warm_from;
-  bool slurm = false, yes = false, dry_run = false, rerun_failed = false, quiet = false, no_figures = false;
+  bool slurm = false, chain = false, yes = false, dry_run = false, rerun_failed = false, quiet = false,
+       no_figures = false;
   std::size_t max_cases = 500;
   SlurmOptions slurm_options;
   std::string merge_dir;

@@ -99,5 +99,32 @@ grep -q '"warm_start_from": "warm/cases/knee_torque-30/Sc5_solution.json"' warm/
 [ -n "$guess_cost" ] && [ -n "$warm_cost" ] && [ "$guess_cost" != "$warm_cost" ] ||
   fail "the first iterate is the guess's (cost $guess_cost vs $warm_cost)"
 echo "warm start: first cost $warm_cost (from the guess: $guess_cost)"
+
+# 6. --chain: one pass, each subject group by decreasing knee torque, each case from the one before.
+cat > chain.json <<'JSON'
+{"overrides": {"solver": {"max_iterations": 6, "stall_iterations": 2, "stall_relative_change": 10,
+                          "stall_violation": 1e9, "acceptable_violation": 1e9}},
+ "scenarios": ["Sc5"], "axes": {"subject.mass": [70, 80], "knee_torque": [30, 35, 40]}}
+JSON
+"$exe" sweep chain.json -o chain --chain --dry-run > chain_plan.txt 2>&1
+grep -q "mass-70__knee_torque-35 .*warm start from mass-70__knee_torque-40 (after it runs" chain_plan.txt &&
+  grep -q "mass-80__knee_torque-30 .*warm start from mass-80__knee_torque-35 (after it runs" chain_plan.txt ||
+  fail "chain plan: $(cat chain_plan.txt)"
+"$exe" sweep chain.json -o chain --chain --jobs 2 --threads 1 --no-figures > chain.txt 2>&1 || fail "chain: $(cat chain.txt)"
+cat chain.txt
+for m in 70 80; do
+  grep -q '"warm_start_from": null' "chain/cases/mass-${m}__knee_torque-40/case.json" &&
+    grep -q "\"warm_start_from\": \"mass-${m}__knee_torque-40\"" "chain/cases/mass-${m}__knee_torque-35/case.json" &&
+    grep -q "\"warm_start_from\": \"mass-${m}__knee_torque-35\"" "chain/cases/mass-${m}__knee_torque-30/case.json" ||
+    fail "chain records of mass $m"
+done
+# each case started after its source ended
+/usr/bin/python3 - <<'PY' || fail "a chained case started before its source ended"
+import json
+for m in (70, 80):
+    r = [json.load(open(f"chain/cases/mass-{m}__knee_torque-{t}/case.json")) for t in (40, 35, 30)]
+    assert r[0]["finished"] <= r[1]["started"] and r[1]["finished"] <= r[2]["started"], r
+print("chain: 40 -> 35 -> 30 N·m in order for each mass")
+PY
 [ -z "$(find . -name '*.tmp')" ] || fail "stray .tmp files: $(find . -name '*.tmp')"
 echo "PASS"

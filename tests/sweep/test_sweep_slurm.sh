@@ -66,6 +66,7 @@ def load(folder):
     s = json.load(open(f"{folder}/sweep_summary.json"))
     for e in s["cases"]:
         e.pop("solve_time")
+        e["warm_start_from"] = e["warm_start_from"].split("/cases/")[-1]  # the folders differ
     return s
 a, b = load(sys.argv[1]), load(sys.argv[2])
 if a != b:
@@ -74,9 +75,9 @@ if a != b:
             print("differ:", json.dumps(x), "\n   vs:", json.dumps(y))
     sys.exit(1)
 n = a["counts"]
-assert n["cases"] == 4 and n["complete"] == 4 and n["entries"] == 4, n
+assert n["cases"] == n["complete"] == n["entries"] == 4, n
 for e in a["cases"]:
-    assert e["iterations"] == 3 and e["peak_force_leading_hand"] > 0, e
+    assert e["iterations"] > 0 and e["peak_force_leading_hand"] > 0, e
 print(f"summaries equal: {len(a['cases'])} entries, e.g. {a['cases'][0]['name']}: "
       f"peak leading hand {a['cases'][0]['peak_force_leading_hand']:.6f} N")
 EOF
@@ -96,5 +97,23 @@ md5sum -c --quiet before.md5 || fail "a complete case ran again"
 [ -s "on_slurm/cases/$victim/case.json" ] || fail "$victim did not run again"
 grep -q "CASES=(2)" on_slurm/slurm/sweep_array.sh || fail "the array is not case 2 alone: $(cat on_slurm/slurm/sweep_array.sh)"
 same_summary local on_slurm || fail "the summary after the re-run differs"
+
+# --chain: one array task per subject group, its cases by decreasing knee torque, each warm-started from the
+# one before (a stall rule accepts after 2 iterations); equal to the local --chain run.
+cat > chain.json <<'JSON'
+{"overrides": {"solver": {"max_iterations": 6, "stall_iterations": 2, "stall_relative_change": 10,
+                          "stall_violation": 1e9, "acceptable_violation": 1e9}},
+ "scenarios": ["Sc5"], "axes": {"subject.mass": [70, 80], "knee_torque": [30, 40]}}
+JSON
+"$exe" sweep chain.json -o chain_local --chain --jobs 2 --threads 1 --no-figures > chain_local.txt 2>&1 ||
+  fail "local chain: $(cat chain_local.txt)"
+"$exe" sweep chain.json -o chain_slurm --chain --slurm --threads 1 --time 00:10:00 > submit.txt 2>&1 || fail "$(cat submit.txt)"
+cat submit.txt
+grep -q "submitted: array job [0-9]* (2 tasks)" submit.txt || fail "not one task per chain"
+ids=$(sed -n 's/.*array job \([0-9]*\) .*merge job \([0-9]*\) .*/\1,\2/p' submit.txt)
+wait_jobs "$ids" || fail "chain jobs $ids did not finish"
+grep -q '"warm_start_from": "mass-80__knee_torque-40"' chain_slurm/cases/mass-80__knee_torque-30/case.json ||
+  fail "the Slurm chain did not warm-start"
+same_summary chain_local chain_slurm || fail "the Slurm chain summary differs from the local one"
 [ -z "$(find . -name '*.tmp')" ] || fail "stray .tmp files: $(find . -name '*.tmp')"
 echo "PASS"
