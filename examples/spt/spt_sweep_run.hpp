@@ -164,10 +164,21 @@ inline long run_local(const std::vector<Case>& cases, const std::vector<PlanEntr
   auto ready = [&](const PlanEntry& e) {
     return state[e.index] == 0 && (!e.source_runs || state[static_cast<std::size_t>(e.source)] == 2);
   };
+  // Depth in its chain (0 without --chain): the shallowest ready case first, so that chains advance in
+  // turn and none is left to run alone at the end (3 chains of 6 on 2 slots: 9 rounds, not 12).
+  std::vector<std::size_t> depth(cases.size(), 0);
+  for (const auto& e : plan)
+    if (e.source_runs) depth[e.index] = depth[static_cast<std::size_t>(e.source)] + 1;
+  auto pick = [&]() -> long {
+    long best = -1;
+    for (std::size_t k = 0; k < plan.size(); ++k)
+      if (ready(plan[k]) && (best < 0 || depth[plan[k].index] < depth[plan[static_cast<std::size_t>(best)].index]))
+        best = static_cast<long>(k);
+    return best;
+  };
   while ((started < plan.size() || !running.empty()) && !detail::g_stop) {
-    for (std::size_t next = 0; next < plan.size() && static_cast<int>(running.size()) < jobs && !detail::g_stop;
-         ++next) {
-      if (!ready(plan[next])) continue;
+    for (long k; static_cast<int>(running.size()) < jobs && !detail::g_stop && (k = pick()) >= 0;) {
+      const std::size_t next = static_cast<std::size_t>(k);
       const Case& c = cases[plan[next].index];
       const std::vector<std::string> args = {self,
                                              "sweep",
