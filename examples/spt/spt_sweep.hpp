@@ -235,6 +235,15 @@ inline void set_labels(std::vector<Axis>& axes) {
   }
 }
 
+/// The passive-knee scenarios of `c` among `selected`, in the configuration's order.
+inline std::vector<std::string> passive_scenarios(const Config& c, const std::vector<std::string>& selected) {
+  std::vector<std::string> names;
+  for (const auto& sc : c.scenarios)
+    if (sc.knee_torque && std::find(selected.begin(), selected.end(), sc.name) != selected.end())
+      names.push_back(sc.name);
+  return names;
+}
+
 /// \brief Reads a sweep file's text (`source` names it in errors; `folder` resolves a relative "base"
 /// path). Checks everything that does not need the cases themselves; throws std::invalid_argument.
 inline Spec spec_from_text(const std::string& text, const std::string& source, const std::filesystem::path& folder) {
@@ -315,10 +324,7 @@ inline Spec spec_from_text(const std::string& text, const std::string& source, c
       a.key = it.key();
       const std::string where = "axes." + Config::printable(a.key);
       if (a.key == kKneeTorque) {
-        int passive = 0;
-        for (const auto& c : config.scenarios)
-          if (c.knee_torque && std::find(s.scenarios.begin(), s.scenarios.end(), c.name) != s.scenarios.end())
-            ++passive;
+        const std::size_t passive = passive_scenarios(config, s.scenarios).size();
         if (passive != 1)
           fail(source, where + " sets every passive-knee scenario's torque: run exactly one of them (now " +
                            std::to_string(passive) + "), with the healthy one if wanted");
@@ -518,10 +524,8 @@ inline std::set<std::string> accepted_scenarios(const std::string& dir, const Ca
 
 /// The scenario a warm start from another case applies to: the case's passive-knee scenario.
 inline std::string passive_scenario(const Spec& s, const Case& c) {
-  for (const auto& sc : c.config.scenarios)
-    if (sc.knee_torque && std::find(s.scenarios.begin(), s.scenarios.end(), sc.name) != s.scenarios.end())
-      return sc.name;
-  return {};
+  const auto names = passive_scenarios(c.config, s.scenarios);
+  return names.empty() ? std::string() : names.front();
 }
 
 /// The index of the knee_torque axis; axes.size() without one.
