@@ -1,4 +1,5 @@
-# libFuzzer harnesses (clang only), with ASan and UBSan: the URDF loader and the SPT configuration reader.
+# libFuzzer harnesses (clang only), with ASan and UBSan: the URDF loader, the SPT configuration reader,
+# the solution-file reader and the sweep-file reader.
 # Each gets two tests: replaying its committed corpus, and fuzzing for MCMOTION_FUZZ_SECONDS from it
 # (new inputs go to the build folder, never into the repository). docs/reliability.md: running longer.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -35,3 +36,7 @@ mcmotion_add_fuzzer(fuzz_urdf urdf)
 find_package(nlohmann_json 3 CONFIG REQUIRED)
 mcmotion_add_fuzzer(fuzz_spt_config spt_config ${PROJECT_SOURCE_DIR}/examples/spt)
 target_link_libraries(fuzz_spt_config PRIVATE nlohmann_json::nlohmann_json)
+mcmotion_add_fuzzer(fuzz_spt_solution spt_solution ${PROJECT_SOURCE_DIR}/examples/spt)
+target_link_libraries(fuzz_spt_solution PRIVATE nlohmann_json::nlohmann_json)
+mcmotion_add_fuzzer(fuzz_spt_sweep spt_sweep ${PROJECT_SOURCE_DIR}/examples/spt)
+target_link_libraries(fuzz_spt_sweep PRIVATE nlohmann_json::nlohmann_json)

@@ -2,8 +2,9 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # The core and parser tests the sanitizer job builds (scripts/sanitize.sh): ctest label "sanitize".
-set(mcmotion_sanitizer_tests test_spatial test_joints test_kinematics test_dynamics test_closed_forms test_model
-    test_urdf test_urdf_hostile test_human test_contact test_trajectory_basis test_trajectory_spline)
+set(mcmotion_sanitizer_tests test_spatial test_joints test_kinematics test_dynamics test_closed_forms test_model test_io
+    test_urdf test_urdf_hostile test_human test_contact test_trajectory_basis test_trajectory_spline test_nlp
+    test_hessian)
 
 # One executable per translation unit keeps the Jet instantiations spread out (2-core machine).
 function(mcmotion_add_test name)
@@ -19,7 +20,7 @@ function(mcmotion_add_test name)
 endfunction()
 
 foreach(t test_spatial test_joints test_dynamics test_dynamics_jet test_closed_forms test_kinematics
-          test_jet_derivatives test_rnea_derivatives test_urdf test_urdf_hostile test_model test_no_alloc
+          test_jet_derivatives test_rnea_derivatives test_urdf test_urdf_hostile test_model test_io test_no_alloc
           test_trajectory_basis test_trajectory_spline test_contact test_contact_jet test_human test_nlp test_row_layout test_posture test_taylor test_taylor_pipeline test_interval test_hessian)
   mcmotion_add_test(${t})
 endforeach()

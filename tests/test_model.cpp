@@ -112,36 +112,4 @@ TEST(Model, PositionLimitsCanBeReplacedPerCoordinate) {
   EXPECT_THROW(m.with_position_limits("tail", 0.0, 1.0), std::invalid_argument);
 }
 
-TEST(AtomicFile, WritesWholeFilesAndReportsFailures) {
-  const std::string path = testing::TempDir() + "mcmotion_atomic.txt";
-  io::write_file_atomically(path, "first\n");
-  io::write_file_atomically(path, "second\n");
-  std::ifstream in(path);
-  std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_EQ(s, "second\n");
-  EXPECT_FALSE(std::ifstream(path + ".tmp").good());  // no temporary left behind
-  EXPECT_THROW(io::write_file_atomically("/nonexistent_dir/x.txt", "x"), std::runtime_error);
-}
-
-// A full disk (the temporary file is a link to /dev/full): an error with the reason, the previous file
-// intact, and no partial .tmp left (issue 20: one was left behind).
-TEST(AtomicFile, FullDiskLeavesNoTemporaryAndKeepsThePreviousFile) {
-  if (!std::ofstream("/dev/full")) GTEST_SKIP() << "no /dev/full here";
-  const std::string path = testing::TempDir() + "mcmotion_full.txt";
-  io::write_file_atomically(path, "previous\n");
-  std::remove((path + ".tmp").c_str());
-  ASSERT_EQ(symlink("/dev/full", (path + ".tmp").c_str()), 0);
-  try {
-    io::write_file_atomically(path, std::string(1 << 20, 'x'));
-    ADD_FAILURE() << "no error on a full disk";
-  } catch (const std::runtime_error& e) {
-    EXPECT_PRED2(test::contains, e.what(), "No space left on device");
-    EXPECT_PRED2(test::contains, e.what(), path);
-  }
-  struct stat st;
-  EXPECT_NE(lstat((path + ".tmp").c_str(), &st), 0) << "the temporary is gone";
-  std::ifstream in(path);
-  std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_EQ(s, "previous\n");
-  std::remove(path.c_str());
-}
+// AtomicFile and the input readers: tests/test_io.cpp.

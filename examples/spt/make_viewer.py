@@ -12,10 +12,15 @@ the reason for bad input; nothing is written then. Needs only Python's standard 
 """
 import argparse
 import csv
+import io
 import json
 import math
 import os
+import stat
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from atomic_write import write_with  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 VIEWER_DIR = os.path.join(HERE, "viewer")
@@ -29,36 +34,56 @@ class InputError(Exception):
     pass
 
 
-def check_size(path):
+def read_bytes(path):
+    """The bytes of a regular file of at most MAX_BYTES: a FIFO, a device (/dev/zero reports size 0) or a
+    path with a NUL byte is refused before anything is read."""
     try:
-        size = os.path.getsize(path)
+        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))
+    except (OSError, ValueError) as e:  # ValueError: an embedded NUL byte
+        raise InputError("%s: cannot read (%s)" % (path, getattr(e, "strerror", None) or e))
+    try:
+        st = os.fstat(fd)
+        if not stat.S_ISREG(st.st_mode):
+            raise InputError("%s: not a regular file (a folder, device, FIFO or socket)" % path)
+        if st.st_size > MAX_BYTES:
+            raise InputError("%s: %d bytes, more than any results file (%d)" % (path, st.st_size, MAX_BYTES))
+        chunks, size = [], 0
+        while True:
+            b = os.read(fd, 1 << 20)
+            if not b:
+                break
+            size += len(b)
+            if size > MAX_BYTES:
+                raise InputError("%s: more than %d bytes, more than any results file" % (path, MAX_BYTES))
+            chunks.append(b)
+        return b"".join(chunks)
     except OSError as e:
         raise InputError("%s: cannot read (%s)" % (path, e.strerror))
-    if size > MAX_BYTES:
-        raise InputError("%s: %d bytes, more than any results file (%d)" % (path, size, MAX_BYTES))
+    finally:
+        os.close(fd)
+
+
+def parse_int(text):
+    """JSON integers: as int when they fit a double exactly, else as float (a 400-digit integer is inf,
+    then refused where a finite number is needed, instead of an OverflowError)."""
+    return int(text) if len(text) <= 15 else float(text)
 
 
 def read_json(path):
-    check_size(path)
+    raw = read_bytes(path)
     try:
-        with open(path, "rb") as f:
-            raw = f.read()
-    except OSError as e:
-        raise InputError("%s: cannot read (%s)" % (path, e.strerror))
-    try:
-        return json.loads(raw.decode("utf-8"), parse_constant=lambda c: float("nan"))
+        return json.loads(raw.decode("utf-8"), parse_constant=lambda c: float("nan"), parse_int=parse_int)
     except (UnicodeDecodeError, ValueError) as e:
         raise InputError("%s: not valid JSON (%s)" % (path, e))
+    except RecursionError:
+        raise InputError("%s: not valid JSON (nested too deeply)" % path)
 
 
 def read_csv(path, required):
     """Columns of a CSV of numbers (NaN allowed: an unsolved sample) as lists of floats."""
-    check_size(path)
+    raw = read_bytes(path)
     try:
-        with open(path, newline="", encoding="utf-8") as f:
-            rows = list(csv.reader(f))
-    except OSError as e:
-        raise InputError("%s: cannot read (%s)" % (path, e.strerror))
+        rows = list(csv.reader(io.StringIO(raw.decode("utf-8"), newline="")))
     except (UnicodeDecodeError, csv.Error) as e:
         raise InputError("%s: not a CSV file (%s)" % (path, e))
     if len(rows) < 3 or len(rows) > MAX_ROWS:
@@ -79,20 +104,75 @@ def read_csv(path, required):
     return cols
 
 
-def finite_increasing(path, t):
+def finite_increasing(path, t, column="time"):
     if any(not math.isfinite(v) for v in t) or any(b <= a for a, b in zip(t, t[1:])):
-        raise InputError("%s: column 'time' must be finite and increasing" % path)
+        raise InputError("%s: column '%s' must be finite and increasing" % (path, column))
+
+
+def number(v):
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
 
 
 def check_scene(path, scene):
+    """The scene's structure, every entry the page reads, with its type: a wrong one is refused here
+    instead of a page that breaks."""
     if not isinstance(scene, dict) or scene.get("format") != "mcmotion viewer scene 1":
         raise InputError("%s: not a viewer scene (key 'format' must be \"mcmotion viewer scene 1\")" % path)
     for key in ("landmarks", "segments", "contacts", "environment", "derived"):
         if key not in scene:
             raise InputError("%s: no key '%s'" % (path, key))
     bw = scene.get("body_weight")
-    if not isinstance(bw, (int, float)) or not math.isfinite(bw) or bw <= 0:
+    if not number(bw) or bw <= 0:
         raise InputError("%s: key 'body_weight' must be a positive number" % path)
+
+    def bad(where, what):
+        raise InputError("%s: %s must be %s" % (path, where, what))
+
+    def names(v, where):
+        if not isinstance(v, list) or not all(isinstance(x, str) for x in v):
+            bad(where, "a list of names")
+
+    def vector(v, where, n):
+        if not isinstance(v, list) or len(v) != n or not all(number(x) for x in v):
+            bad(where, "a list of %d finite numbers" % n)
+
+    names(scene["landmarks"], "'landmarks'")
+    if not isinstance(scene["derived"], dict):
+        bad("'derived'", "an object {name: [landmarks]}")
+    for k, v in scene["derived"].items():
+        names(v, "'derived.%s'" % k)
+        if not v:
+            bad("'derived.%s'" % k, "a non-empty list of names")
+    if not isinstance(scene["segments"], list):
+        bad("'segments'", "a list")
+    for i, seg in enumerate(scene["segments"]):
+        w = "'segments[%d]'" % i
+        if not isinstance(seg, dict) or not isinstance(seg.get("from"), str) or not isinstance(seg.get("to"), str):
+            bad(w, "an object with string 'from' and 'to'")
+        if not number(seg.get("radius")) or not 0 < seg["radius"] <= MAX_METRES:
+            bad(w + ".radius", "a positive number")
+    if not isinstance(scene["contacts"], list):
+        bad("'contacts'", "a list")
+    for i, c in enumerate(scene["contacts"]):
+        w = "'contacts[%d]'" % i
+        if not isinstance(c, dict) or not isinstance(c.get("name"), str):
+            bad(w, "an object with a string 'name'")
+        names(c.get("points"), w + ".points")
+        if not isinstance(c.get("color"), str):
+            bad(w + ".color", "a string")
+        if not number(c.get("mu")) or c["mu"] < 0:
+            bad(w + ".mu", "a number >= 0")
+    if not isinstance(scene["environment"], list):
+        bad("'environment'", "a list")
+    for i, e in enumerate(scene["environment"]):
+        w = "'environment[%d]'" % i
+        if not isinstance(e, dict) or not isinstance(e.get("name"), str) or not isinstance(e.get("type"), str):
+            bad(w, "an object with string 'name' and 'type'")
+        vector(e.get("position"), w + ".position", 3)
+        vector(e.get("quaternion"), w + ".quaternion", 4)
+        vector(e.get("size"), w + ".size", 3)
+        if not isinstance(e.get("color"), str):
+            bad(w + ".color", "a string")
 
 
 def json_value(v):
@@ -100,7 +180,10 @@ def json_value(v):
     if isinstance(v, bool) or v is None or isinstance(v, str):
         return v
     if isinstance(v, (int, float)):
-        return v if math.isfinite(v) else None
+        try:
+            return v if math.isfinite(v) else None
+        except OverflowError:
+            return None
     return str(v)
 
 
@@ -132,6 +215,9 @@ def motion(results, name, scene):
         if bad is not None:
             raise InputError("%s: column '%s': %r is not a position within %g m" % (sk_path, col, bad, MAX_METRES))
     finite_increasing(tr_path, tr["time"])
+    for p, col in ((sk_path, sk["percent"]), (tr_path, tr["percent"])):
+        if any(not (math.isfinite(v) and -1e-9 <= v <= 100 + 1e-9) for v in col):
+            raise InputError("%s: column 'percent' must hold finite values in [0, 100]" % p)
     # The force at each skeleton time: the trajectory row at the same time (the study writes one skeleton
     # row every (n_trajectory - 1) / (n_skeleton - 1) trajectory rows); linear in between otherwise.
     def at_skeleton_times(col):
@@ -202,17 +288,13 @@ def build(results, three_dir):
 
 
 def write_atomically(path, text):
-    tmp = path + ".tmp"
-    try:
+    def write(tmp):
         with open(tmp, "w", encoding="utf-8") as f:
             f.write(text)
-        os.replace(tmp, path)
-    except OSError as e:
-        try:
-            os.remove(tmp)
-        except OSError:
-            pass
-        raise InputError("%s: cannot write (%s)" % (path, e.strerror))
+    try:
+        write_with(path, write)
+    except (OSError, ValueError) as e:
+        raise InputError("%s: cannot write (%s)" % (path, getattr(e, "strerror", None) or e))
 
 
 def main(argv):

@@ -14,6 +14,9 @@ import json
 import os
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from atomic_write import write_with  # noqa: E402
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -28,9 +31,7 @@ def read_csv(path):
 
 
 def save_atomically(fig, path, **kw):
-    tmp = path + ".tmp.png"
-    fig.savefig(tmp, **kw)
-    os.replace(tmp, path)
+    write_with(path, lambda tmp: fig.savefig(tmp, format="png", **kw), suffix=".tmp.png")
 
 
 def label(sc):
@@ -155,9 +156,7 @@ def animate(results, sc, config):
 
     anim = animation.FuncAnimation(fig, frame, frames=range(0, n, max(1, (n - 1) // 50)), interval=80)
     out = os.path.join(results, sc["name"] + "_animation.gif")
-    tmp = out + ".tmp.gif"
-    anim.save(tmp, writer=animation.PillowWriter(fps=12))
-    os.replace(tmp, out)
+    write_with(out, lambda tmp: anim.save(tmp, writer=animation.PillowWriter(fps=12)), suffix=".tmp.gif")
     plt.close(fig)
 
 

@@ -16,6 +16,9 @@ import math
 import os
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from atomic_write import write_with  # noqa: E402
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -28,14 +31,10 @@ def fail(msg):
 
 
 def save_atomically(fig, path):
-    tmp = path + ".tmp.png"
     try:
-        fig.savefig(tmp, dpi=110)
-        os.replace(tmp, path)
+        write_with(path, lambda tmp: fig.savefig(tmp, dpi=110, format="png"), suffix=".tmp.png")
     finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-    plt.close(fig)
+        plt.close(fig)
 
 
 def number(v):

@@ -4,6 +4,7 @@
 // scenario list. Read from and written to JSON (nlohmann-json) through one table of keys (visit_keys);
 // unknown keys are errors, so a typo never silently falls back to a default.
 #include <mcmotion/human/human_model.hpp>
+#include <mcmotion/io/read_file.hpp>
 #include <mcmotion/nlp/paper_terms.hpp>
 #include <mcmotion/nlp/refine_options.hpp>
 #include <mcmotion/nlp/solve_result.hpp>
@@ -209,10 +210,26 @@ struct Config {
     need(retry_from_guess == "always" || retry_from_guess == "never" || retry_from_guess == "unless_infeasible",
          "solver.retry_from_guess must be \"always\", \"never\" or \"unless_infeasible\"");
     need(evaluation == "grid" || evaluation == "interval", "constraints.evaluation must be \"grid\" or \"interval\"");
+    const auto& terms = constraint_terms();
+    std::string known;
+    for (const auto& t : terms) known += (known.empty() ? "" : ", ") + t;
+    auto is_term = [&](const std::string& t) { return std::find(terms.begin(), terms.end(), t) != terms.end(); };
     for (const auto& t : interval_terms)
-      need(t == "torque_limit" || t == "contact_placement_band" || t == "friction" || t == "contact_placement",
-           "constraints.interval_terms: no constraint term called '" + t +
-               "' (torque_limit, contact_placement_band, friction, contact_placement)");
+      need(is_term(t), "constraints.interval_terms: no constraint term called '" + printable(t) + "' (" + known + ")");
+    for (const auto* m : {&refine.term_truncation_tolerance, &refine.term_focus_margin})
+      for (const auto& [k, v] : *m)
+        need(is_term(k), std::string("constraints.") +
+                             (m == &refine.term_focus_margin ? "term_focus_margin" : "term_truncation_tolerance") +
+                             ": no constraint term called '" + printable(k) + "' (" + known + ")");
+    for (const auto& [name, limit] : effort_override)
+      need(safe_key(name), "subject.effort_override: '" + printable(name) +
+                               "' is not a coordinate name (1 to 64 letters, digits, '_' or '-')");
+    auto option_names = [&](const auto& options) {
+      for (const auto& [k, v] : options)
+        need(safe_key(k), "solver.ipopt_options: '" + printable(k) +
+                              "' is not an Ipopt option name (1 to 64 letters, digits, '_' or '-')");
+    };
+    option_names(solver.string_options), option_names(solver.integer_options), option_names(solver.numeric_options);
     need(
         evaluation == "grid" || p.placement_band > 0 ||
             std::find(interval_terms.begin(), interval_terms.end(), "contact_placement_band") == interval_terms.end(),
@@ -240,6 +257,19 @@ struct Config {
     }
   }
 
+  /// The study's constraint terms (MotionProblem term names): what interval_terms and the term_* maps name.
+  static const std::vector<std::string>& constraint_terms() {
+    static const std::vector<std::string> t = {"torque_limit", "contact_placement_band", "friction",
+                                               "contact_placement"};
+    return t;
+  }
+  /// A key of an open map (Ipopt option, coordinate): 1 to 64 of [A-Za-z0-9_-]; it ends up in case
+  /// names, file names and scripts.
+  static bool safe_key(const std::string& n) {
+    return !n.empty() && n.size() <= 64 && std::all_of(n.begin(), n.end(), [](char c) {
+      return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+    });
+  }
   /// A name usable as a file-name prefix in any folder: no path separator, no "..", nothing hidden.
   static bool safe_file_name(const std::string& n) {
     if (n.empty() || n.size() > 64 || n.front() == '.' || n.front() == '-') return false;
@@ -514,16 +544,12 @@ inline nlohmann::json parse_json_text(const std::string& text, const std::string
   }
 }
 
-/// \brief The text of a file; `what` names it in the errors ("spt config", "solution").
-inline std::string read_text_file(const std::string& path, const std::string& what) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw std::invalid_argument(what + ": '" + path + "' is a folder");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument(what + ": cannot open '" + path + "'");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw std::invalid_argument(what + ": cannot read '" + path + "'");
-  return ss.str();
+/// \brief The text of a file; `what` names it in the errors ("spt config", "solution"). Only a regular
+/// file of at most `max_bytes` is read (io::read_regular_file): a FIFO, /dev/zero or a path with a NUL
+/// byte is refused before any read.
+inline std::string read_text_file(const std::string& path, const std::string& what,
+                                  std::int64_t max_bytes = mcmotion::io::kMaxInputBytes) {
+  return mcmotion::io::read_regular_file(path, what, max_bytes);
 }
 
 /// \brief Parses a JSON file strictly (parse_json_text); `what` names it in the errors.

@@ -11,6 +11,7 @@
 #include <mcmotion/nlp/solve_result.hpp>
 
 #include "spt_files.hpp"
+#include "spt_solution_file.hpp"
 #include "spt_problem.hpp"
 
 namespace spt {
@@ -293,20 +294,12 @@ inline nlohmann::json solution_json(const ScenarioProblem& sp, const Eigen::Vect
   return j;
 }
 
-/// X from a solution file written by solution_json, checked against the problem's size.
-inline Eigen::VectorXd read_solution(const std::string& path, const mcmotion::nlp::MotionProblem& p) {
-  const nlohmann::json j = read_json_file(path, "solution");
-  if (!j.is_object() || !j.contains("x") || !j.at("x").is_array())
-    throw std::invalid_argument("solution '" + path + "' has no array \"x\"");
-  std::vector<double> v;
-  try {
-    v = j.at("x").get<std::vector<double>>();
-  } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument("solution '" + path + "': \"x\" must hold numbers (" + e.what() + ")");
-  }
-  // A solution with one β per contact starts a problem whose β varies in time (constant β(t)).
+/// X of a solution file for problem `p`, checked against its size (a file with one β per contact also
+/// starts a problem whose β varies in time: constant β(t)). Throws std::invalid_argument.
+inline Eigen::VectorXd solution_x(const SolutionFile& f, const mcmotion::nlp::MotionProblem& p) {
+  const std::vector<double>& v = f.x;
   const int nc = p.distribution().n_contacts(), n_ctrl = p.beta_index(0), nbc = p.n_beta_control_points();
-  if (nbc > 1 && j.value("beta_control_points", 1) == 1 && static_cast<int>(v.size()) == n_ctrl + nc + 1) {
+  if (nbc > 1 && f.beta_control_points == 1 && static_cast<int>(v.size()) == n_ctrl + nc + 1) {
     Eigen::VectorXd x(p.n_variables());
     x.head(n_ctrl) = Eigen::Map<const Eigen::VectorXd>(v.data(), n_ctrl);
     for (int c = 0; c < nc; ++c) x.segment(p.beta_index(c), nbc).setConstant(v[n_ctrl + c]);
@@ -314,36 +307,43 @@ inline Eigen::VectorXd read_solution(const std::string& path, const mcmotion::nl
     return x;
   }
   if (static_cast<int>(v.size()) != p.n_variables())
-    throw std::invalid_argument("solution '" + path + "' has " + std::to_string(v.size()) + " variables, the problem " +
-                                std::to_string(p.n_variables()) + " (different spline or model settings)");
-  return Eigen::Map<const Eigen::VectorXd>(v.data(), v.size());
+    throw std::invalid_argument("solution '" + Config::printable(f.path) + "' has " + std::to_string(v.size()) +
+                                " variables, the problem " + std::to_string(p.n_variables()) +
+                                " (different spline or model settings)");
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
 
-/// The multipliers of a solution file (solution_json with its solve) for X = `x`: false when the file has
-/// none or they belong to another number of variables; a malformed "multipliers" entry throws.
+/// X from a solution file written by solution_json, checked against the problem's size.
+inline Eigen::VectorXd read_solution(const std::string& path, const mcmotion::nlp::MotionProblem& p) {
+  return solution_x(read_solution_file(path), p);
+}
+
+/// \brief Checks a start X against the problem's variable bounds: the duration must lie within its
+/// bounds (std::invalid_argument naming the file); any other entry outside is clipped into them.
+/// \return the number of entries clipped
+inline int bound_start(const mcmotion::nlp::MotionProblem& p, Eigen::VectorXd& x, const std::string& path) {
+  Eigen::VectorXd lo, hi;
+  p.variable_bounds(lo, hi);
+  const int t = p.duration_index();
+  if (!(x[t] >= lo[t] && x[t] <= hi[t])) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "the duration T = %.17g s is outside its bounds [%g, %g] s", x[t], lo[t], hi[t]);
+    throw std::invalid_argument("solution '" + Config::printable(path) + "': " + buf +
+                                " (spline.duration_min / duration_max)");
+  }
+  int clipped = 0;
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    const double c = std::min(std::max(x[i], lo[i]), hi[i]);
+    clipped += c != x[i];
+    x[i] = c;
+  }
+  return clipped;
+}
+
+/// The multipliers of a solution file (solution_json with its solve) for X = `x` (solution_multipliers).
 inline bool read_multipliers(const std::string& path, const Eigen::VectorXd& x, mcmotion::nlp::SolveResult& out,
                              std::vector<std::string>& row_keys) {
-  const nlohmann::json j = read_json_file(path, "solution");
-  if (!j.is_object() || !j.contains("multipliers")) return false;
-  std::vector<double> zl, zu, lambda;
-  try {
-    const auto& m = j.at("multipliers");
-    zl = m.at("z_lower").get<std::vector<double>>();
-    zu = m.at("z_upper").get<std::vector<double>>();
-    lambda = m.at("lambda").get<std::vector<double>>();
-    row_keys = m.at("row_keys").get<std::vector<std::string>>();
-  } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument("solution '" + path + "': malformed \"multipliers\" (" + e.what() + ")");
-  }
-  if (lambda.size() != row_keys.size())
-    throw std::invalid_argument("solution '" + path + "': \"lambda\" and \"row_keys\" differ in size");
-  if (zl.size() != static_cast<std::size_t>(x.size()) || zu.size() != zl.size()) return false;
-  out = mcmotion::nlp::SolveResult{};
-  out.x = x;
-  out.z_lower = Eigen::Map<const Eigen::VectorXd>(zl.data(), static_cast<Eigen::Index>(zl.size()));
-  out.z_upper = Eigen::Map<const Eigen::VectorXd>(zu.data(), static_cast<Eigen::Index>(zu.size()));
-  out.lambda = Eigen::Map<const Eigen::VectorXd>(lambda.data(), static_cast<Eigen::Index>(lambda.size()));
-  return true;
+  return solution_multipliers(read_solution_file(path), x, out, row_keys);
 }
 
 inline std::string study_csv(const std::vector<ScenarioResult>& results) {
@@ -354,7 +354,7 @@ inline std::string study_csv(const std::vector<ScenarioResult>& results) {
         "violation,"
         "friction_violation,whole_motion_excess,knee_torque_error,iterations,solve_time\n";
   for (const auto& r : results) {
-    os << r.name << ',' << (r.knee_torque ? std::to_string(*r.knee_torque) : "") << ',' << r.duration << ','
+    os << csv_quoted(r.name) << ',' << (r.knee_torque ? std::to_string(*r.knee_torque) : "") << ',' << r.duration << ','
        << r.peak_leading << ',' << r.peak_trailing << ','
        << (r.body_weight > 0 ? 100 * r.peak_leading / r.body_weight : 0) << ','
        << (r.body_weight > 0 ? 100 * r.peak_trailing / r.body_weight : 0) << ',' << r.cost << ',' << cost_torque(r)

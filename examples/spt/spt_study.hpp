@@ -58,24 +58,37 @@ struct StartPoint {
 /// the nearest knee torque (healthy with healthy), else the initial guess. With `warm_start_multipliers`,
 /// the source's multipliers are carried row by row (the healthy case has knee torque-limit rows the
 /// passive cases do not).
+/// The solution files of a run (--initial, a sweep's warm starts) by path, read and checked once (check_run).
+using StartFiles = std::map<std::string, SolutionFile>;
+
 inline StartPoint choose_start(const Config& cfg, const Scenario& sc, const RunOptions& opt, ScenarioProblem& sp,
-                               const std::map<std::string, Solved>& solved, const std::vector<Scenario>& all) {
+                               const std::map<std::string, Solved>& solved, const std::vector<Scenario>& all,
+                               const StartFiles& files) {
   mcmotion::nlp::MotionProblem& p = *sp.problem;
   StartPoint start;
   const Solved* source = nullptr;
   Solved from_file;
+  auto file = [&](const std::string& path) -> const SolutionFile& {
+    const auto it = files.find(path);
+    if (it == files.end()) throw std::logic_error("solution '" + path + "' was not read by check_run");
+    return it->second;
+  };
+  auto take = [&](const SolutionFile& f) {
+    start.x = solution_x(f, p);
+    const int clipped = bound_start(p, start.x, f.path);
+    if (clipped && !opt.quiet)
+      std::printf("  %s: %d values of '%s' clipped into their bounds\n", sc.name.c_str(), clipped, f.path.c_str());
+    start.from = f.path;
+    if (solution_multipliers(f, start.x, from_file.result, from_file.row_keys)) source = &from_file;
+  };
   const auto given = opt.initial_for.find(sc.name);
   if (!opt.initial.empty()) {
-    start.x = read_solution(opt.initial, p);
-    start.from = opt.initial;
-    if (read_multipliers(opt.initial, start.x, from_file.result, from_file.row_keys)) source = &from_file;
+    take(file(opt.initial));
   } else if (given != opt.initial_for.end()) {
     try {
-      start.x = read_solution(given->second, p);
-      start.from = given->second;
-      if (read_multipliers(given->second, start.x, from_file.result, from_file.row_keys)) source = &from_file;
-    } catch (const std::invalid_argument&) {  // another problem size: start as without it
-      start.x.resize(0);
+      take(file(given->second));
+    } catch (const std::invalid_argument&) {  // another problem size or bounds: start as without it
+      start.x.resize(0), source = nullptr;
     }
   }
   if (start.x.size() == 0 && cfg.warm_start) {
@@ -192,7 +205,7 @@ inline void write_scenario_files(const std::string& folder, const Scenario& sc, 
 /// Solves one scenario; every failure ends up in the result (status), never as an exception.
 inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const RunOptions& opt,
                                    const EndPostures* ends, std::map<std::string, Solved>& solved,
-                                   const std::vector<Scenario>& all) {
+                                   const std::vector<Scenario>& all, const StartFiles& files = {}) {
   ScenarioResult r;
   r.name = sc.name;
   r.knee_torque = sc.knee_torque;
@@ -200,7 +213,7 @@ inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const 
   try {
     auto sp = build_scenario(cfg, sc, ends);
     r.back_shift = sp->ends.back_shift;
-    const StartPoint start = choose_start(cfg, sc, opt, *sp, solved, all);
+    const StartPoint start = choose_start(cfg, sc, opt, *sp, solved, all, files);
     const mcmotion::nlp::SolveResult sr = solve_with_retries(cfg, sc, opt, *sp, start, r);
     r.solve_time = seconds_since(t0);
     if (r.success)
@@ -281,9 +294,11 @@ inline void check_config(const Config& c, const std::string& source) {
 }
 
 /// \brief Every check of the run's inputs, before anything is written: the configuration (check_config),
-/// the scenarios chosen, the output folder (a folder or nothing yet) and the --initial file (JSON with an
-/// array "x"). Throws std::invalid_argument.
-inline void check_run(const Config& cfg, const std::vector<Scenario>& scenarios, const RunOptions& opt) {
+/// the scenarios chosen, the output folder (a folder or nothing yet) and the solution files (--initial and
+/// the sweep's starts: read_solution_file; --initial also sized against the problem, its duration within
+/// its bounds). Throws std::invalid_argument.
+/// \return the solution files, read once (run_study starts from them)
+inline StartFiles check_run(const Config& cfg, const std::vector<Scenario>& scenarios, const RunOptions& opt) {
   check_config(cfg);
   if (scenarios.empty()) throw std::invalid_argument("no scenario to run");
   for (const auto& s : scenarios)
@@ -291,36 +306,46 @@ inline void check_run(const Config& cfg, const std::vector<Scenario>& scenarios,
       throw std::invalid_argument("scenario '" + Config::printable(s.name) + "' is not in the configuration");
   if (opt.write_files) {
     if (opt.output.empty()) throw std::invalid_argument("the output folder name is empty");
+    mcmotion::io::check_path(opt.output, "output");
     std::error_code ec;
     if (std::filesystem::exists(opt.output, ec) && !std::filesystem::is_directory(opt.output, ec))
       throw std::invalid_argument("output '" + Config::printable(opt.output) + "' exists and is not a folder");
   }
   if (opt.progress_every < 1) throw std::invalid_argument("--progress-every must be >= 1");
-  std::vector<std::string> files;
-  if (!opt.initial.empty()) files.push_back(opt.initial);
+  StartFiles files;
+  if (!opt.initial.empty()) files.emplace(opt.initial, read_solution_file(opt.initial));
   for (const auto& [name, file] : opt.initial_for) {
     if (std::none_of(scenarios.begin(), scenarios.end(), [&](const Scenario& s) { return s.name == name; }))
       throw std::invalid_argument("a start is given for scenario '" + Config::printable(name) +
                                   "', which does not run");
-    files.push_back(file);
+    if (!files.count(file)) files.emplace(file, read_solution_file(file));
   }
-  for (const auto& f : files) {
-    const nlohmann::json j = read_json_file(f, "solution");
-    if (!j.is_object() || !j.contains("x") || !j.at("x").is_array())
-      throw std::invalid_argument("solution '" + Config::printable(f) + "' has no array \"x\"");
+  if (!opt.initial.empty()) {
+    // Every scenario's problem has the same variables; its layout does not depend on the end postures.
+    const EndPostures unused{};
+    const auto sp = build_scenario(cfg, scenarios.front(), &unused);
+    Eigen::VectorXd x = solution_x(files.at(opt.initial), *sp->problem);
+    bound_start(*sp->problem, x, opt.initial);
   }
+  return files;
 }
 
 /// Runs `scenarios` (in order) and writes the study summary; returns the results. Bad input throws
-/// std::invalid_argument before anything is written (check_run); a folder or configuration record that
+/// std::invalid_argument before anything is written (check_run), and so does an output folder that
+/// another study is writing into (its .study.lock is held); a folder or configuration record that
 /// cannot be written throws std::runtime_error before any solve; a scenario's outputs that cannot be
 /// written are in its status; the study summaries that cannot be written are in `write_errors` (without
 /// it, the first such failure throws after both were tried).
 inline std::vector<ScenarioResult> run_study(const Config& cfg, const std::vector<Scenario>& scenarios,
                                              const RunOptions& opt, std::vector<std::string>* write_errors = nullptr) {
-  check_run(cfg, scenarios, opt);
+  const StartFiles files = check_run(cfg, scenarios, opt);
+  std::optional<FileLock> lock;  // one study at a time in a folder: two would mix their files
   if (opt.write_files) {
     std::filesystem::create_directories(opt.output);
+    lock.emplace(opt.output + "/.study.lock", false);
+    if (!lock->locked())
+      throw std::invalid_argument("output '" + Config::printable(opt.output) +
+                                  "': another study is writing into this folder (it holds .study.lock)");
     write_json(opt.output + "/config_used.json", config_to_json(cfg));
     // The subject, for other tools: URDF, MJCF with the scene (MuJoCo), what the viewer draws.
     const auto human = build_human(cfg);
@@ -364,7 +389,7 @@ inline std::vector<ScenarioResult> run_study(const Config& cfg, const std::vecto
     } else if (!ends) {
       r.name = sc.name, r.knee_torque = sc.knee_torque, r.status = "error: " + ends_error;
     } else {
-      r = run_scenario(cfg, sc, opt, &*ends, solved, scenarios);
+      r = run_scenario(cfg, sc, opt, &*ends, solved, scenarios, files);
     }
     if (!opt.quiet)
       std::printf("  -> %s, %d iterations, %.1f s, peak hand forces %.1f / %.1f N\n", r.status.c_str(), r.iterations,

@@ -4,9 +4,11 @@
 // warm-start source of a case and the merged summary. No solver here: running a case is the study's
 // (spt_study.hpp), running many is spt_sweep_run.hpp.
 #include <cmath>
+#include <climits>
 #include <cstdint>
 #include <ctime>
 #include <filesystem>
+#include <unordered_map>
 
 #include "spt_config.hpp"
 #include "spt_files.hpp"
@@ -164,17 +166,47 @@ inline std::string config_hash(const Config& c, const std::vector<std::string>& 
   return fnv1a_hex(text);
 }
 
+/// A value in a form where values that mean the same are equal: numbers of equal value (0, -0.0 and 0.0;
+/// 1 and 1.0) print alike, recursively in arrays and objects.
+inline std::string canonical(const json& v) {
+  if (v.is_number()) {
+    if (v.is_number_integer()) return v.is_number_unsigned() ? std::to_string(v.get<std::uint64_t>())
+                                                             : std::to_string(v.get<std::int64_t>());
+    const double x = v.get<double>();
+    if (x == 0) return "0";
+    if (x == std::floor(x) && std::abs(x) < 9.2e18) return std::to_string(static_cast<std::int64_t>(x));
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.17g", x);
+    return buf;
+  }
+  if (v.is_array()) {
+    std::string s = "[";
+    for (const auto& x : v) s += canonical(x) + ",";
+    return s + "]";
+  }
+  if (v.is_object()) {
+    std::string s = "{";
+    for (auto it = v.begin(); it != v.end(); ++it) s += json(it.key()).dump() + ":" + canonical(it.value()) + ",";
+    return s + "}";
+  }
+  return v.dump();
+}
+
 /// An axis's values: a non-empty array, or {"from", "to", "step"} (to included; integers when from and
-/// step are integers).
+/// step are integers, computed with checked 64-bit arithmetic). Two values that mean the same (0 and -0.0)
+/// are refused: they would solve one case twice.
 inline std::vector<json> axis_values(const json& a, const std::string& where, const std::string& source) {
   if (a.is_array()) {
     if (a.empty()) fail(source, where + " is empty: give at least one value");
     if (a.size() > kMaxCases) fail(source, where + " has " + std::to_string(a.size()) + " values (at most 100000)");
     std::vector<json> v(a.begin(), a.end());
-    std::set<std::string> seen;
-    for (const auto& x : v)
-      if (!seen.insert(x.dump()).second)
-        fail(source, where + " lists " + x.dump() + " twice (two cases would have the same name)");
+    std::map<std::string, std::size_t> seen;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const auto [it, fresh] = seen.emplace(canonical(v[i]), i);
+      if (!fresh)
+        fail(source, where + " lists " + v[it->second].dump() + " and " + v[i].dump() +
+                         ", which mean the same (one case would run twice)");
+    }
     return v;
   }
   if (!a.is_object()) fail(source, where + " must be an array of values or {\"from\", \"to\", \"step\"}");
@@ -188,6 +220,8 @@ inline std::vector<json> axis_values(const json& a, const std::string& where, co
     const json& x = a.at(names[k]);
     if (!x.is_number() || !std::isfinite(x.get<double>()))
       fail(source, where + "." + names[k] + " must be a finite number, not " + x.dump());
+    if (x.is_number_unsigned() && x.get<std::uint64_t>() > static_cast<std::uint64_t>(INT64_MAX))
+      fail(source, where + "." + names[k] + " " + x.dump() + " is outside the 64-bit integer range");
     r[k] = x.get<double>();
   }
   const double from = r[0], to = r[1], step = r[2];
@@ -201,9 +235,14 @@ inline std::vector<json> axis_values(const json& a, const std::string& where, co
                      " by " + a.at("step").dump() + ")");
   const bool integers = a.at("from").is_number_integer() && a.at("step").is_number_integer();
   std::vector<json> v;
-  for (long k = 0; k <= static_cast<long>(n); ++k) {
+  for (std::int64_t k = 0; k <= static_cast<std::int64_t>(n); ++k) {
     if (integers) {
-      v.emplace_back(a.at("from").get<std::int64_t>() + k * a.at("step").get<std::int64_t>());
+      std::int64_t offset = 0, value = 0;
+      if (__builtin_mul_overflow(k, a.at("step").get<std::int64_t>(), &offset) ||
+          __builtin_add_overflow(a.at("from").get<std::int64_t>(), offset, &value))
+        fail(source, where + ": from " + a.at("from").dump() + " by " + a.at("step").dump() +
+                         " leaves the 64-bit integer range");
+      v.emplace_back(value);
     } else {  // 12 significant digits: 0.1 * 3 is 0.3, as the file means
       char buf[40];
       std::snprintf(buf, sizeof buf, "%.12g", from + static_cast<double>(k) * step);
@@ -211,6 +250,18 @@ inline std::vector<json> axis_values(const json& a, const std::string& where, co
     }
   }
   return v;
+}
+
+/// Refuses two axes of which one sets a part of the other ("subject" and "subject.mass"; a "position"
+/// array and its element "position.2"): the later would silently override the earlier.
+inline void check_overlap(const std::vector<Axis>& axes, const std::string& source) {
+  for (std::size_t i = 0; i < axes.size(); ++i)
+    for (std::size_t k = 0; k < axes.size(); ++k) {
+      const std::string &a = axes[i].key, &b = axes[k].key;
+      if (i != k && b.size() > a.size() && b.compare(0, a.size(), a) == 0 && b[a.size()] == '.')
+        fail(source, "axes." + Config::printable(a) + " and axes." + Config::printable(b) +
+                         " overlap (the second sets a part of the first): sweep one of them");
+    }
 }
 
 /// The label of each axis in case names: the shortest dotted suffix of its key that is not a bare index
@@ -228,7 +279,7 @@ inline void set_labels(std::vector<Axis>& axes) {
         return &o != &a && (o.key == label || suffix);
       });
       if (!shared || take == parts.size()) {
-        a.label = label;
+        a.label = name_part(json(label));  // file-safe as the values (the keys are checked too)
         break;
       }
     }
@@ -346,6 +397,7 @@ inline Spec spec_from_text(const std::string& text, const std::string& source, c
       s.axes.push_back(std::move(a));
     }
   }
+  check_overlap(s.axes, source);
   if (s.zip)
     for (const auto& a : s.axes)
       if (a.values.size() != s.axes.front().values.size())
@@ -411,36 +463,51 @@ inline std::string describe_values(const Spec& s, const std::vector<json>& value
   return d;
 }
 
-/// \brief Every case, each configuration read and validated (Config::validate); throws
-/// std::invalid_argument naming the case, its values and the reason. Names are checked unique and
-/// file-safe; more than `max_cases` cases is an error unless `allow_more` (never above kMaxCases).
-inline std::vector<Case> expand(const Spec& s, std::size_t max_cases, bool allow_more) {
+/// \brief Every case's index, values and name, without its configuration (build_case). Throws
+/// std::invalid_argument for too many cases, a name too long or two cases of one name.
+inline std::vector<Case> case_names(const Spec& s, std::size_t max_cases, bool allow_more) {
   const std::size_t n = case_count(s);
   if (n > kMaxCases) fail(s.source, "more than 100000 cases: split the sweep");
   if (n > max_cases && !allow_more)
     fail(s.source, std::to_string(n) + " cases, more than --max-cases " + std::to_string(max_cases) +
                        ": pass --yes to run them all");
   std::vector<Case> cases(n);
-  std::map<std::string, std::size_t> names;
+  std::unordered_map<std::string, std::size_t> names;
+  names.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
     Case& c = cases[i];
     c.index = i;
     c.values = case_values(s, i);
     c.name = case_name(s, c.values);
-    const std::string what = "case " + std::to_string(i) + " (" + describe_values(s, c.values) + ")";
     if (c.name.size() > kMaxNameLength)
-      fail(s.source, what + ": its name '" + c.name + "' is longer than 128 characters (shorter values or keys)");
+      fail(s.source, "case " + std::to_string(i) + " (" + describe_values(s, c.values) + "): its name '" + c.name +
+                         "' is longer than 128 characters (shorter values or keys)");
     const auto [it, fresh] = names.emplace(c.name, i);
     if (!fresh)
       fail(s.source, "duplicate case name '" + c.name + "': case " + std::to_string(it->second) + " (" +
-                         describe_values(s, cases[it->second].values) + ") and " + what);
-    try {
-      c.config = config_from_json(case_config_json(s, c.values));
-    } catch (const std::exception& e) {
-      fail(s.source, what + ": " + strip_prefix(e.what(), "spt config: "));
-    }
-    c.hash = config_hash(c.config, s.scenarios);
+                         describe_values(s, cases[it->second].values) + ") and case " + std::to_string(i) + " (" +
+                         describe_values(s, c.values) + ")");
   }
+  return cases;
+}
+
+/// \brief The case's configuration, read and validated (Config::validate), and its hash; throws
+/// std::invalid_argument naming the case, its values and the reason.
+inline void build_case(const Spec& s, Case& c) {
+  try {
+    c.config = config_from_json(case_config_json(s, c.values));
+  } catch (const std::exception& e) {
+    fail(s.source, "case " + std::to_string(c.index) + " (" + describe_values(s, c.values) +
+                       "): " + strip_prefix(e.what(), "spt config: "));
+  }
+  c.hash = config_hash(c.config, s.scenarios);
+}
+
+/// \brief Every case, each configuration read and validated (case_names, then build_case for each); more
+/// than `max_cases` cases is an error unless `allow_more` (never above kMaxCases).
+inline std::vector<Case> expand(const Spec& s, std::size_t max_cases, bool allow_more) {
+  std::vector<Case> cases = case_names(s, max_cases, allow_more);
+  for (auto& c : cases) build_case(s, c);
   return cases;
 }
 
@@ -468,11 +535,27 @@ inline std::string record_path(const std::string& dir, const Case& c) { return c
 struct Record {
   bool exists = false;
   bool readable = false;
+  std::string error;  ///< why it is not readable
   json data;
   std::string hash;
   int exit_code = -1;
 };
 
+/// Throws std::invalid_argument unless `j` has `key` of the type `is` checks (or null when `null_ok`);
+/// absent keys pass unless `required`.
+inline void need_type(const json& j, const char* key, bool (json::*is)() const noexcept, const char* type,
+                      bool required, bool null_ok = false) {
+  if (!j.contains(key)) {
+    if (required) throw std::invalid_argument(std::string("no \"") + key + "\"");
+    return;
+  }
+  const json& v = j.at(key);
+  if (!(v.*is)() && !(null_ok && v.is_null()))
+    throw std::invalid_argument(std::string("\"") + key + "\" must be " + type + ", not " + v.dump().substr(0, 40));
+}
+
+/// A case's record, its types checked: a record that is truncated, foreign or of the wrong types is
+/// unreadable (`error` says why) and the case runs again; nothing here throws.
 inline Record read_record(const std::string& dir, const Case& c) {
   Record r;
   std::error_code ec;
@@ -480,10 +563,20 @@ inline Record read_record(const std::string& dir, const Case& c) {
   r.exists = true;
   try {
     r.data = read_json_file(record_path(dir, c), "case record");
+    if (!r.data.is_object()) throw std::invalid_argument("not a JSON object");
+    need_type(r.data, "config_hash", &json::is_string, "a string", true);
+    need_type(r.data, "exit_code", &json::is_number_integer, "an integer", true);
+    need_type(r.data, "status", &json::is_string, "a string", false);
+    need_type(r.data, "warm_start_from", &json::is_string, "a string", false, true);
+    need_type(r.data, "scenarios", &json::is_array, "an array", false);
+    const json& code = r.data.at("exit_code");
+    if (code.is_number_unsigned() ? code.get<std::uint64_t>() > 255 : std::abs(code.get<std::int64_t>()) > 255)
+      throw std::invalid_argument("\"exit_code\" " + code.dump() + " is not an exit code");
     r.hash = r.data.at("config_hash").get<std::string>();
-    r.exit_code = r.data.at("exit_code").get<int>();
+    r.exit_code = static_cast<int>(code.get<std::int64_t>());
     r.readable = true;
-  } catch (const std::exception&) {  // a truncated or foreign file: the case runs again
+  } catch (const std::exception& e) {
+    r.error = e.what();
   }
   return r;
 }
@@ -517,7 +610,8 @@ inline std::set<std::string> accepted_scenarios(const std::string& dir, const Ca
     const json st = read_json_file(case_folder(dir, c) + "/study_summary.json", "study summary");
     for (const auto& e : st.at("scenarios"))
       if (e.at("success").get<bool>()) ok.insert(e.at("name").get<std::string>());
-  } catch (const std::exception&) {
+  } catch (const std::exception&) {  // an unreadable summary accepts nothing
+    ok.clear();
   }
   return ok;
 }

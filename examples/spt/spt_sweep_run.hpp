@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/file.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -17,29 +18,6 @@ extern char** environ;
 
 namespace spt {
 namespace sweep {
-
-/// An exclusive lock on a file (flock, released when the descriptor closes, also when the process dies).
-class FileLock {
- public:
-  /// Locks `path` (created if needed); `wait` false: returns unlocked when another process holds it.
-  FileLock(const std::string& path, bool wait) {
-    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw std::runtime_error("cannot open the lock file '" + path + "': " + std::strerror(errno));
-    if (::flock(fd_, LOCK_EX | (wait ? 0 : LOCK_NB)) != 0) {
-      ::close(fd_);
-      fd_ = -1;
-    }
-  }
-  ~FileLock() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-  FileLock(const FileLock&) = delete;
-  FileLock& operator=(const FileLock&) = delete;
-  bool locked() const { return fd_ >= 0; }
-
- private:
-  int fd_ = -1;
-};
 
 /// This program's own file (what children and Slurm tasks run).
 inline std::string self_executable() {
@@ -71,17 +49,42 @@ inline std::string shell_quote(const std::string& s) {
   return out + "'";
 }
 
-/// Starts `args` with stdout and stderr into `log` (truncated); returns the child's pid.
+/// The environment variable that tells a `--case` process the pid of the sweep runner that started it:
+/// the case then asks for SIGTERM when that parent dies (kill -9 of the runner stops its cases too).
+inline const char* kParentVariable = "MCMOTION_SWEEP_PARENT";
+
+/// \brief In a `--case` process started by run_local: SIGTERM when the runner dies (prctl
+/// PR_SET_PDEATHSIG). Returns false when the runner is already gone (the case must not start).
+inline bool follow_parent() {
+  const char* v = std::getenv(kParentVariable);
+  if (!v) return true;
+  const long parent = std::strtol(v, nullptr, 10);
+  ::unsetenv(kParentVariable);  // not for the case's own children
+  ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+  return ::getppid() == static_cast<pid_t>(parent);  // it died before prctl: no signal will come
+}
+
+/// Starts `args` with stdout and stderr into `log` (truncated), its environment this process's plus
+/// kParentVariable; returns the child's pid.
 inline pid_t spawn_logged(const std::vector<std::string>& args, const std::string& log) {
   std::vector<char*> argv;
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
+  std::vector<std::string> env_text;
+  for (char** e = environ; *e; ++e)
+    if (std::strncmp(*e, kParentVariable, std::strlen(kParentVariable)) != 0 ||
+        (*e)[std::strlen(kParentVariable)] != '=')
+      env_text.emplace_back(*e);
+  env_text.push_back(std::string(kParentVariable) + "=" + std::to_string(::getpid()));
+  std::vector<char*> envp;
+  for (auto& e : env_text) envp.push_back(e.data());
+  envp.push_back(nullptr);
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&fa, 1, 2);
   pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), envp.data());
   posix_spawn_file_actions_destroy(&fa);
   if (rc != 0) throw std::runtime_error("cannot start '" + args[0] + "': " + std::strerror(rc));
   return pid;
@@ -142,8 +145,9 @@ inline void on_stop_signal(int) { g_stop = 1; }
 /// --threads T` with its output in DIR/logs/<case>.log, a case whose source runs too (`--chain`) after
 /// that source ended; prints a progress line with an ETA after each.
 /// SIGINT/SIGTERM stop the children (SIGTERM: they end their solve and write no record, so their cases
-/// stay missing). Returns the number of cases that did not
-/// end with exit 0 or 1; -1 when interrupted.
+/// stay missing); so does this process's death, even by kill -9 (follow_parent). Returns the number of
+/// cases that did not end with exit 0, 1 or 4 (running in another process: not a failure); -1 when
+/// interrupted.
 inline long run_local(const std::vector<Case>& cases, const std::vector<PlanEntry>& plan, const std::string& dir,
                       int jobs, int threads, bool quiet) {
   const std::string self = self_executable(), sweep_file = dir + "/sweep.json";
@@ -157,7 +161,7 @@ inline long run_local(const std::vector<Case>& cases, const std::vector<PlanEntr
   std::map<pid_t, std::pair<std::size_t, std::chrono::steady_clock::time_point>> running;
   const auto t0 = std::chrono::steady_clock::now();
   std::size_t started = 0, done = 0;
-  long bad = 0, not_accepted = 0;
+  long bad = 0, not_accepted = 0, elsewhere = 0;
   double busy = 0;                          // seconds of finished cases
   std::vector<int> state(cases.size(), 2);  // per case: 0 planned, 1 running, 2 ended (or not planned)
   for (const auto& e : plan) state[e.index] = 0;
@@ -206,13 +210,15 @@ inline long run_local(const std::vector<Case>& cases, const std::vector<PlanEntr
     const int code = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
     ++done, busy += took;
     if (code == 1) ++not_accepted;
+    else if (code == 4) ++elsewhere;  // still running under another runner: not a failure, merged when done
     else if (code != 0) ++bad;
     if (!quiet) {
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double eta = busy / done * static_cast<double>(plan.size() - done) / std::max(1, jobs);
-      std::printf("[%zu/%zu] %s: %s (%.1f s)  |  %ld not accepted, %ld failed, %zu running  |  %s elapsed, ETA %s\n",
-                  done, plan.size(), c.name.c_str(), outcome(code).c_str(), took, not_accepted, bad, running.size(),
-                  clock_text(elapsed).c_str(), done < plan.size() ? clock_text(eta).c_str() : "0:00");
+      std::printf("[%zu/%zu] %s: %s (%.1f s)  |  %ld not accepted, %ld failed, %ld elsewhere, %zu running  |  %s "
+                  "elapsed, ETA %s\n",
+                  done, plan.size(), c.name.c_str(), outcome(code).c_str(), took, not_accepted, bad, elsewhere,
+                  running.size(), clock_text(elapsed).c_str(), done < plan.size() ? clock_text(eta).c_str() : "0:00");
       std::fflush(stdout);
     }
   }
@@ -253,6 +259,24 @@ inline std::string check_slurm(const SlurmOptions& o) {
       throw std::invalid_argument("--sbatch-arg '" + Config::printable(e) + "' has a control character");
   }
   return sbatch;
+}
+
+/// A folder as the literal part of an sbatch filename pattern: '%' doubled (sbatch expands %A, %j, ...).
+/// A backslash would turn the pattern's expansion off altogether: check_slurm_folder refuses it.
+inline std::string slurm_pattern_literal(const std::string& s) {
+  std::string out;
+  for (const char c : s) out += c == '%' ? std::string("%%") : std::string(1, c);
+  return out;
+}
+
+/// The sweep folder of `--slurm`, checked before anything is written: sbatch takes it in --output.
+inline void check_slurm_folder(const std::string& folder) {
+  const std::string dir = std::filesystem::absolute(folder).lexically_normal().string();
+  if (dir.find('\\') != std::string::npos)
+    throw std::invalid_argument("--slurm: the sweep folder '" + Config::printable(dir) +
+                                "' has a backslash, which sbatch's --output patterns cannot hold");
+  if (std::any_of(dir.begin(), dir.end(), [](unsigned char c) { return c < 0x20 || c == 0x7f; }))
+    throw std::invalid_argument("--slurm: the sweep folder '" + Config::printable(dir) + "' has a control character");
 }
 
 struct Submitted {
@@ -302,7 +326,7 @@ inline Submitted submit_slurm(const std::string& sbatch, const std::vector<Case>
     std::string i, w;
     for (const auto* e : t)
       i += (i.empty() ? "" : ",") + std::to_string(e->index), w += (w.empty() ? "" : ",") + warm_from_arg(cases, *e);
-    idx += " " + i, warm += " " + w;
+    idx += " " + shell_quote(i), warm += " " + shell_quote(w);  // every word from the sweep quoted
   }
   const std::string array_script = dir + "/slurm/sweep_array.sh", merge_script = dir + "/slurm/sweep_merge.sh";
   mcmotion::io::write_file_atomically(
@@ -331,7 +355,7 @@ inline Submitted submit_slurm(const std::string& sbatch, const std::vector<Case>
                                     "--array=0-" + std::to_string(tasks.size() - 1) +
                                         (o.max_parallel > 0 ? "%" + std::to_string(o.max_parallel) : ""),
                                     "--cpus-per-task=" + std::to_string(threads),
-                                    "--output=" + dir + "/logs/slurm-%A_%a.out"};
+                                    "--output=" + slurm_pattern_literal(dir) + "/logs/slurm-%A_%a.out"};
   array.insert(array.end(), common.begin(), common.end());
   array.push_back(array_script);
   Submitted s;
@@ -342,7 +366,7 @@ inline Submitted submit_slurm(const std::string& sbatch, const std::vector<Case>
     throw std::runtime_error("sbatch did not take the array job (exit " + std::to_string(rc) + ")");
   std::vector<std::string> merge = {sbatch, "--parsable", "--job-name=" + o.job_name + "-merge",
                                     "--dependency=afterany:" + s.array_job,
-                                    "--output=" + dir + "/logs/slurm-%j-merge.out"};
+                                    "--output=" + slurm_pattern_literal(dir) + "/logs/slurm-%j-merge.out"};
   merge.insert(merge.end(), common.begin(), common.end());
   merge.push_back(merge_script);
   auto [mout, mrc] = run_capture(merge);

@@ -29,50 +29,85 @@ inline const std::vector<std::string>& summary_fields() {
   return f;
 }
 
-/// Why a case has no results: "missing", "stale (…)" or "error: …"; empty when its results count.
+/// Why a case has no results: "missing", "running …", "stale (…)" or "error: …"; empty when its results
+/// count.
 inline std::string case_state(const std::string& dir, const Case& c, const Record& r) {
-  if (!r.exists) return "missing";
-  if (!r.readable) return "error: unreadable record " + record_path(dir, c);
+  if (!r.exists) {
+    std::error_code ec;
+    if (std::filesystem::exists(case_folder(dir, c) + "/.lock", ec)) {
+      try {
+        FileLock probe(case_folder(dir, c) + "/.lock", false);
+        if (!probe.locked()) return "running in another process";
+      } catch (const std::exception&) {
+      }
+    }
+    return "missing";
+  }
+  if (!r.readable) return "error: unreadable record " + record_path(dir, c) + ": " + r.error;
   if (r.hash != c.hash) return "stale: run with another configuration (hash " + r.hash + ", now " + c.hash + ")";
   if (r.exit_code != 0 && r.exit_code != 1)
     return "error: " + r.data.value("status", std::string("exit code ") + std::to_string(r.exit_code));
   return {};
 }
 
-/// \brief The summary of every case and scenario of the sweep in `dir`.
+/// The entry of scenario `sc` in a case's study summary, its types checked (null: no entry). Throws
+/// std::invalid_argument naming the field of a malformed summary.
+inline json scenario_entry(const json& study, const std::string& sc) {
+  if (!study.is_object()) throw std::invalid_argument("not a JSON object");
+  need_type(study, "scenarios", &json::is_array, "an array", true);
+  for (const auto& r : study.at("scenarios")) {
+    if (!r.is_object()) throw std::invalid_argument("\"scenarios\" holds " + r.dump().substr(0, 40) + ", not an object");
+    need_type(r, "name", &json::is_string, "a string", true);
+    if (r.at("name").get<std::string>() != sc) continue;
+    need_type(r, "status", &json::is_string, "a string", false);
+    need_type(r, "success", &json::is_boolean, "true or false", false);
+    for (const auto& f : summary_fields())
+      if (f == "warm_start_from") need_type(r, f.c_str(), &json::is_string, "a string", false, true);
+      else need_type(r, f.c_str(), &json::is_number, "a number", false, true);
+    if (r.contains("whole_motion")) {
+      need_type(r, "whole_motion", &json::is_object, "an object", false);
+      need_type(r.at("whole_motion"), "max_excess", &json::is_number, "a number", false, true);
+    }
+    return r;
+  }
+  return nullptr;
+}
+
+/// \brief The summary of every case and scenario of the sweep in `dir`. A case whose record or study
+/// summary is unreadable (truncated, wrong types) is reported as an error, and the merge goes on.
 inline json summary_json(const Spec& s, const std::vector<Case>& cases, const std::string& dir) {
   json entries = json::array();
   std::size_t complete_cases = 0, missing = 0, failed = 0, accepted = 0;
   for (const auto& c : cases) {
     const Record rec = read_record(dir, c);
     std::string state = case_state(dir, c, rec);
-    json study;
+    std::map<std::string, json> found;
     if (state.empty()) {
+      const std::string path = case_folder(dir, c) + "/study_summary.json";
       try {
-        study = read_json_file(case_folder(dir, c) + "/study_summary.json", "study summary");
+        const json study = read_json_file(path, "study summary");
+        for (const auto& sc : s.scenarios) found[sc] = scenario_entry(study, sc);
       } catch (const std::exception& e) {
-        state = std::string("error: ") + e.what();
+        state = "error: unreadable study summary " + path + ": " + e.what();
+        found.clear();
       }
     }
     if (state.empty()) ++complete_cases;
-    else if (state == "missing") ++missing;
+    else if (state == "missing" || state == "running in another process") ++missing;
     else ++failed;
     for (const auto& sc : s.scenarios) {
       json e = {{"name", c.name}, {"scenario", sc}, {"values", values_json(s, c.values)}};
-      json found;
-      if (state.empty() && study.contains("scenarios"))
-        for (const auto& r : study.at("scenarios"))
-          if (r.value("name", std::string()) == sc) found = r;
-      if (found.is_object()) {
-        e["status"] = found.value("status", std::string());
-        e["success"] = found.value("success", false);
-        for (const auto& f : summary_fields()) e[f] = found.contains(f) ? found.at(f) : json(nullptr);
-        e["whole_motion_excess"] =
-            found.contains("whole_motion") ? found["whole_motion"].value("max_excess", json()) : json(nullptr);
+      const json f = found.count(sc) ? found.at(sc) : json(nullptr);
+      if (f.is_object()) {
+        e["status"] = f.value("status", std::string());
+        e["success"] = f.value("success", false);
+        for (const auto& k : summary_fields()) e[k] = f.contains(k) ? f.at(k) : json(nullptr);
+        e["whole_motion_excess"] = f.contains("whole_motion") ? f.at("whole_motion").value("max_excess", json())
+                                                              : json(nullptr);
       } else {
         e["status"] = state.empty() ? "error: no result for this scenario" : state;
         e["success"] = false;
-        for (const auto& f : summary_fields()) e[f] = nullptr;
+        for (const auto& k : summary_fields()) e[k] = nullptr;
         e["whole_motion_excess"] = nullptr;
       }
       if (e["success"].get<bool>()) ++accepted;
@@ -97,26 +132,26 @@ inline json summary_json(const Spec& s, const std::vector<Case>& cases, const st
 inline std::string csv_value(const json& v) {
   if (v.is_null()) return "";
   if (v.is_string()) return csv_quoted(v.get<std::string>());
-  if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
-  if (v.is_number_integer()) return v.dump();
+  if (v.is_boolean()) return v.get<bool>() ? "\"true\"" : "\"false\"";
+  if (v.is_number_integer()) return csv_quoted(v.dump());
   if (v.is_number()) {
     std::ostringstream os;
     os << std::setprecision(10) << v.get<double>();
-    return os.str();
+    return csv_quoted(os.str());
   }
   return csv_quoted(v.dump());  // arrays and objects as JSON
 }
 
-/// The summary as CSV: name, scenario, one column per axis (values.<key>), status, success, then summary_fields().
+/// The summary as CSV, every field quoted (RFC 4180): name, scenario, one column per axis (values.<key>), status, success, then summary_fields().
 inline std::string summary_csv(const Spec& s, const json& summary) {
   std::ostringstream os;
-  os << "name,scenario";
+  os << "\"name\",\"scenario\"";
   for (const auto& a : s.axes) os << ',' << csv_quoted("values." + a.key);  // as in the JSON entries
-  os << ",status,success";
-  for (const auto& f : summary_fields()) os << ',' << f;
-  os << ",whole_motion_excess\n";
+  os << ",\"status\",\"success\"";
+  for (const auto& f : summary_fields()) os << ',' << csv_quoted(f);
+  os << ",\"whole_motion_excess\"\n";
   for (const auto& e : summary.at("cases")) {
-    os << e.at("name").get<std::string>() << ',' << e.at("scenario").get<std::string>();
+    os << csv_value(e.at("name")) << ',' << csv_value(e.at("scenario"));
     for (const auto& a : s.axes) os << ',' << csv_value(e.at("values").at(a.key));
     os << ',' << csv_value(e.at("status")) << ',' << csv_value(e.at("success"));
     for (const auto& f : summary_fields()) os << ',' << csv_value(e.at(f));

@@ -171,6 +171,10 @@ int run_merge(const Command& cmd) {
 
 int run_command(const Command& cmd, const Hooks& hooks) {
   if (cmd.merge && cmd.merge->parsed()) return run_merge(cmd);
+  if (cmd.case_index && !follow_parent()) {
+    std::fprintf(stderr, "mcmotion-spt: the sweep that started case %ld has ended: not starting it\n", *cmd.case_index);
+    return 130;
+  }
   Spec spec;
   std::vector<Case> cases;
   std::string sbatch;
@@ -186,17 +190,25 @@ int run_command(const Command& cmd, const Hooks& hooks) {
     if (cmd.case_index && cmd.slurm) throw std::invalid_argument("--case runs one case here: not with --slurm");
     if (cmd.warm_from && !cmd.case_index) throw std::invalid_argument("--warm-from goes with --case");
     spec = load_spec(cmd.file);
-    cases = expand(spec, cmd.max_cases, cmd.yes || cmd.case_index);  // a task never asks
+    // A task (--case with --warm-from, as the runner and the Slurm script start it) builds only its own
+    // case and its source: the whole sweep was validated when it was planned (100 000 cases: 6 s a task).
+    const bool one = cmd.case_index && cmd.warm_from;
+    cases = case_names(spec, cmd.max_cases, cmd.yes || cmd.case_index);  // a task never asks
     if (cmd.case_index && (*cmd.case_index < 0 || static_cast<std::size_t>(*cmd.case_index) >= cases.size()))
       throw std::invalid_argument("--case " + std::to_string(*cmd.case_index) + ": the sweep has " +
                                   std::to_string(cases.size()) + " cases (0.." + std::to_string(cases.size() - 1) +
                                   ")");
-    if (cmd.warm_from && *cmd.warm_from != "-" &&
-        std::none_of(cases.begin(), cases.end(), [&](const Case& c) { return c.name == *cmd.warm_from; }))
+    const auto source = std::find_if(cases.begin(), cases.end(), [&](const Case& c) {
+      return cmd.warm_from && c.name == *cmd.warm_from;
+    });
+    if (cmd.warm_from && *cmd.warm_from != "-" && source == cases.end())
       throw std::invalid_argument("--warm-from: no case '" + Config::printable(*cmd.warm_from) + "' in the sweep");
     for (auto& c : cases)
+      if (!one || c.index == static_cast<std::size_t>(*cmd.case_index) || (source != cases.end() && &c == &*source))
+        build_case(spec, c);
+    for (auto& c : cases)
       if (cmd.threads) c.config.problem.threads = *cmd.threads;
-    threads = cases.front().config.problem.threads;
+    threads = cases[cmd.case_index ? static_cast<std::size_t>(*cmd.case_index) : 0].config.problem.threads;
     for (const auto& c : cases) {
       if (cmd.case_index && c.index != static_cast<std::size_t>(*cmd.case_index)) continue;
       try {
@@ -207,7 +219,7 @@ int run_command(const Command& cmd, const Hooks& hooks) {
       }
     }
     check_heatmap(spec, cmd.heatmap);
-    if (cmd.slurm) sbatch = check_slurm(cmd.slurm_options);
+    if (cmd.slurm) sbatch = check_slurm(cmd.slurm_options), check_slurm_folder(cmd.output);
   } catch (const std::exception& e) {
     return fail_input(e.what());
   }

@@ -23,7 +23,9 @@ std::vector<Force> external_forces(const Model& model, const py::handle& fext) {
       out.push_back(item.cast<Force>());
     }
   } else {
-    const Eigen::MatrixXd F = fext.cast<Eigen::MatrixXd>();
+    const auto arr = real_array(fext, 2, "rnea: fext");
+    const Eigen::MatrixXd F = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+        arr.data(), arr.shape(0), arr.shape(1));
     if (F.cols() != 6)
       throw std::invalid_argument("rnea: fext must have shape (nbodies, 6), got (" + std::to_string(F.rows()) + ", " +
                                   std::to_string(F.cols()) + ")");
@@ -124,8 +126,8 @@ void bind_algorithms(py::module_& m) {
         check_finite(q, "rnea", "q");
         check_finite(v, "rnea", "v");
         check_finite(a, "rnea", "a");
-        if (fext.is_none()) return readonly_view(rnea(md, d, q, v, a), owner_of(d));
-        return readonly_view(rnea(md, d, q, v, a, external_forces(md, fext)), owner_of(d));
+        if (fext.is_none()) return readonly_view(finite_result(rnea(md, d, q, v, a), "rnea"), owner_of(d));
+        return readonly_view(finite_result(rnea(md, d, q, v, a, external_forces(md, fext)), "rnea"), owner_of(d));
       },
       model_, data_, q_, v_, a_, py::arg("fext") = py::none(),
       "Inverse dynamics (recursive Newton-Euler): tau = M(q) a + C(q, v) + G(q) - sum_i J_i^T fext_i, in N m "
@@ -137,21 +139,21 @@ void bind_algorithms(py::module_& m) {
       [](const Model& md, Data& d, VectorRef q, VectorRef v) {
         check_finite(q, "nonlinear_effects", "q");
         check_finite(v, "nonlinear_effects", "v");
-        return readonly_view(nonlinear_effects(md, d, q, v), owner_of(d));
+        return readonly_view(finite_result(nonlinear_effects(md, d, q, v), "nonlinear_effects"), owner_of(d));
       },
       model_, data_, q_, v_, "C(q, v) + G(q), shape (nv,): a view of data.nle.");
   m.def(
       "compute_generalized_gravity",
       [](const Model& md, Data& d, VectorRef q) {
         check_finite(q, "compute_generalized_gravity", "q");
-        return readonly_view(compute_generalized_gravity(md, d, q), owner_of(d));
+        return readonly_view(finite_result(compute_generalized_gravity(md, d, q), "compute_generalized_gravity"), owner_of(d));
       },
       model_, data_, q_, "G(q), shape (nv,): a view of data.g.");
   m.def(
       "crba",
       [](const Model& md, Data& d, VectorRef q) {
         check_finite(q, "crba", "q");
-        return readonly_view(crba(md, d, q), owner_of(d));
+        return readonly_view(finite_result(crba(md, d, q), "crba"), owner_of(d));
       },
       model_, data_, q_,
       "Joint-space inertia M(q) (nv, nv), both triangles (composite rigid bodies): a view of data.M.");
@@ -163,6 +165,7 @@ void bind_algorithms(py::module_& m) {
         check_finite(a, "compute_rnea_derivatives", "a");
         RneaDerivatives rd(md);
         compute_rnea_derivatives(md, d, q, v, a, rd);
+        finite_result(rd.dtau_dq, "compute_rnea_derivatives"), finite_result(rd.dtau_dv, "compute_rnea_derivatives");
         return py::make_tuple(rd.dtau_dq, rd.dtau_dv, rd.M);
       },
       model_, data_, q_, v_, a_, "Analytic derivatives of rnea: (dtau_dq, dtau_dv, M), each (nv, nv), new arrays.");
@@ -179,6 +182,7 @@ void bind_algorithms(py::module_& m) {
         check_finite(q, "center_of_mass", "q");
         check_finite(v, "center_of_mass", "v");
         center_of_mass(md, d, q, v);
+        finite_result(d.vcom, "center_of_mass");
         return py::make_tuple(Eigen::Vector3d(d.com), Eigen::Vector3d(d.vcom));
       },
       model_, data_, q_, v_, "(com, vcom): the centre of mass (m) and its velocity (m/s), world frame.");

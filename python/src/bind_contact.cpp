@@ -133,7 +133,7 @@ void bind_contact(py::module_& m) {
       .def("create_data", [](const PyForceDistribution& p) { return ForceDistributionData(p.fd); })
       .def(
           "compute",
-          [](const PyForceDistribution& p, Data& d, VectorRef q, VectorRef v, VectorRef a, const Eigen::VectorXd& beta,
+          [](const PyForceDistribution& p, Data& d, VectorRef q, VectorRef v, VectorRef a, VectorRef beta,
              const std::optional<Eigen::VectorXd>& targets) {
             detail::check_data(p.model, d, "force distribution");
             check_finite(q, "force distribution", "q"), check_finite(v, "force distribution", "v");

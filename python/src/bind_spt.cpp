@@ -129,10 +129,18 @@ struct Solution {
   }
 };
 
+/// Set while this thread runs a study (run): a study started from its own progress callback is refused.
+thread_local bool in_study = false;
+
 /// Runs `names` (all when empty) of `cfg`; the Python progress callback and Ctrl-C stop the study.
 py::list run(const py::object& config, const std::vector<std::string>& names, const py::object& output,
              const py::object& initial, const py::object& progress, int samples, const std::optional<double>& knee,
              bool quiet) {
+  // A study started from inside a running study's callback (same thread) would wait for itself forever.
+  if (in_study)
+    throw std::runtime_error(
+        "a study is already running in this thread: a study cannot be started from inside another study's "
+        "progress callback (run it after that study returns)");
   spt::Config cfg = config_from(config);
   if (knee) {
     if (!std::isfinite(*knee) || std::abs(*knee) > spt::Config::kMaxKneeTorque)
@@ -189,6 +197,10 @@ py::list run(const py::object& config, const std::vector<std::string>& names, co
   std::vector<spt::ScenarioResult> results;
   std::vector<std::string> write_errors;
   {
+    struct Flag {
+      Flag() { in_study = true; }
+      ~Flag() { in_study = false; }
+    } flag;
     py::gil_scoped_release release;
     // One study at a time per process: Ipopt's MUMPS (sequential, with its MPI stubs) keeps global state.
     // Locked without the GIL, so a waiting thread never blocks the running one's callbacks.

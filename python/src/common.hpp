@@ -11,16 +11,59 @@
 #include <mcmotion/human/anthropometry.hpp>
 #include <mcmotion/multibody/data.hpp>
 #include <mcmotion/multibody/model.hpp>
+#include <cstdint>
 #include <string>
 #include <variant>
 
 namespace mcmotion::python {
 
 namespace py = pybind11;
-using VectorRef = Eigen::Ref<const Eigen::VectorXd>;
-using MatrixRef = Eigen::Ref<const Eigen::MatrixXd>;
-/// A frame, body or joint given by its index or its name.
-using IndexOrName = std::variant<int, std::string>;
+
+/// \brief A vector argument read strictly (docs/python.md): a 1-D NumPy array or sequence of real numbers
+/// (bool, integer or float dtype), seen as float64 without a copy when it already is one (C-contiguous).
+/// Complex values (NumPy would drop the imaginary part), strings (NumPy would parse them), objects and
+/// other shapes raise TypeError before any work; the size is the library's check (ValueError).
+struct RealVector : Eigen::Map<const Eigen::VectorXd> {
+  RealVector() : Eigen::Map<const Eigen::VectorXd>(nullptr, 0) {}
+  RealVector(const double* data, Eigen::Index n, py::object owner)
+      : Eigen::Map<const Eigen::VectorXd>(data, n), owner(std::move(owner)) {}
+  RealVector(const RealVector& o) : Eigen::Map<const Eigen::VectorXd>(o.data(), o.size()), owner(o.owner) {}
+  RealVector& operator=(const RealVector& o) {
+    if (this != &o) {
+      this->~RealVector();
+      new (this) RealVector(o);
+    }
+    return *this;
+  }
+  py::object owner;  ///< the float64 array the map reads
+};
+using VectorRef = RealVector;
+
+/// \brief `obj` as a C-contiguous float64 array of `ndim` dimensions (checks as RealVector: TypeError).
+/// \param what names the argument in the message
+inline py::array_t<double, py::array::c_style> real_array(py::handle obj, int ndim, const std::string& what) {
+  py::object arr;
+  try {
+    arr = py::module_::import("numpy").attr("asarray")(obj);
+  } catch (py::error_already_set& e) {
+    throw py::type_error(what + ": not an array of numbers (" + std::string(py::str(e.value())) + ")");
+  }
+  const std::string kind = py::str(arr.attr("dtype").attr("kind"));
+  const std::string dtype = py::str(arr.attr("dtype"));
+  if (kind == "c")
+    throw py::type_error(what + ": complex values (dtype " + dtype + "): the imaginary part would be dropped");
+  if (kind != "b" && kind != "i" && kind != "u" && kind != "f")
+    throw py::type_error(what + ": expected real numbers, got an array of dtype " + dtype);
+  const int n = arr.attr("ndim").cast<int>();
+  if (n != ndim)
+    throw py::type_error(what + ": expected a " + std::to_string(ndim) + "-D array, got shape " +
+                         std::string(py::str(arr.attr("shape"))));
+  return py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(arr);
+}
+
+/// A frame, body or joint given by its index or its name (an integer beyond int64 still reaches the
+/// range check: IndexError, not TypeError).
+using IndexOrName = std::variant<std::int64_t, std::string, py::int_>;
 
 /// A read-only NumPy view of an Eigen vector or matrix owned by `owner` (kept alive by the view). Views
 /// follow the buffer: the next computation into the same Data changes them (copy() to keep a value).
@@ -62,22 +105,39 @@ inline void check_finite(const VectorRef& x, const char* fn, const char* what) {
   if (!x.allFinite()) throw std::invalid_argument(std::string(fn) + ": " + what + " is not finite");
 }
 
-inline void check_index(int i, int n, const char* what) {
+inline void check_index(std::int64_t i, int n, const char* what) {
   if (i < 0 || i >= n)
     throw py::index_error(std::string(what) + " index " + std::to_string(i) + " out of range [0, " + std::to_string(n) +
                           ")");
 }
 
+/// The index of `x` checked against [0, n): an integer too large for int64 is out of range too.
+inline int checked_index(const IndexOrName& x, int n, const char* what) {
+  if (const auto* big = std::get_if<py::int_>(&x))
+    throw py::index_error(std::string(what) + " index " + std::string(py::str(*big)) + " out of range [0, " +
+                          std::to_string(n) + ")");
+  const std::int64_t i = std::get<std::int64_t>(x);
+  check_index(i, n, what);
+  return static_cast<int>(i);
+}
+
 inline int frame_index(const Model& m, const IndexOrName& f) {
   if (const auto* name = std::get_if<std::string>(&f)) return m.frame_id(*name);
-  check_index(std::get<int>(f), m.nframes(), "frame");
-  return std::get<int>(f);
+  return checked_index(f, m.nframes(), "frame");
 }
 
 inline int body_index(const Model& m, const IndexOrName& b) {
   if (const auto* name = std::get_if<std::string>(&b)) return m.body_id(*name);
-  check_index(std::get<int>(b), m.nbodies(), "body");
-  return std::get<int>(b);
+  return checked_index(b, m.nbodies(), "body");
+}
+
+/// A result that overflowed (a finite but huge state, e.g. v = 1e200) is an error, not a NaN answer.
+template <typename Derived>
+const Derived& finite_result(const Eigen::MatrixBase<Derived>& x, const char* fn) {
+  if (!x.allFinite())
+    throw std::invalid_argument(std::string(fn) +
+                                ": the result is not finite (the state is too large: it overflows double precision)");
+  return x.derived();
 }
 
 inline human::Sex sex_from(const std::string& s) {
@@ -116,3 +176,20 @@ inline py::module_ submodule(py::module_& parent, const char* name, const char* 
 }
 
 }  // namespace mcmotion::python
+
+namespace pybind11::detail {
+/// Strict vector arguments (mcmotion::python::RealVector).
+template <>
+struct type_caster<mcmotion::python::RealVector> {
+  PYBIND11_TYPE_CASTER(mcmotion::python::RealVector, const_name("numpy.ndarray[numpy.float64[n]]"));
+  bool load(handle src, bool) {
+    if (!src || src.is_none()) return false;
+    auto a = mcmotion::python::real_array(src, 1, "a vector argument");
+    value = mcmotion::python::RealVector(a.data(), static_cast<Eigen::Index>(a.size()), a);
+    return true;
+  }
+  static handle cast(const mcmotion::python::RealVector& v, return_value_policy, handle) {
+    return array_t<double>(v.size(), v.data()).release();
+  }
+};
+}  // namespace pybind11::detail

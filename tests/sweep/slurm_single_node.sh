@@ -5,6 +5,8 @@
 #                                    SLURM_CONF to export. Exit 77 when this machine cannot (not root, no Slurm).
 #   slurm_single_node.sh stop DIR    stops them by pid (also what a failed start leaves).
 # Its own ports and munge socket, so a real Slurm or munge on the machine is left alone.
+# Unix sockets (munged's, slurmd's step sockets in its spool) live in a short private folder under /tmp
+# (its name in DIR/socket_dir), not under DIR: a socket path has at most 108 bytes, and DIR may be deep.
 set -uo pipefail
 cmd=${1:?start or stop}
 dir=$(mkdir -p "${2:?folder}" && cd "$2" && pwd)
@@ -21,6 +23,11 @@ stop() {
     fi
     rm -f "$f"
   done
+  if [ -s "$dir/socket_dir" ]; then
+    sock=$(cat "$dir/socket_dir")
+    case "$sock" in /tmp/mcmotion-slurm.*) rm -rf -- "$sock" ;; esac
+    rm -f "$dir/socket_dir"
+  fi
 }
 
 if [ "$cmd" = stop ]; then stop; exit 0; fi
@@ -31,14 +38,21 @@ for p in munged slurmctld slurmd sbatch squeue sinfo; do
 done
 export PATH="$PATH:/usr/sbin"
 stop
-mkdir -p "$dir/state" "$dir/spool" "$dir/munge"
-chown munge:munge "$dir/munge" && chmod 755 "$dir/munge"
+sock=$(mktemp -d /tmp/mcmotion-slurm.XXXXXX) || { echo "cannot make a socket folder under /tmp" >&2; exit 1; }
+printf '%s\n' "$sock" > "$dir/socket_dir"
+chmod 755 "$sock"
+mkdir -p "$dir/state" "$sock/spool" "$sock/munge"
+chown munge:munge "$sock/munge" && chmod 755 "$sock/munge"
 [ -s /etc/munge/munge.key ] || runuser -u munge -- mungekey --create >/dev/null
 # munged refuses a socket folder others may write to, and runs as the munge user.
-runuser -u munge -- munged --socket="$dir/munge/munge.socket" --pid-file="$dir/munge/munged.pid" \
-  --log-file="$dir/munge/munged.log" --seed-file="$dir/munge/munged.seed" || { echo "munged did not start" >&2; exit 1; }
-for _ in $(seq 50); do [ -s "$dir/munge/munged.pid" ] && break; sleep 0.1; done
-cp "$dir/munge/munged.pid" "$dir/munged.pid"
+runuser -u munge -- munged --socket="$sock/munge/munge.socket" --pid-file="$sock/munge/munged.pid" \
+  --log-file="$sock/munge/munged.log" --seed-file="$sock/munge/munged.seed" || {
+  echo "munged did not start" >&2
+  stop
+  exit 1
+}
+for _ in $(seq 50); do [ -s "$sock/munge/munged.pid" ] && break; sleep 0.1; done
+cp "$sock/munge/munged.pid" "$dir/munged.pid"
 cpus=$(nproc)
 cat > "$dir/slurm.conf" <<CONF
 ClusterName=mcmotion-test
@@ -46,7 +60,7 @@ SlurmctldHost=localhost
 SlurmUser=root
 SlurmdUser=root
 AuthType=auth/munge
-AuthInfo=socket=$dir/munge/munge.socket
+AuthInfo=socket=$sock/munge/munge.socket
 CredType=cred/munge
 SlurmctldPort=16817
 SlurmdPort=16818
@@ -54,7 +68,7 @@ ProctrackType=proctrack/linuxproc
 TaskPlugin=task/none
 MailProg=/bin/true
 StateSaveLocation=$dir/state
-SlurmdSpoolDir=$dir/spool
+SlurmdSpoolDir=$sock/spool
 SlurmctldPidFile=$dir/slurmctld.pid
 SlurmdPidFile=$dir/slurmd.pid
 SlurmctldLogFile=$dir/slurmctld.log

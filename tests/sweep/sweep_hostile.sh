@@ -61,8 +61,60 @@ expect_bad "--case runs one case here: not with --slurm" good.json --case 0 --sl
 expect_bad "--jobs must be in 1..256" good.json --jobs 0
 expect_bad "--threads must be in 1..256" good.json --threads 1000
 expect_bad "--case -1: the sweep has 2 cases (0..1)" good.json --case -1
-# The Slurm options are checked after sbatch is found: a fake one that must never run.
 mkdir -p fakebin && printf '#!/bin/sh\necho "fake sbatch ran" >&2; exit 1\n' > fakebin/sbatch && chmod +x fakebin/sbatch
+# Issue 32: hostile keys in each open map, as axis keys and in the overrides: refused (exit 2) before
+# anything is written or run; none reaches a case name, a folder, the CSV or a script.
+rm -f /tmp/mcmotion_sweep_pwned
+for map in constraints.term_focus_margin constraints.term_truncation_tolerance solver.ipopt_options \
+    subject.effort_override; do
+  for key in '$(touch${IFS}/tmp/mcmotion_sweep_pwned)' 'a/b' 'x,"y' 'contact_placment_band'; do
+    f="hostile_$RANDOM.json"
+    /usr/bin/python3 -c 'import json, sys; print(json.dumps({"scenarios": ["Sc5"], "axes": {sys.argv[1] + "." + sys.argv[2]: [0.5, 1]}}))' "$map" "$key" > "$f"
+    # a name of the right form but unknown: named by the model's or Ipopt's own check
+    safe=no
+    [ "$key" = contact_placment_band ] && [ "${map%%.*}" != constraints ] && safe=yes
+    case "$map:$safe" in
+      constraints.*) expect_bad "$map: no constraint term called" "$f" ;;
+      *:yes) expect_bad "'contact_placment_band'" "$f" ;;
+      solver.*) expect_bad "solver.ipopt_options: '" "$f" ;;
+      *) expect_bad "subject.effort_override" "$f" ;;
+    esac
+    /usr/bin/python3 -c 'import json, sys; m, k = sys.argv[1].split("."); print(json.dumps({"scenarios": ["Sc5"], "overrides": {m: {k: {sys.argv[2]: 1}}}}))' "$map" "$key" > "$f"
+    if [ "$safe" = yes ]; then expect_bad "'contact_placment_band'" "$f"; else expect_bad "overrides:" "$f"; fi
+  done
+done
+[ ! -e /tmp/mcmotion_sweep_pwned ] || { echo "FAIL: a sweep key ran a command"; failures=$((failures + 1)); }
+# The typo of issue 32 item 3, in a configuration file as the base.
+put typo_cfg.json '{"constraints": {"term_focus_margin": {"contact_placment_band": 0.01}}}'
+put typo.json '{"base": "typo_cfg.json"}'
+expect_bad "term_focus_margin: no constraint term called 'contact_placment_band'" typo.json
+# Ranges that wrap or overflow 64-bit integers.
+put wrap.json '{"scenarios": ["Sc5"], "axes": {"knee_torque": {"from": 18446744073709551615, "to": 0, "step": -1}}}'
+expect_bad "outside the 64-bit integer range" wrap.json
+put overflow.json '{"scenarios": ["Sc5"], "axes": {"subject.mass": {"from": 0, "to": 1.8e19, "step": 9000000000000000000}}}'
+expect_bad "leaves the 64-bit integer range" overflow.json
+# Values that mean the same, and axes that overlap.
+put zero.json '{"scenarios": ["Sc5"], "axes": {"knee_torque": [0, -0.0]}}'
+expect_bad "lists 0 and -0.0, which mean the same" zero.json
+put one.json '{"scenarios": ["Sc5"], "axes": {"subject.mass": [70, 70.0]}}'
+expect_bad "which mean the same" one.json
+put overlap.json '{"axes": {"subject": [{"mass": 70}], "subject.mass": [80]}}'
+expect_bad "axes.subject and axes.subject.mass overlap" overlap.json
+put overlap2.json '{"axes": {"contacts.left_hand.position": [[0.5, 0.3, 0.4]], "contacts.left_hand.position.2": [0.5]}}'
+expect_bad "axes.contacts.left_hand.position and axes.contacts.left_hand.position.2 overlap" overlap2.json
+# Readers: only regular files of bounded size; a NUL in a path.
+mkfifo fifo.json
+put fifo_base.json '{"base": "fifo.json"}'
+expect_bad "is not a regular file" fifo_base.json
+expect_bad "sweep: '/dev/zero' is not a regular file" /dev/zero
+put zero_base.json '{"base": "/dev/zero"}'
+expect_bad "'/dev/zero' is not a regular file" zero_base.json
+put nul_base.json '{"base": "good.json\u0000.json"}'
+expect_bad "embedded NUL byte" nul_base.json
+# A backslash in the sweep folder cannot go into sbatch's --output patterns.
+PATH="$work/fakebin:$PATH" expect_bad_run "has a backslash" "$exe" sweep good.json -o 'out\x' --slurm
+[ ! -e 'out\x' ] || { echo "FAIL: the backslash folder was made"; failures=$((failures + 1)); }
+# The Slurm options are checked after sbatch is found: a fake one that must never run.
 PATH="$work/fakebin:$PATH" expect_bad "--sbatch-arg 'account' is not an sbatch option" good.json --slurm --sbatch-arg account
 PATH="$work/fakebin:$PATH" expect_bad "--partition 'a b' has a blank" good.json --slurm --partition "a b"
 PATH="$work/fakebin:$PATH" expect_bad "--max-parallel must be >= 0" good.json --slurm --max-parallel -1

@@ -79,6 +79,40 @@ done
 "$exe" sweep long.json -o long --dry-run > plan_long.txt 2>&1
 grep -q "knee_torque-25 .*to run" plan_long.txt || fail "the stopped case is not to run: $(cat plan_long.txt)"
 
+# 4b. kill -9 of the runner (issue 32 item 7): its case process gets SIGTERM from the kernel (parent-death
+# signal) and ends without a record; a case still running under another process (its lock held) is not
+# counted as failed by a resumed sweep.
+"$exe" sweep long.json -o killed --jobs 1 --threads 1 --no-figures > run4.txt 2>&1 &
+sweep=$!
+for _ in $(seq 300); do grep -q "iter     0" killed/logs/knee_torque-25.log 2>/dev/null && break; sleep 0.1; done
+grep -q "iter     0" killed/logs/knee_torque-25.log || fail "the killed sweep's case did not start: $(cat run4.txt)"
+kill -9 "$sweep"
+wait "$sweep" 2>/dev/null
+left=1
+for _ in $(seq 100); do
+  left=0
+  for cmdline in /proc/[0-9]*/cmdline; do
+    tr '\0' ' ' < "$cmdline" 2>/dev/null | grep -q "sweep killed/sweep.json -o killed --case" && left=1
+  done
+  [ "$left" -eq 0 ] && break
+  sleep 0.1
+done
+[ "$left" -eq 0 ] || fail "a case process outlived the killed sweep runner"
+[ ! -e killed/cases/knee_torque-25/case.json ] || fail "the case of a killed runner has a record"
+flock killed/cases/knee_torque-25/.lock sleep 30 &
+holder=$!
+sleep 0.3
+"$exe" sweep long.json -o killed --jobs 1 --threads 1 --no-figures > run5.txt 2>&1
+rc=$?
+kill "$holder" 2>/dev/null
+wait "$holder" 2>/dev/null
+cat run5.txt
+grep -q "knee_torque-25: running in another process .* 0 failed, 1 elsewhere" run5.txt ||
+  fail "a case running elsewhere is counted as failed: $(cat run5.txt)"
+grep -q "merged: 1 cases (0 complete, 1 missing, 0 failed)" run5.txt || fail "merge of a running case: $(cat run5.txt)"
+grep -q '"status": "running in another process"' killed/sweep_summary.json || fail "the summary does not say running"
+[ "$rc" -eq 1 ] || fail "resumed sweep with a case elsewhere: exit $rc, expected 1"
+
 # 5. Warm starts: with a stall rule that accepts after a few iterations, case 35 N·m run again starts
 # from the solved 30 N·m case (its first iterate is not the initial guess).
 cat > warm.json <<'JSON'

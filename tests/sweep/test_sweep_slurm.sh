@@ -107,13 +107,16 @@ cat > chain.json <<'JSON'
 JSON
 "$exe" sweep chain.json -o chain_local --chain --jobs 2 --threads 1 --no-figures > chain_local.txt 2>&1 ||
   fail "local chain: $(cat chain_local.txt)"
-"$exe" sweep chain.json -o chain_slurm --chain --slurm --threads 1 --time 00:10:00 > submit.txt 2>&1 || fail "$(cat submit.txt)"
+# The chain goes into a folder whose name has a '%' (sbatch would expand %A in --output) and a blank.
+cs='chain 100%A_slurm'
+"$exe" sweep chain.json -o "$cs" --chain --slurm --threads 1 --time 00:10:00 > submit.txt 2>&1 || fail "$(cat submit.txt)"
 cat submit.txt
 grep -q "submitted: array job [0-9]* (2 tasks)" submit.txt || fail "not one task per chain"
 ids=$(sed -n 's/.*array job \([0-9]*\) .*merge job \([0-9]*\) .*/\1,\2/p' submit.txt)
 wait_jobs "$ids" || fail "chain jobs $ids did not finish"
-grep -q '"warm_start_from": "mass-80__knee_torque-40"' chain_slurm/cases/mass-80__knee_torque-30/case.json ||
+[ "$(ls "$cs"/logs/slurm-*_*.out | wc -l)" -eq 2 ] || fail "the task logs are not in '$cs/logs': $(ls -R . | head -40)"
+grep -q '"warm_start_from": "mass-80__knee_torque-40"' "$cs/cases/mass-80__knee_torque-30/case.json" ||
   fail "the Slurm chain did not warm-start"
-same_summary chain_local chain_slurm || fail "the Slurm chain summary differs from the local one"
+same_summary chain_local "$cs" || fail "the Slurm chain summary differs from the local one"
 [ -z "$(find . -name '*.tmp')" ] || fail "stray .tmp files: $(find . -name '*.tmp')"
 echo "PASS"

@@ -5,7 +5,9 @@
   'use strict';
   const DATA = JSON.parse(document.getElementById('mcmotion-data').textContent);
   const SCENE = DATA.scene;
-  const NAMES = DATA.study.map((r) => r.name).filter((n) => DATA.motions[n]);
+  // By name through a Map: a scenario may be called 'constructor' or '__proto__' (Object.prototype members).
+  const MOTIONS = new Map(Object.entries(DATA.motions));
+  const NAMES = DATA.study.map((r) => r.name).filter((n) => MOTIONS.get(n));
   const BODY_COLOR = 0xe39b5b, JOINT_COLOR = 0x8a5a33, COM_COLOR = 0xf2c200;
   const FORCE_SCALE = 2.0 / SCENE.body_weight;  // m per N: a body weight on one point would be 2 m long
   const CONE_HEIGHT = 0.07;
@@ -61,7 +63,7 @@
     scene.add(sun);
     environment(scene);
     const skin = new THREE.MeshLambertMaterial({ color: BODY_COLOR });
-    const st = { scene: scene, segments: [], joints: {}, points: {}, arrows: {}, cones: {}, motion: null, positions: {} };
+    const st = { scene: scene, segments: [], joints: Object.create(null), points: Object.create(null), arrows: Object.create(null), cones: Object.create(null), motion: null, positions: Object.create(null) };
     const unitCyl = new THREE.CylinderBufferGeometry(1, 1, 1, 20, 1, true);
     const unitBall = new THREE.SphereBufferGeometry(1, 20, 14);
     for (const seg of SCENE.segments) {
@@ -119,7 +121,7 @@
     const motion = st.motion;
     if (!motion) return;
     const at = sampleAt(motion, s);
-    const P = {};
+    const P = Object.create(null);
     for (const name in motion.positions) P[name] = lerp3(motion.positions[name], at);
     for (const name in SCENE.derived) {
       const parts = SCENE.derived[name].map((n) => P[n]);
@@ -225,7 +227,7 @@
   }
 
   function updateClock() {
-    const m = state.a && DATA.motions[state.a];
+    const m = state.a && MOTIONS.get(state.a);
     el('clock').textContent = m ? 't = ' + (state.s * duration(m)).toFixed(3) + ' s  (' + (100 * state.s).toFixed(1) + ' % of T_f = ' + duration(m).toFixed(3) + ' s)' : 'no motion to play';
     el('captionA').textContent = state.a ? label(state.a) : '';
     el('captionB').textContent = state.b ? label(state.b) : '';
@@ -241,9 +243,9 @@
     g.setTransform(k, 0, 0, k, 0, 0);
     g.clearRect(0, 0, W, H);
     const L = 64, R = 12, T = 14, B = 30;
-    const shown = [state.a, state.b].filter((n) => n && DATA.motions[n]);
+    const shown = [state.a, state.b].filter((n) => n && MOTIONS.get(n));
     let ymax = 100;
-    for (const n of shown) for (const [h] of HANDS) for (const v of DATA.motions[n].resultants[h] || []) if (v !== null && v > ymax) ymax = v;
+    for (const n of shown) for (const [h] of HANDS) for (const v of MOTIONS.get(n).resultants[h] || []) if (v !== null && v > ymax) ymax = v;
     ymax = Math.ceil(ymax / 100) * 100;
     const X = (p) => L + (W - L - R) * p / 100, Yp = (v) => T + (H - T - B) * (1 - v / ymax);
     g.strokeStyle = '#ccc'; g.fillStyle = '#444'; g.font = '11px system-ui, sans-serif'; g.lineWidth = 1;
@@ -254,7 +256,7 @@
     for (let p = 0; p <= 100; p += 20) g.fillText(p + ' %', X(p) - 10, H - 10);
     g.save(); g.translate(13, T + (H - T - B) / 2 + 40); g.rotate(-Math.PI / 2); g.fillText('hand force (N)', 0, 0); g.restore();
     shown.forEach((n, idx) => {
-      const m = DATA.motions[n];
+      const m = MOTIONS.get(n);
       for (const [h, , color] of HANDS) {
         const v = m.resultants[h];
         if (!v) continue;
@@ -295,8 +297,8 @@
         r.iterations === undefined ? '' : String(r.iterations), String(r.status || '').split(';')[0]];
       cells.forEach((t, i) => { const td = tr.insertCell(); td.textContent = t; if (i === 8) td.className = 'status'; });
       tr.title = String(r.status || '');
-      if (!DATA.motions[r.name]) tr.className = 'unplayable';
-      tr.addEventListener('click', () => { if (DATA.motions[r.name]) select(r.name, state.b); });
+      if (!MOTIONS.get(r.name)) tr.className = 'unplayable';
+      tr.addEventListener('click', () => { if (MOTIONS.get(r.name)) select(r.name, state.b); });
     }
     el('legend').innerHTML = HANDS.map(([, n, c]) => '<span class="key" style="background:' + c + '"></span>' + n).join('') +
       '; solid: the scenario, dashed: the one side by side';
@@ -304,17 +306,17 @@
   }
   function markRows() {
     for (const tr of el('study').tBodies[0].rows) {
-      if (!DATA.motions[tr.dataset.name]) continue;
+      if (!MOTIONS.get(tr.dataset.name)) continue;
       tr.className = tr.dataset.name === state.a ? 'selected' : tr.dataset.name === state.b ? 'compared' : '';
     }
   }
   function select(a, b) {
-    if (a !== null && !DATA.motions[a]) throw new Error('no motion for scenario ' + a);
-    if (b && !DATA.motions[b]) throw new Error('no motion for scenario ' + b);
+    if (a !== null && !MOTIONS.get(a)) throw new Error('no motion for scenario ' + a);
+    if (b && !MOTIONS.get(b)) throw new Error('no motion for scenario ' + b);
     state.a = a;
     state.b = b || null;
-    stageA.motion = a ? DATA.motions[a] : null;
-    stageB.motion = state.b ? DATA.motions[state.b] : null;
+    stageA.motion = a ? MOTIONS.get(a) : null;
+    stageB.motion = state.b ? MOTIONS.get(state.b) : null;
     el('scenario').value = a || '';
     el('compare').value = state.b || '';
     el('captionB').style.display = state.b ? 'block' : 'none';
@@ -335,7 +337,7 @@
   function tick(now) {
     if (state.playing && state.a) {
       if (last !== null) {
-        let s = state.s + (now - last) / 1000 * state.speed / duration(DATA.motions[state.a]);
+        let s = state.s + (now - last) / 1000 * state.speed / duration(MOTIONS.get(state.a));
         if (s > 1) s = 0;
         state.s = s;
         el('slider').value = Math.round(1000 * s);
@@ -371,11 +373,11 @@
     scenarios: () => NAMES.slice(),
     select: (a, b) => select(a, b || null),
     setNormalized: setNormalized,
-    setTime: (t) => setNormalized(t / duration(DATA.motions[state.a])),
+    setTime: (t) => setNormalized(t / duration(MOTIONS.get(state.a))),
     play: () => setPlaying(true),
     pause: () => setPlaying(false),
     state: () => ({ scenario: state.a, compare: state.b, s: state.s, playing: state.playing,
-      time: state.a ? state.s * duration(DATA.motions[state.a]) : null, percent: 100 * state.s }),
+      time: state.a ? state.s * duration(MOTIONS.get(state.a)) : null, percent: 100 * state.s }),
     // What the page draws now: the landmark positions of the scenario (or of the side-by-side one),
     // read from the joint, contact-point and centre-of-mass meshes.
     drawnPositions: (which) => {

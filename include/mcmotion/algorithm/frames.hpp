@@ -1,6 +1,7 @@
 #pragma once
 /// \file
-/// \brief Placement, velocity and acceleration of any frame, read from a forward_kinematics pass.
+/// \brief Placement, velocity and acceleration of any frame, read from a forward_kinematics pass. Every
+/// function checks that `data` was built for `model` and the frame index (std::invalid_argument).
 
 #include "mcmotion/algorithm/check.hpp"
 
@@ -9,6 +10,7 @@ namespace mcmotion {
 /// \brief world_T_frame for every frame, into data.oMf (after forward_kinematics).
 template <typename Scalar>
 inline void update_frame_placements(const ModelTpl<Scalar>& model, DataTpl<Scalar>& data) {
+  detail::check_data(model, data, "update_frame_placements");
   for (int f = 0; f < model.nframes(); ++f) {
     const auto& fr = model.frame(f);
     data.oMf[f] = data.oMi[fr.body] * fr.body_T_frame;
@@ -18,6 +20,7 @@ inline void update_frame_placements(const ModelTpl<Scalar>& model, DataTpl<Scala
 /// \brief world_T_frame of one frame, stored in data.oMf[frame] (after forward_kinematics).
 template <typename Scalar>
 inline const SE3Tpl<Scalar>& frame_placement(const ModelTpl<Scalar>& model, DataTpl<Scalar>& data, int frame) {
+  detail::check_data(model, data, "frame_placement");
   detail::check_frame(model, frame, "frame_placement");
   const auto& fr = model.frame(frame);
   data.oMf[frame] = data.oMi[fr.body] * fr.body_T_frame;
@@ -43,6 +46,7 @@ inline MotionTpl<Scalar> express_frame_motion(const ModelTpl<Scalar>& model, con
 template <typename Scalar>
 inline MotionTpl<Scalar> frame_velocity(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data, int frame,
                                         ReferenceFrame rf = ReferenceFrame::Local) {
+  detail::check_data(model, data, "frame_velocity");
   detail::check_frame(model, frame, "frame_velocity");
   return detail::express_frame_motion(model, data, frame, data.v[model.frame(frame).body], rf);
 }
@@ -53,6 +57,7 @@ inline MotionTpl<Scalar> frame_velocity(const ModelTpl<Scalar>& model, const Dat
 template <typename Scalar>
 inline MotionTpl<Scalar> frame_acceleration(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data, int frame,
                                             ReferenceFrame rf = ReferenceFrame::Local) {
+  detail::check_data(model, data, "frame_acceleration");
   detail::check_frame(model, frame, "frame_acceleration");
   return detail::express_frame_motion(model, data, frame, data.a[model.frame(frame).body], rf);
 }
@@ -79,6 +84,7 @@ template <typename Scalar>
 inline MotionTpl<Scalar> frame_classical_acceleration(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data,
                                                       int frame,
                                                       ReferenceFrame rf = ReferenceFrame::LocalWorldAligned) {
+  detail::check_data(model, data, "frame_classical_acceleration");
   detail::check_frame(model, frame, "frame_classical_acceleration");
   const auto& fr = model.frame(frame);
   const MotionTpl<Scalar> lwa =
@@ -93,6 +99,7 @@ inline MotionTpl<Scalar> frame_classical_acceleration(const ModelTpl<Scalar>& mo
 template <typename Scalar>
 inline MotionTpl<Scalar> frame_jdot_v(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data, int frame,
                                       ReferenceFrame rf = ReferenceFrame::Local) {
+  detail::check_data(model, data, "frame_jdot_v");
   detail::check_frame(model, frame, "frame_jdot_v");
   return detail::frame_velocity_derivative(model, data, frame, data.a_drift[model.frame(frame).body], rf);
 }

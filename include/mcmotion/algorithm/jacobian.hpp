@@ -33,6 +33,7 @@ inline const typename DataTpl<Scalar>::Matrix6x& compute_joint_jacobians(const M
 template <typename Scalar, typename Derived>
 inline void frame_jacobian(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data, int frame, ReferenceFrame rf,
                            const Eigen::MatrixBase<Derived>& J_) {
+  detail::check_data(model, data, "frame_jacobian");
   detail::check_frame(model, frame, "frame_jacobian");
   auto& J = const_cast<Eigen::MatrixBase<Derived>&>(J_);
   if (J.rows() != 6 || J.cols() != model.nv())
@@ -66,8 +67,8 @@ template <typename Scalar, typename Derived>
 inline void compute_frame_jacobian(const ModelTpl<Scalar>& model, DataTpl<Scalar>& data,
                                    const ConstVectorRef<Scalar>& q, int frame, ReferenceFrame rf,
                                    const Eigen::MatrixBase<Derived>& J) {
-  compute_joint_jacobians(model, data, q);
   detail::check_frame(model, frame, "compute_frame_jacobian");
+  compute_joint_jacobians(model, data, q);
   data.oMf[frame] = data.oMi[model.frame(frame).body] * model.frame(frame).body_T_frame;
   frame_jacobian(model, data, frame, rf, J);
 }

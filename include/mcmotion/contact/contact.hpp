@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "mcmotion/algorithm/check.hpp"
 #include "mcmotion/math/rotation.hpp"
 #include "mcmotion/multibody/data.hpp"
 #include "mcmotion/multibody/model.hpp"
@@ -112,6 +113,8 @@ inline int contact_placement_dim(const ContactTpl<Scalar>& c) {
 template <typename Scalar, typename Out>
 inline void contact_placement_residual(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data,
                                        const ContactTpl<Scalar>& c, Out&& r) {
+  detail::check_data(model, data, "contact_placement_residual");
+  detail::check_frame(model, c.frame, "contact_placement_residual");
   const auto& fr = model.frame(c.frame);
   const SE3Tpl<Scalar> oMc = data.oMi[fr.body] * fr.body_T_frame;
   const Matrix3Tpl<Scalar>& Re = c.world_T_environment.rotation;

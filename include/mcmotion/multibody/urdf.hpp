@@ -32,6 +32,7 @@
 
 #include "mcmotion/io/atomic_file.hpp"
 #include "mcmotion/io/parse_number.hpp"
+#include "mcmotion/io/read_file.hpp"
 #include "mcmotion/io/xml_text.hpp"
 #include "mcmotion/multibody/model.hpp"
 
@@ -382,13 +383,11 @@ inline Model load_from_string(const std::string& xml, const LoadOptions& options
 }
 
 /// \brief Model from a URDF file.
+/// Only a regular file of at most io::kMaxInputBytes is read; a bad path or file throws std::invalid_argument.
 inline Model load(const std::string& path, const LoadOptions& options = {}) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument("urdf: cannot read '" + path + "'");
-  std::ostringstream ss;
-  ss << in.rdbuf();
+  const std::string text = io::read_regular_file(path, "urdf");
   try {
-    return load_from_string(ss.str(), options);
+    return load_from_string(text, options);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string(e.what()) + " (in '" + path + "')");
   }

@@ -2,8 +2,11 @@
 /// \file
 /// \brief Settings of the interval-mode refinement (solve_refined.hpp), without Ipopt.
 
+#include <algorithm>
 #include <map>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "mcmotion/nlp/term_set.hpp"
 
@@ -30,6 +33,21 @@ struct RefineOptions {
   }
   TermValue focus() const {
     return [this](const std::string& t) { return focus_for(t); };
+  }
+  /// \brief Throws std::invalid_argument when a per-term override names no term of `terms` (a typo such
+  /// as "contact_placment_band" would otherwise be ignored).
+  /// \param terms the names of the problem's constraint terms
+  void check_term_names(const std::vector<std::string>& terms) const {
+    const std::pair<const char*, const std::map<std::string, double>*> maps[] = {
+        {"term_truncation_tolerance", &term_truncation_tolerance}, {"term_focus_margin", &term_focus_margin}};
+    for (const auto& [what, m] : maps)
+      for (const auto& [name, value] : *m)
+        if (std::find(terms.begin(), terms.end(), name) == terms.end()) {
+          std::string known;
+          for (const auto& t : terms) known += (known.empty() ? "" : ", ") + t;
+          throw std::invalid_argument(std::string("refine options: ") + what + ": no constraint term called '" +
+                                      name + "' (" + known + ")");
+        }
   }
 
  private:

@@ -19,9 +19,15 @@ namespace nlp {
 /// \brief Solves, refines and re-solves (file comment). Each re-solve is warm-started with the previous
 /// multipliers (carry_through_refinement; without them Ipopt's limited-memory steps wander far from the
 /// previous optimum). The result carries the final truncation and what the pieces leave uncovered; a
-/// grid-only problem is solved once.
+/// grid-only problem is solved once. A per-term override naming no term of the problem throws
+/// std::invalid_argument (RefineOptions::check_term_names) before any solve.
 inline SolveResult solve_refined(MotionProblem& problem, const Eigen::VectorXd& x0, const SolverOptions& options,
                                  const RefineOptions& refine = {}, const SolveResult* warm = nullptr) {
+  {
+    std::vector<std::string> names;
+    for (const auto& t : problem.terms()) names.push_back(t->name());
+    refine.check_term_names(names);
+  }
   SolveResult carried;
   if (problem.has_interval_terms() && refine.focus_margin >= 0.0) {
     // The warm start's multipliers belong to the rows before the focus: carry them by row key.
