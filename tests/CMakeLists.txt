@@ -130,12 +130,20 @@ if(TARGET mcmotion-spt)
   add_test(NAME spt_viewer_rejects_bad_input
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer/make_viewer_hostile.sh ${_py3}
             ${PROJECT_SOURCE_DIR}/examples/spt/make_viewer.py ${_spt_out} ${CMAKE_CURRENT_BINARY_DIR}/viewer_hostile)
-  set_tests_properties(spt_viewer_rejects_bad_input PROPERTIES FIXTURES_REQUIRED spt_outputs TIMEOUT 300)
+  set_tests_properties(spt_viewer_rejects_bad_input PROPERTIES FIXTURES_REQUIRED spt_outputs
+                       FIXTURES_SETUP spt_viewer_odd TIMEOUT 300)
   find_program(MCMOTION_NODE node)
   if(MCMOTION_NODE)
     add_test(NAME spt_viewer_browser
       COMMAND ${MCMOTION_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/viewer/test_viewer.mjs ${_spt_out} ${_spt_out}/screenshots)
     set_tests_properties(spt_viewer_browser PROPERTIES FIXTURES_REQUIRED spt_viewer SKIP_RETURN_CODE 77 TIMEOUT 300)
+    # The page of scenarios named 'constructor' and '__proto__' (written by make_viewer_hostile.sh).
+    add_test(NAME spt_viewer_browser_odd_names
+      COMMAND ${MCMOTION_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/viewer/test_viewer.mjs ${CMAKE_CURRENT_BINARY_DIR}/viewer_hostile/odd_names
+              ${CMAKE_CURRENT_BINARY_DIR}/viewer_hostile/odd_names/screenshots)
+    set_tests_properties(spt_viewer_browser_odd_names PROPERTIES FIXTURES_REQUIRED spt_viewer_odd SKIP_RETURN_CODE 77
+                         TIMEOUT 300 RESOURCE_LOCK chromium)
+    set_tests_properties(spt_viewer_browser PROPERTIES RESOURCE_LOCK chromium)
   else()
     message(STATUS "mcmotion: node not found (scripts/install_deps.sh installs it); the browser test is not registered")
   endif()
@@ -157,7 +165,7 @@ if(MCMOTION_HAVE_PYTHON)
     set(_pytest ${CMAKE_COMMAND} -E env ${_py_env} ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider)
     set(_py ${CMAKE_CURRENT_SOURCE_DIR}/python)
     add_test(NAME python_library COMMAND ${_pytest} ${_py}/test_reference.py ${_py}/test_dynamics.py
-             ${_py}/test_model.py ${_py}/test_human_contact.py ${_py}/test_trajectory.py)
+             ${_py}/test_model.py ${_py}/test_human_contact.py ${_py}/test_trajectory.py ${_py}/test_hostile.py)
     add_test(NAME python_spt COMMAND ${_pytest} ${_py}/test_spt.py ${_py}/test_example.py)
     set_tests_properties(python_library python_spt PROPERTIES TIMEOUT 900 LABELS python)
     add_test(NAME python_install

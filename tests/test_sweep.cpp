@@ -332,15 +332,88 @@ TEST_F(SweepFolder, TheSummaryListsEveryCaseAndScenarioWithItsState) {
   EXPECT_EQ(s.at("cases")[8].at("status"), "missing");
   EXPECT_TRUE(s.at("cases")[8].at("peak_force_leading_hand").is_null());
   const std::string csv = spt::sweep::summary_csv(spec, s);
+  // Every field quoted (issue 32): a ',' or '"' in a name cannot shift the columns.
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
-            "name,scenario,\"values.subject.mass\",\"values.knee_torque\",status,success,knee_torque,peak_force_"
-            "leading_hand,peak_force_trailing_hand,peak_force_leading_hand_percent_bw,peak_force_trailing_hand_"
-            "percent_bw,body_weight,duration,cost,cost_torque,cost_jerk,cost_duration,max_violation,iterations,"
-            "solve_time,warm_start_from,whole_motion_excess");
-  EXPECT_NE(csv.find("\nmass-70__knee_torque-30,Sc5,70,30,\"max iter\",false,30,201,,,,,,,,,,,12,,,0.001\n"),
+            "\"name\",\"scenario\",\"values.subject.mass\",\"values.knee_torque\",\"status\",\"success\",\"knee_"
+            "torque\",\"peak_force_leading_hand\",\"peak_force_trailing_hand\",\"peak_force_leading_hand_percent_bw\","
+            "\"peak_force_trailing_hand_percent_bw\",\"body_weight\",\"duration\",\"cost\",\"cost_torque\",\"cost_"
+            "jerk\",\"cost_duration\",\"max_violation\",\"iterations\",\"solve_time\",\"warm_start_from\",\"whole_"
+            "motion_excess\"");
+  EXPECT_NE(csv.find("\n\"mass-70__knee_torque-30\",\"Sc5\",\"70\",\"30\",\"max iter\",\"false\",\"30\",\"201\","
+                     ",,,,,,,,,,\"12\",,,\"0.001\"\n"),
             std::string::npos)
       << csv;
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 13);
+}
+
+// Issue 32 item 5: a record or study summary with fields of the wrong type is reported as unreadable,
+// and the merge goes on (it aborted with SIGABRT).
+TEST_F(SweepFolder, WrongTypedRecordsAndSummariesAreUnreadableAndTheMergeGoesOn) {
+  for (std::size_t i = 0; i < cases.size(); ++i) finish(i, 0, true);
+  const auto record = [&](std::size_t i, const json& j) { spt::write_json(spt::sweep::record_path(dir, cases[i]), j); };
+  const auto study = [&](std::size_t i, const json& j) {
+    spt::write_json(spt::sweep::case_folder(dir, cases[i]) + "/study_summary.json", j);
+  };
+  record(0, {{"config_hash", cases[0].hash}, {"exit_code", 3}, {"status", 5}});
+  record(1, {{"config_hash", cases[1].hash}, {"exit_code", "0"}});
+  study(2, {{"scenarios", 5}});
+  study(3, {{"scenarios", {{{"name", "Sc5"}, {"success", "yes"}}}}});
+  study(4, {{"scenarios", {{{"name", "Sc5"}, {"success", true}, {"peak_force_leading_hand", "many"}}}}});
+  json s;
+  ASSERT_NO_THROW(s = spt::sweep::summary_json(spec, cases, dir));
+  EXPECT_EQ(s.at("counts").at("failed"), 5);
+  EXPECT_EQ(s.at("counts").at("complete"), 1);
+  auto status = [&](std::size_t i) { return s.at("cases")[2 * i + 1].at("status").get<std::string>(); };
+  EXPECT_NE(status(0).find("unreadable record"), std::string::npos) << status(0);
+  EXPECT_NE(status(0).find("\"status\" must be a string"), std::string::npos) << status(0);
+  EXPECT_NE(status(1).find("\"exit_code\" must be an integer"), std::string::npos) << status(1);
+  EXPECT_NE(status(2).find("unreadable study summary"), std::string::npos) << status(2);
+  EXPECT_NE(status(3).find("\"success\" must be true or false"), std::string::npos) << status(3);
+  EXPECT_NE(status(4).find("\"peak_force_leading_hand\" must be a number"), std::string::npos) << status(4);
+  EXPECT_EQ(status(5), "solved");
+  EXPECT_NO_THROW(spt::sweep::summary_csv(spec, s));
+  EXPECT_FALSE(spt::sweep::complete(dir, cases[1]));
+  EXPECT_TRUE(spt::sweep::accepted_scenarios(dir, cases[3]).empty());
+}
+
+// Issue 32 item 2: every word of a generated script is quoted. The array the Slurm script writes is read
+// back by bash itself: hostile words come back unchanged and run nothing.
+TEST(Sweep, ShellQuotedWordsReadBackUnchangedInBash) {
+  const std::string marker = std::filesystem::temp_directory_path().string() + "/mcmotion_quote_" +
+                             std::to_string(::getpid());
+  const std::vector<std::string> words = {"plain", "$(touch " + marker + ")", "`touch " + marker + "`",
+                                          "a b", "it's", "x\"y", "%A_%a", "semi;colon", "new\nline", "*", ""};
+  std::string script = "W=(";
+  for (const auto& w : words) script += " " + spt::sweep::shell_quote(w);
+  script += ")\nfor w in \"${W[@]}\"; do printf '%s\\0' \"$w\"; done\n";
+  const std::string file = marker + ".sh";
+  std::ofstream(file) << script;
+  FILE* p = ::popen(("bash " + file).c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string out;
+  char buf[256];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
+  ASSERT_EQ(::pclose(p), 0);
+  std::vector<std::string> back;
+  for (std::size_t from = 0, nul; (nul = out.find('\0', from)) != std::string::npos; from = nul + 1)
+    back.push_back(out.substr(from, nul - from));
+  EXPECT_EQ(back, words);
+  EXPECT_FALSE(std::filesystem::exists(marker)) << "a quoted word ran a command";
+  std::filesystem::remove(file);
+  EXPECT_EQ(spt::sweep::slurm_pattern_literal("/a/100%A_x"), "/a/100%%A_x");
+}
+
+// Issue 32 item 6 and 4 (also in sweep_hostile.sh): equal values, overlapping axes, wrapping ranges.
+TEST(Sweep, SameValuesOverlapsAndWrappingRangesAreRefused) {
+  EXPECT_ERROR(R"({"scenarios": ["Sc5"], "axes": {"knee_torque": [0, -0.0]}})", "which mean the same");
+  EXPECT_ERROR(R"({"axes": {"subject.mass": [[1, 2], [1.0, 2.0]]}})", "which mean the same");
+  EXPECT_ERROR(R"({"axes": {"subject": [{"mass": 70}], "subject.mass": [80]}})", "overlap");
+  EXPECT_ERROR(R"({"axes": {"subject.mass": {"from": 18446744073709551615, "to": 0, "step": -1}}})",
+               "outside the 64-bit integer range");
+  EXPECT_ERROR(R"({"axes": {"subject.mass": {"from": 9223372036854775000, "to": 9.5e18, "step": 100000000000000000}}})",
+               "leaves the 64-bit integer range");
+  EXPECT_EQ(spt::sweep::canonical(json(0)), spt::sweep::canonical(json(-0.0)));
+  EXPECT_NE(spt::sweep::canonical(json(9007199254740993)), spt::sweep::canonical(json(9007199254740992)));
 }
 
 }  // namespace

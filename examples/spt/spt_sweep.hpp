@@ -203,6 +203,8 @@ inline std::vector<json> axis_values(const json& a, const std::string& where, co
     std::map<std::string, std::size_t> seen;
     for (std::size_t i = 0; i < v.size(); ++i) {
       const auto [it, fresh] = seen.emplace(canonical(v[i]), i);
+      if (!fresh && v[it->second].dump() == v[i].dump())
+        fail(source, where + " lists " + v[i].dump() + " twice (two cases would have the same name)");
       if (!fresh)
         fail(source, where + " lists " + v[it->second].dump() + " and " + v[i].dump() +
                          ", which mean the same (one case would run twice)");

@@ -114,7 +114,7 @@ inline void check_index(std::int64_t i, int n, const char* what) {
 /// The index of `x` checked against [0, n): an integer too large for int64 is out of range too.
 inline int checked_index(const IndexOrName& x, int n, const char* what) {
   if (const auto* big = std::get_if<py::int_>(&x))
-    throw py::index_error(std::string(what) + " index " + std::string(py::str(*big)) + " out of range [0, " +
+    throw py::index_error(std::string(what) + " index " + py::str(py::handle(*big)).cast<std::string>() + " out of range [0, " +
                           std::to_string(n) + ")");
   const std::int64_t i = std::get<std::int64_t>(x);
   check_index(i, n, what);

@@ -96,16 +96,40 @@ echo "write-failure run: exit $rc"
 
 [ -f out/Sc1_summary.json ] || { echo "FAIL: one unwritable file cost the others"; failures=$((failures + 1)); }
 
-# A non-UTF-8 byte in a result string (here the --initial file name, in the scenario's error) once made
-# dump() throw and lost every summary: now replaced by U+FFFD, the summary written and valid JSON.
-rm -rf out
-printf '{"x": [1, 2]}' > "$(printf 'sol\xff.json')"
-"$exe" -q -o out -s Sc1 --initial "$(printf 'sol\xff.json')" > stdout.txt 2> stderr.txt
+# Issue 32: only regular files of bounded size are read; --initial is read and checked fully before any
+# work (size, finite values, the duration within its bounds): exit 2 and nothing written.
+expect_bad "spt config: '/dev/zero' is not a regular file" -c /dev/zero
+mkfifo fifo.json
+expect_bad "spt config: 'fifo.json' is not a regular file" -c fifo.json
+expect_bad "solution: '/dev/zero' is not a regular file" --initial /dev/zero
+expect_bad "solution: 'fifo.json' is not a regular file" --initial fifo.json
+head -c 17000000 /dev/zero | tr '\0' ' ' > big.json
+expect_bad "is larger than 16777216 bytes" --initial big.json
+cfg short.json '{"x": [1, 2]}'
+expect_bad "has 2 variables, the problem" -s Sc1 --initial short.json
+n=$(sed -n 's/.*the problem \([0-9]*\) .*/\1/p' stderr.txt)
+[ -n "$n" ] || { echo "FAIL: no problem size in: $(cat stderr.txt)"; failures=$((failures + 1)); n=3; }
+solution() { /usr/bin/python3 -c 'import json, sys; n = int(sys.argv[1]); print(json.dumps({"x": [0.0] * (n - 1) + [json.loads(sys.argv[2])]}))' "$n" "$1" > "$2"; }
+for t in -1 0 1e308; do
+  solution "$t" "t_$t.json"
+  expect_bad "the duration T = " -s Sc1 --initial "t_$t.json"
+done
+printf '{"x": ["a"]}' > word.json
+expect_bad "\"x\"[0] must be a finite number" --initial word.json
+printf '{"x": [1e999]}' > inf.json
+expect_bad "not valid JSON" --initial inf.json
+# Two studies into one folder: the second is refused (exit 2), the first's files untouched.
+rm -rf busy && mkdir -p busy
+flock busy/.study.lock sleep 20 &
+holder=$!
+sleep 0.5
+"$exe" -q -o busy -s Sc1 --max-iterations 1 > stdout.txt 2> stderr.txt
 rc=$?
-if [ $rc -ne 1 ]; then echo "FAIL (exit $rc, expected 1): non-UTF-8 name"; cat stderr.txt; failures=$((failures + 1)); fi
-if grep -q "has 2 variables" out/study_summary.json && grep -q "$(printf '\xef\xbf\xbd')" out/study_summary.json; then
-  echo "ok: non-UTF-8 name in a result: summary written with U+FFFD"
-else echo "FAIL: summary after a non-UTF-8 name"; failures=$((failures + 1)); fi
+kill "$holder" 2>/dev/null
+wait "$holder" 2>/dev/null
+if [ $rc -eq 2 ] && grep -qF "another study is writing into this folder" stderr.txt && [ -z "$(ls busy)" ]; then
+  echo "ok: a second study into a busy folder"
+else echo "FAIL: busy folder: exit $rc $(cat stderr.txt) $(ls busy)"; failures=$((failures + 1)); fi
 
 echo "$failures failure(s)"
 [ "$failures" -eq 0 ]

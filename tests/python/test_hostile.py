@@ -11,19 +11,20 @@ import mcmotion
 
 @pytest.fixture(scope="module")
 def two_models():
-    a = mcmotion.sample_models.all_joints_tree(2, 3)
-    b = mcmotion.sample_models.pendulum() if hasattr(mcmotion.sample_models, "pendulum") else None
-    assert b is not None and b.nv != a.nv
-    return a, b
+    h = mcmotion.human.build_model(68.0, 1.70, "female", lock_head=True)
+    b = mcmotion.sample_models.pendulum()
+    assert b.nv != h.model.nv
+    return h, b
 
 
-def calls_taking_data(model, frame):
+def calls_taking_data(h, frame):
     """Every bound function that takes (model, data, ...): name and a call with valid other arguments."""
+    model = h.model
     z = np.zeros(model.nv)
     rf = mcmotion.ReferenceFrame.LOCAL
-    contact = mcmotion.make_contact(model, "c", model.frame_names[frame] if hasattr(model, "frame_names") else frame,
-                                    np.zeros((1, 3)))
-    fd = mcmotion.ForceDistribution(model, [contact])
+    contacts = [mcmotion.make_contact(model, s + "foot", s + "sole", mcmotion.human.sole_corners(h, s, 0.8))
+                for s in ("l_", "r_")]
+    fd = mcmotion.ForceDistribution(model, contacts)
     return {
         "forward_kinematics(q)": lambda d: mcmotion.forward_kinematics(model, d, z),
         "forward_kinematics(q, v)": lambda d: mcmotion.forward_kinematics(model, d, z, z),
@@ -45,15 +46,16 @@ def calls_taking_data(model, frame):
         "center_of_mass(q)": lambda d: mcmotion.center_of_mass(model, d, z),
         "center_of_mass(q, v)": lambda d: mcmotion.center_of_mass(model, d, z, z),
         "jacobian_center_of_mass": lambda d: mcmotion.jacobian_center_of_mass(model, d, z),
-        "contact_placement_residual": lambda d: mcmotion.contact_placement_residual(model, d, contact),
-        "ForceDistribution.compute": lambda d: fd.compute(d, z, z, z, np.ones(1)),
+        "contact_placement_residual": lambda d: mcmotion.contact_placement_residual(model, d, contacts[0]),
+        "ForceDistribution.compute": lambda d: fd.compute(d, z, z, z, np.ones(fd.n_contacts)),
     }
 
 
 def test_every_function_taking_data_refuses_another_models_data(two_models):
-    a, b = two_models
+    h, b = two_models
+    a = h.model
     frame = a.nframes - 1
-    calls = calls_taking_data(a, frame)
+    calls = calls_taking_data(h, frame)
     # Every bound function with a `data` argument is in the list.
     bound = set()
     for mod in (mcmotion,):
@@ -75,7 +77,7 @@ def test_every_function_taking_data_refuses_another_models_data(two_models):
 
 
 def test_strict_conversions(two_models):
-    m, _ = two_models
+    m = two_models[0].model
     d = m.create_data()
     z = np.zeros(m.nv)
     with pytest.raises(TypeError, match="complex"):
@@ -102,7 +104,7 @@ def test_strict_conversions(two_models):
 
 
 def test_indices_beyond_int32_are_index_errors(two_models):
-    m, _ = two_models
+    m = two_models[0].model
     d = m.create_data()
     mcmotion.forward_kinematics(m, d, np.zeros(m.nv))
     for i in (2**31, 2**63, 2**80, -1, -2**70):
@@ -114,7 +116,7 @@ def test_indices_beyond_int32_are_index_errors(two_models):
 
 
 def test_overflowing_results_are_errors_not_nan(two_models):
-    m, _ = two_models
+    m = two_models[0].model
     d = m.create_data()
     z = np.zeros(m.nv)
     big = np.full(m.nv, 1e200)
@@ -129,7 +131,7 @@ def test_overflowing_results_are_errors_not_nan(two_models):
 
 
 def test_nul_in_a_path_is_refused(two_models, tmp_path):
-    m, _ = two_models
+    m = two_models[1]
     for save in (mcmotion.urdf.save, mcmotion.mjcf.save):
         with pytest.raises(ValueError, match="NUL"):
             save(m, str(tmp_path / "a.xml") + "\0b")

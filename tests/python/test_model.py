@@ -47,7 +47,7 @@ def test_urdf_round_trip(human38, data_dir, tmp_path):
 
 
 def test_urdf_errors_are_value_errors(tmp_path):
-    with pytest.raises(ValueError, match="cannot read"):
+    with pytest.raises(ValueError, match="urdf: cannot open .*missing.urdf.*No such file"):
         mcmotion.urdf.load(str(tmp_path / "missing.urdf"))
     with pytest.raises(ValueError, match="urdf"):
         mcmotion.urdf.load_from_string("<robot name='r'><link name='a'><inertial><mass value='x'/></inertial></link></robot>")

@@ -95,7 +95,7 @@ submit on_slurm 1
 grep -q "4 cases, 3 complete, 1 to run" submit.txt || fail "not 1 case to run: $(cat submit.txt)"
 md5sum -c --quiet before.md5 || fail "a complete case ran again"
 [ -s "on_slurm/cases/$victim/case.json" ] || fail "$victim did not run again"
-grep -q "CASES=(2)" on_slurm/slurm/sweep_array.sh || fail "the array is not case 2 alone: $(cat on_slurm/slurm/sweep_array.sh)"
+grep -qF "CASES=('2')" on_slurm/slurm/sweep_array.sh || fail "the array is not case 2 alone: $(cat on_slurm/slurm/sweep_array.sh)"
 same_summary local on_slurm || fail "the summary after the re-run differs"
 
 # --chain: one array task per subject group, its cases by decreasing knee torque, each warm-started from the

@@ -82,5 +82,92 @@ else
 fi
 d=$(fresh huge_file) && truncate -s 300M "$d/viewer_scene.json"
 expect_error "a 300 MB scene file" "$d" "more than any results file"
+# Issue 32 item 10: only regular files of bounded size (/dev/zero reports size 0), no FIFO wait.
+d=$(fresh dev_zero) && rm "$d/viewer_scene.json" && ln -s /dev/zero "$d/viewer_scene.json"
+expect_error "/dev/zero as the scene" "$d" "viewer_scene.json: not a regular file"
+d=$(fresh fifo) && rm "$d/study_summary.json" && mkfifo "$d/study_summary.json"
+expect_error "a FIFO as the summary" "$d" "study_summary.json: not a regular file"
+# Item 16: exit 2, never a traceback: a 400-digit integer, 200 000 nested arrays, NaN/inf in the
+# timeline, NaN in the scene, wrong-typed scene entries.
+d=$(fresh digits) && "$py" - "$d/viewer_scene.json" <<'PY'
+import sys
+p = sys.argv[1]
+s = open(p).read()
+open(p, "w").write(s.replace('"body_weight": ', '"body_weight": ' + "9" * 400 + ', "was": ', 1))
+PY
+expect_error "a 400-digit body weight" "$d" "'body_weight' must be a positive number"
+d=$(fresh nested) && "$py" -c 'import sys; open(sys.argv[1], "w").write("[" * 200000 + "]" * 200000)' "$d/study_summary.json"
+expect_error "200 000 nested arrays" "$d" "study_summary.json: not valid JSON (nested too deeply)"
+d=$(fresh nan_percent) && sc=$(ls "$d"/*_skeleton.csv | head -1) && "$py" - "$sc" <<'PY'
+import csv, sys
+p = sys.argv[1]
+rows = list(csv.reader(open(p)))
+k = rows[0].index("percent")
+rows[3][k] = "nan"
+csv.writer(open(p, "w", newline="")).writerows(rows)
+PY
+expect_error "NaN in a percent column" "$d" "column 'percent' must hold finite values"
+d=$(fresh inf_percent) && sc=$(ls "$d"/*_trajectory.csv | head -1) && "$py" - "$sc" <<'PY'
+import csv, sys
+p = sys.argv[1]
+rows = list(csv.reader(open(p)))
+k = rows[0].index("percent")
+rows[2][k] = "inf"
+csv.writer(open(p, "w", newline="")).writerows(rows)
+PY
+expect_error "inf in a percent column" "$d" "column 'percent' must hold finite values"
+scene_case() {  # NAME PATTERN PYTHON-EXPRESSION-ON-s
+  local d
+  d=$(fresh "$1")
+  "$py" - "$d/viewer_scene.json" "$3" <<'PY'
+import json, sys
+p = sys.argv[1]
+s = json.load(open(p))
+exec(sys.argv[2])
+open(p, "w").write(json.dumps(s))
+PY
+  expect_error "$1" "$d" "$2"
+}
+scene_case scene_nan "environment[0]'.position must be a list of 3 finite numbers" 's["environment"][0]["position"][0] = float("nan")'
+scene_case scene_env_type "'environment[0]' must be an object" 's["environment"][0] = 5'
+scene_case scene_env_list "'environment' must be a list" 's["environment"] = {"a": 1}'
+scene_case scene_size "environment[0]'.size must be a list of 3" 's["environment"][0]["size"] = "big"'
+scene_case scene_segment "'segments[0]'.radius must be a positive number" 's["segments"][0]["radius"] = "thin"'
+scene_case scene_contact "'contacts[0]'.points must be a list of names" 's["contacts"][0]["points"] = [1, 2]'
+scene_case scene_landmarks "'landmarks' must be a list of names" 's["landmarks"] = "pelvis"'
+scene_case scene_derived "'derived' must be an object" 's["derived"] = []'
+# Item 12: a link planted at the old fixed temporary name is not written through.
+d=$(fresh planted) && echo precious > "$work/victim.txt" && ln -s "$work/victim.txt" "$d/index.html.tmp"
+if "$py" "$script" "$d" >/dev/null 2>&1 && [ "$(cat "$work/victim.txt")" = precious ] && [ -s "$d/index.html" ] &&
+  [ -z "$(find "$d" -name 'index.html.*.tmp')" ]; then
+  echo "ok   a planted link at index.html.tmp is not written through"
+else
+  echo "FAIL planted link: victim now '$(cat "$work/victim.txt")'"
+  fails=$((fails + 1))
+fi
+# Item 17: scenarios named 'constructor' (not playable, first in the table) and '__proto__' (valid names):
+# the page is written; the browser test (ctest spt_viewer_browser_odd_names) plays it.
+d=$(fresh odd_names) && "$py" - "$d" <<'PY'
+import json, os, sys
+d = sys.argv[1]
+p = os.path.join(d, "study_summary.json")
+s = json.load(open(p))
+playable = [sc["name"] for sc in s["scenarios"] if os.path.exists(os.path.join(d, sc["name"] + "_skeleton.csv"))]
+old = playable[0]
+for suffix in ("_skeleton.csv", "_trajectory.csv"):
+    os.rename(os.path.join(d, old + suffix), os.path.join(d, "__proto__" + suffix))
+for sc in s["scenarios"]:
+    if sc["name"] == old:
+        sc["name"] = "__proto__"
+# First in the table, with no motion: Object.prototype.constructor must not pass for its motion.
+s["scenarios"].insert(0, dict(s["scenarios"][0], name="constructor", success=False, status="failed"))
+open(p, "w").write(json.dumps(s))
+PY
+if out=$("$py" "$script" "$d" 2>&1) && grep -q "2 of 3 scenarios playable" <<<"$out"; then
+  echo "ok   scenarios named constructor and __proto__: $out"
+else
+  echo "FAIL constructor/__proto__: $out"
+  fails=$((fails + 1))
+fi
 [ "$fails" -eq 0 ] && echo "all make_viewer input checks passed"
 exit "$fails"
