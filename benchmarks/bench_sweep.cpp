@@ -1,6 +1,6 @@
-// What one `mcmotion-spt sweep --case I --warm-from W` task does before its solve, on a 100 000-case
-// sweep (issue 32 item 9): today's task setup (case names, then its own case and its source built and
-// validated) against the old one (every case's configuration built and validated: `expand`), same run.
+// What one `mcmotion-spt sweep --case I` task does before its solve, on a 100 000-case sweep (issue 32
+// item 9): today's task setup (its own case and its source built and validated; by name, every case's
+// name first) against the old one (every case's configuration built and validated: `expand`), same run.
 #include <benchmark/benchmark.h>
 
 #include "spt_sweep.hpp"
@@ -15,17 +15,38 @@ const spt::sweep::Spec& big_sweep() {
   return s;
 }
 
-void BM_SweepTaskSetupNow(benchmark::State& state) {
+spt::sweep::Case one_case(const spt::sweep::Spec& s, std::size_t i) {
+  spt::sweep::Case c;
+  c.index = i;
+  c.values = spt::sweep::case_values(s, i);
+  c.name = spt::sweep::case_name(s, c.values);
+  spt::sweep::build_case(s, c);
+  return c;
+}
+
+// --case I --warm-from-case J (the runner, the Slurm script): cases I and J only.
+void BM_SweepTaskSetupByIndex(benchmark::State& state) {
   const auto& s = big_sweep();
   for (auto _ : state) {
-    auto cases = spt::sweep::case_names(s, spt::sweep::kMaxCases, true);
-    spt::sweep::build_case(s, cases[54321]);
-    spt::sweep::build_case(s, cases[54322]);
-    benchmark::DoNotOptimize(cases.data());
+    auto own = one_case(s, 54321), source = one_case(s, 54322);
+    benchmark::DoNotOptimize(own.hash);
+    benchmark::DoNotOptimize(source.hash);
   }
   state.counters["cases"] = static_cast<double>(spt::sweep::case_count(s));
 }
 
+// --case I --warm-from NAME (by hand): every case's name, then cases I and J.
+void BM_SweepTaskSetupByName(benchmark::State& state) {
+  const auto& s = big_sweep();
+  for (auto _ : state) {
+    auto names = spt::sweep::case_names(s, spt::sweep::kMaxCases, true);
+    auto own = one_case(s, 54321), source = one_case(s, 54322);
+    benchmark::DoNotOptimize(names.data());
+    benchmark::DoNotOptimize(own.hash);
+  }
+}
+
+// What every task did before: every case built and validated (`expand`).
 void BM_SweepTaskSetupValidatingEveryCase(benchmark::State& state) {
   const auto& s = big_sweep();
   for (auto _ : state) {
@@ -36,5 +57,6 @@ void BM_SweepTaskSetupValidatingEveryCase(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_SweepTaskSetupNow)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_SweepTaskSetupByIndex)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SweepTaskSetupByName)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_SweepTaskSetupValidatingEveryCase)->Unit(benchmark::kMillisecond)->Iterations(1);

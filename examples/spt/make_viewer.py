@@ -143,36 +143,28 @@ def check_scene(path, scene):
         names(v, "'derived.%s'" % k)
         if not v:
             bad("'derived.%s'" % k, "a non-empty list of names")
-    if not isinstance(scene["segments"], list):
-        bad("'segments'", "a list")
-    for i, seg in enumerate(scene["segments"]):
-        w = "'segments[%d]'" % i
-        if not isinstance(seg, dict) or not isinstance(seg.get("from"), str) or not isinstance(seg.get("to"), str):
-            bad(w, "an object with string 'from' and 'to'")
+
+    def entries(key, fields):
+        """(where, entry) of the list scene[key], each an object with these string fields."""
+        if not isinstance(scene[key], list):
+            bad("'%s'" % key, "a list")
+        for i, e in enumerate(scene[key]):
+            w = "'%s[%d]'" % (key, i)
+            if not isinstance(e, dict) or not all(isinstance(e.get(f), str) for f in fields):
+                bad(w, "an object with string %s" % " and ".join("'%s'" % f for f in fields))
+            yield w, e
+
+    for w, seg in entries("segments", ("from", "to")):
         if not number(seg.get("radius")) or not 0 < seg["radius"] <= MAX_METRES:
             bad(w + ".radius", "a positive number")
-    if not isinstance(scene["contacts"], list):
-        bad("'contacts'", "a list")
-    for i, c in enumerate(scene["contacts"]):
-        w = "'contacts[%d]'" % i
-        if not isinstance(c, dict) or not isinstance(c.get("name"), str):
-            bad(w, "an object with a string 'name'")
+    for w, c in entries("contacts", ("name", "color")):
         names(c.get("points"), w + ".points")
-        if not isinstance(c.get("color"), str):
-            bad(w + ".color", "a string")
         if not number(c.get("mu")) or c["mu"] < 0:
             bad(w + ".mu", "a number >= 0")
-    if not isinstance(scene["environment"], list):
-        bad("'environment'", "a list")
-    for i, e in enumerate(scene["environment"]):
-        w = "'environment[%d]'" % i
-        if not isinstance(e, dict) or not isinstance(e.get("name"), str) or not isinstance(e.get("type"), str):
-            bad(w, "an object with string 'name' and 'type'")
+    for w, e in entries("environment", ("name", "type", "color")):
         vector(e.get("position"), w + ".position", 3)
         vector(e.get("quaternion"), w + ".quaternion", 4)
         vector(e.get("size"), w + ".size", 3)
-        if not isinstance(e.get("color"), str):
-            bad(w + ".color", "a string")
 
 
 def json_value(v):

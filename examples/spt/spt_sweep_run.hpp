@@ -111,10 +111,8 @@ inline std::string clock_text(double seconds) {
   return buf;
 }
 
-/// The `--warm-from` argument of a planned case: its source's name, or "-".
-inline std::string warm_from_arg(const std::vector<Case>& cases, const PlanEntry& e) {
-  return e.source >= 0 ? cases[static_cast<std::size_t>(e.source)].name : std::string("-");
-}
+/// The `--warm-from-case` argument of a planned case: its source's index, or -1.
+inline std::string warm_from_arg(const PlanEntry& e) { return std::to_string(e.source); }
 
 /// What a child's exit code means for its case.
 inline std::string outcome(int code) {
@@ -141,7 +139,7 @@ inline volatile std::sig_atomic_t g_stop = 0;
 inline void on_stop_signal(int) { g_stop = 1; }
 }  // namespace detail
 
-/// \brief Runs the planned cases, `jobs` at a time, each as `self sweep SWEEP -o DIR --case I --warm-from W
+/// \brief Runs the planned cases, `jobs` at a time, each as `self sweep SWEEP -o DIR --case I --warm-from-case J
 /// --threads T` with its output in DIR/logs/<case>.log, a case whose source runs too (`--chain`) after
 /// that source ended; prints a progress line with an ETA after each.
 /// SIGINT/SIGTERM stop the children (SIGTERM: they end their solve and write no record, so their cases
@@ -191,8 +189,8 @@ inline long run_local(const std::vector<Case>& cases, const std::vector<PlanEntr
                                              dir,
                                              "--case",
                                              std::to_string(c.index),
-                                             "--warm-from",
-                                             warm_from_arg(cases, plan[next]),
+                                             "--warm-from-case",
+                                             warm_from_arg(plan[next]),
                                              "--threads",
                                              std::to_string(threads)};
       running[spawn_logged(args, dir + "/logs/" + c.name + ".log")] = {next, std::chrono::steady_clock::now()};
@@ -325,7 +323,7 @@ inline Submitted submit_slurm(const std::string& sbatch, const std::vector<Case>
   for (const auto& t : tasks) {
     std::string i, w;
     for (const auto* e : t)
-      i += (i.empty() ? "" : ",") + std::to_string(e->index), w += (w.empty() ? "" : ",") + warm_from_arg(cases, *e);
+      i += (i.empty() ? "" : ",") + std::to_string(e->index), w += (w.empty() ? "" : ",") + warm_from_arg(*e);
     idx += " " + shell_quote(i), warm += " " + shell_quote(w);  // every word from the sweep quoted
   }
   const std::string array_script = dir + "/slurm/sweep_array.sh", merge_script = dir + "/slurm/sweep_merge.sh";
@@ -338,7 +336,7 @@ inline Submitted submit_slurm(const std::string& sbatch, const std::vector<Case>
           ")\ni=${SLURM_ARRAY_TASK_ID:?run by sbatch --array}\nIFS=, read -r -a cases <<< \"${CASES[$i]}\"\n"
           "IFS=, read -r -a warm <<< \"${WARM[$i]}\"\nrc=0\nfor k in \"${!cases[@]}\"; do\n  " +
           shell_quote(self) + " sweep " + shell_quote(dir + "/sweep.json") + " -o " + shell_quote(dir) +
-          " --case \"${cases[$k]}\" --warm-from \"${warm[$k]}\" --threads " + std::to_string(threads) +
+          " --case \"${cases[$k]}\" --warm-from-case \"${warm[$k]}\" --threads " + std::to_string(threads) +
           " || rc=$?\ndone\nexit $rc\n");
   mcmotion::io::write_file_atomically(
       merge_script, "#!/bin/bash\n# The sweep's summary and figures from whatever cases finished.\nexec " +

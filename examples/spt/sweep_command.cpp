@@ -20,6 +20,9 @@ void add_commands(CLI::App& app, Command& cmd) {
   s->add_option("--warm-from", cmd.warm_from,
                 "with --case: start its passive scenario from this case's solution (\"-\": from nothing); "
                 "default: the nearest complete case along knee_torque");
+  s->add_option("--warm-from-case", cmd.warm_from_case,
+                "with --case: as --warm-from, the source by its index (-1: from nothing); the task then builds "
+                "only its own case and its source (what the local runner and the Slurm script pass)");
   s->add_option("--max-cases", cmd.max_cases, "more cases than this need --yes")->capture_default_str();
   s->add_flag("--yes", cmd.yes, "run more than --max-cases cases");
   s->add_flag("--chain", cmd.chain,
@@ -72,9 +75,10 @@ std::string host_name() {
 }
 
 /// `--case I`: the case's study in DIR/cases/<name>, under its lock, then its record (written last: a
-/// case killed before it is missing, and runs again).
-int run_one(const Command& cmd, const Hooks& hooks, const Spec& spec, const std::vector<Case>& cases) {
-  const Case& c = cases[static_cast<std::size_t>(*cmd.case_index)];
+/// case killed before it is missing, and runs again). Its warm-start source is `given` (--warm-from,
+/// --warm-from-case; null: none) or, with `all` (neither option), the nearest complete case now.
+int run_one(const Command& cmd, const Hooks& hooks, const Spec& spec, const Case& c, std::size_t n_cases,
+            const Case* given, const std::vector<Case>* all) {
   const std::string folder = case_folder(cmd.output, c);
   std::map<std::string, std::string> initial_for;
   std::string warm;
@@ -86,30 +90,29 @@ int run_one(const Command& cmd, const Hooks& hooks, const Spec& spec, const std:
       return 4;
     }
     std::filesystem::remove(record_path(cmd.output, c));
-    long source = -1;
-    if (cmd.warm_from) {
-      for (const auto& o : cases)
-        if (o.name == *cmd.warm_from) source = static_cast<long>(o.index);
-    } else {
-      std::vector<bool> done(cases.size());
-      for (std::size_t i = 0; i < cases.size(); ++i) done[i] = i != c.index && complete(cmd.output, cases[i]);
-      source = warm_start_source(spec, cases, c.index, done, cmd.output);
+    const Case* source_case = given;
+    if (all) {
+      std::vector<bool> done(all->size());
+      for (std::size_t i = 0; i < all->size(); ++i) done[i] = i != c.index && complete(cmd.output, (*all)[i]);
+      const long source = warm_start_source(spec, *all, c.index, done, cmd.output);
+      source_case = source >= 0 ? &(*all)[static_cast<std::size_t>(source)] : nullptr;
     }
     const std::string passive = passive_scenario(spec, c);
-    if (source >= 0 && !passive.empty()) {
-      const std::string file = case_folder(cmd.output, cases[source]) + "/" + passive + "_solution.json";
+    if (source_case && !passive.empty()) {
+      const Case& src = *source_case;
+      const std::string file = case_folder(cmd.output, src) + "/" + passive + "_solution.json";
       std::error_code ec;
-      if (complete(cmd.output, cases[source]) && accepted_scenarios(cmd.output, cases[source]).count(passive) &&
+      if (complete(cmd.output, src) && accepted_scenarios(cmd.output, src).count(passive) &&
           std::filesystem::exists(file, ec)) {
         initial_for[passive] = file;
-        warm = cases[source].name;
+        warm = src.name;
       } else if (!cmd.quiet) {
         std::printf("%s: no accepted %s in case %s: %s starts as in a single study\n", c.name.c_str(), passive.c_str(),
-                    cases[source].name.c_str(), passive.c_str());
+                    src.name.c_str(), passive.c_str());
       }
     }
     if (!cmd.quiet)
-      std::printf("--case %zu (of %zu): %s (%s)%s\n", c.index, cases.size(), c.name.c_str(),
+      std::printf("--case %zu (of %zu): %s (%s)%s\n", c.index, n_cases, c.name.c_str(),
                   describe_values(spec, c.values).c_str(), warm.empty() ? "" : (", warm start from " + warm).c_str());
     std::fflush(stdout);
     const std::string started = utc_now();
@@ -167,6 +170,66 @@ int run_merge(const Command& cmd) {
   return report_merge(summary, errors, dir);
 }
 
+/// The hooks' check of a case's configuration (the model, Ipopt's options), named after the case.
+void check_case(const Spec& spec, const Hooks& hooks, const Case& c) {
+  try {
+    hooks.check(c.config);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(spec.source + ": case " + std::to_string(c.index) + " " + c.name + ": " +
+                                strip_prefix(e.what(), "spt config: "));
+  }
+}
+
+/// \brief `--case I`: the task. With --warm-from-case J (what the runner and the Slurm script pass) it builds
+/// only case I and case J, without a look at the others (the sweep was validated when it was planned:
+/// at 100 000 cases the old full validation took a task 6.5 s); --warm-from NAME also computes every case's
+/// name; neither: every case is built, to find the nearest complete neighbour.
+int run_task(const Command& cmd, const Hooks& hooks, const Spec& spec) {
+  std::optional<Case> own, source;
+  std::vector<Case> all;
+  std::size_t n = 0;
+  try {
+    n = case_count(spec);
+    if (n > kMaxCases) fail(spec.source, "more than 100000 cases: split the sweep");
+    auto in_range = [&](long i, const char* what) {
+      if (i < 0 || static_cast<std::size_t>(i) >= n)
+        throw std::invalid_argument(std::string(what) + " " + std::to_string(i) + ": the sweep has " +
+                                    std::to_string(n) + " cases (0.." + std::to_string(n - 1) + ")");
+      return static_cast<std::size_t>(i);
+    };
+    auto make = [&](std::size_t i) {
+      Case c;
+      c.index = i;
+      c.values = case_values(spec, i);
+      c.name = case_name(spec, c.values);
+      build_case(spec, c);
+      if (cmd.threads) c.config.problem.threads = *cmd.threads;
+      return c;
+    };
+    own = make(in_range(*cmd.case_index, "--case"));
+    check_case(spec, hooks, *own);
+    if (cmd.warm_from_case) {
+      if (*cmd.warm_from_case != -1) source = make(in_range(*cmd.warm_from_case, "--warm-from-case"));
+    } else if (cmd.warm_from) {
+      if (*cmd.warm_from != "-") {
+        const auto names = case_names(spec, kMaxCases, true);
+        const auto it = std::find_if(names.begin(), names.end(), [&](const Case& c) { return c.name == *cmd.warm_from; });
+        if (it == names.end())
+          throw std::invalid_argument("--warm-from: no case '" + Config::printable(*cmd.warm_from) + "' in the sweep");
+        source = make(it->index);
+      }
+    } else {
+      all = expand(spec, kMaxCases, true);
+      for (auto& c : all)
+        if (cmd.threads) c.config.problem.threads = *cmd.threads;
+    }
+  } catch (const std::exception& e) {
+    return fail_input(e.what());
+  }
+  return run_one(cmd, hooks, spec, *own, n, source ? &*source : nullptr,
+                 cmd.warm_from || cmd.warm_from_case ? nullptr : &all);
+}
+
 }  // namespace
 
 int run_command(const Command& cmd, const Hooks& hooks) {
@@ -188,42 +251,24 @@ int run_command(const Command& cmd, const Hooks& hooks) {
     if (cmd.threads && (*cmd.threads < 1 || *cmd.threads > Config::kMaxThreads))
       throw std::invalid_argument("--threads must be in 1..256");
     if (cmd.case_index && cmd.slurm) throw std::invalid_argument("--case runs one case here: not with --slurm");
-    if (cmd.warm_from && !cmd.case_index) throw std::invalid_argument("--warm-from goes with --case");
+    if ((cmd.warm_from || cmd.warm_from_case) && !cmd.case_index)
+      throw std::invalid_argument("--warm-from and --warm-from-case go with --case");
+    if (cmd.warm_from && cmd.warm_from_case)
+      throw std::invalid_argument("--warm-from and --warm-from-case name the same thing: give one");
     spec = load_spec(cmd.file);
-    // A task (--case with --warm-from, as the runner and the Slurm script start it) builds only its own
-    // case and its source: the whole sweep was validated when it was planned (100 000 cases: 6 s a task).
-    const bool one = cmd.case_index && cmd.warm_from;
-    cases = case_names(spec, cmd.max_cases, cmd.yes || cmd.case_index);  // a task never asks
-    if (cmd.case_index && (*cmd.case_index < 0 || static_cast<std::size_t>(*cmd.case_index) >= cases.size()))
-      throw std::invalid_argument("--case " + std::to_string(*cmd.case_index) + ": the sweep has " +
-                                  std::to_string(cases.size()) + " cases (0.." + std::to_string(cases.size() - 1) +
-                                  ")");
-    const auto source = std::find_if(cases.begin(), cases.end(), [&](const Case& c) {
-      return cmd.warm_from && c.name == *cmd.warm_from;
-    });
-    if (cmd.warm_from && *cmd.warm_from != "-" && source == cases.end())
-      throw std::invalid_argument("--warm-from: no case '" + Config::printable(*cmd.warm_from) + "' in the sweep");
-    for (auto& c : cases)
-      if (!one || c.index == static_cast<std::size_t>(*cmd.case_index) || (source != cases.end() && &c == &*source))
-        build_case(spec, c);
-    for (auto& c : cases)
-      if (cmd.threads) c.config.problem.threads = *cmd.threads;
-    threads = cases[cmd.case_index ? static_cast<std::size_t>(*cmd.case_index) : 0].config.problem.threads;
-    for (const auto& c : cases) {
-      if (cmd.case_index && c.index != static_cast<std::size_t>(*cmd.case_index)) continue;
-      try {
-        hooks.check(c.config);
-      } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument(spec.source + ": case " + std::to_string(c.index) + " " + c.name + ": " +
-                                    strip_prefix(e.what(), "spt config: "));
-      }
+    if (!cmd.case_index) {
+      cases = expand(spec, cmd.max_cases, cmd.yes);
+      for (auto& c : cases)
+        if (cmd.threads) c.config.problem.threads = *cmd.threads;
+      threads = cases.front().config.problem.threads;
+      for (const auto& c : cases) check_case(spec, hooks, c);
     }
     check_heatmap(spec, cmd.heatmap);
     if (cmd.slurm) sbatch = check_slurm(cmd.slurm_options), check_slurm_folder(cmd.output);
   } catch (const std::exception& e) {
     return fail_input(e.what());
   }
-  if (cmd.case_index) return run_one(cmd, hooks, spec, cases);
+  if (cmd.case_index) return run_task(cmd, hooks, spec);
 
   // Which cases run, and their warm starts: fixed now (from the cases complete now and, with --chain, the
   // cases of this run with a higher knee torque), so that the results do not depend on the order in which

@@ -36,6 +36,7 @@ struct Command {
   std::optional<int> threads;
   std::optional<long> case_index;  ///< checked >= 0 (CLI11 would wrap -1 into a size_t)
   std::optional<std::string> warm_from;
+  std::optional<long> warm_from_case;  ///< the source by index (-1: none): what the runner and Slurm pass
   bool slurm = false, chain = false, yes = false, dry_run = false, rerun_failed = false, quiet = false,
        no_figures = false;
   std::size_t max_cases = 500;

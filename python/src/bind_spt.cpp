@@ -107,7 +107,8 @@ struct Solution {
     if (py::isinstance<py::str>(source) || py::hasattr(source, "__fspath__")) {
       x = spt::read_solution(path_of(source), *sp->problem);
     } else {
-      x = source.cast<Eigen::VectorXd>();
+      const auto a = real_array(source, 1, "solution: x");  // TypeError, never "Unable to cast"
+      x = Eigen::Map<const Eigen::VectorXd>(a.data(), static_cast<Eigen::Index>(a.size()));
       if (x.size() != sp->problem->n_variables())
         throw std::invalid_argument("solution: x has " + std::to_string(x.size()) + " variables, the problem " +
                                     std::to_string(sp->problem->n_variables()));

@@ -165,3 +165,15 @@ def test_a_study_started_from_its_own_callback_is_refused():
     # and the next study runs normally
     r = mcmotion.spt.run_scenario(cfg, "Sc5")
     assert r["iterations"] >= 0
+
+
+def test_a_solution_vector_is_converted_strictly():
+    cfg = mcmotion.spt.default_config()
+    with pytest.raises(TypeError, match="complex"):
+        mcmotion.spt.Solution(cfg, "Sc5", np.zeros(320) + 1j)
+    with pytest.raises(TypeError, match="real numbers"):
+        mcmotion.spt.Solution(cfg, "Sc5", np.array([object()] * 320))
+    with pytest.raises(TypeError, match="1-D"):
+        mcmotion.spt.Solution(cfg, "Sc5", np.zeros((320, 1)))
+    with pytest.raises(ValueError, match="variables"):
+        mcmotion.spt.Solution(cfg, "Sc5", np.zeros(3))

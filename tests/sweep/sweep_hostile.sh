@@ -56,7 +56,7 @@ put hm.json '{"axes": {"subject.mass": [70, 80]}}'
 expect_bad "--heatmap 'subject.mass,friction.hands': 'friction.hands' is not an axis" hm.json --heatmap subject.mass,friction.hands
 expect_bad "--case 2: the sweep has 2 cases (0..1)" good.json --case 2
 expect_bad "--warm-from: no case 'knee_torque-99'" good.json --case 0 --warm-from knee_torque-99
-expect_bad "--warm-from goes with --case" good.json --warm-from knee_torque-20
+expect_bad "--warm-from and --warm-from-case go with --case" good.json --warm-from knee_torque-20
 expect_bad "--case runs one case here: not with --slurm" good.json --case 0 --slurm
 expect_bad "--jobs must be in 1..256" good.json --jobs 0
 expect_bad "--threads must be in 1..256" good.json --threads 1000

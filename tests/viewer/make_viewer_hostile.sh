@@ -98,24 +98,20 @@ PY
 expect_error "a 400-digit body weight" "$d" "'body_weight' must be a positive number"
 d=$(fresh nested) && "$py" -c 'import sys; open(sys.argv[1], "w").write("[" * 200000 + "]" * 200000)' "$d/study_summary.json"
 expect_error "200 000 nested arrays" "$d" "study_summary.json: not valid JSON (nested too deeply)"
-d=$(fresh nan_percent) && sc=$(ls "$d"/*_skeleton.csv | head -1) && "$py" - "$sc" <<'PY'
+percent_case() {  # NAME FILE-SUFFIX ROW VALUE: that cell of the first such CSV's 'percent' column
+  local d sc
+  d=$(fresh "$1") && sc=$(ls "$d"/*"$2" | head -1)
+  "$py" - "$sc" "$3" "$4" <<'PY'
 import csv, sys
-p = sys.argv[1]
+p, row, value = sys.argv[1], int(sys.argv[2]), sys.argv[3]
 rows = list(csv.reader(open(p)))
-k = rows[0].index("percent")
-rows[3][k] = "nan"
+rows[row][rows[0].index("percent")] = value
 csv.writer(open(p, "w", newline="")).writerows(rows)
 PY
-expect_error "NaN in a percent column" "$d" "column 'percent' must hold finite values"
-d=$(fresh inf_percent) && sc=$(ls "$d"/*_trajectory.csv | head -1) && "$py" - "$sc" <<'PY'
-import csv, sys
-p = sys.argv[1]
-rows = list(csv.reader(open(p)))
-k = rows[0].index("percent")
-rows[2][k] = "inf"
-csv.writer(open(p, "w", newline="")).writerows(rows)
-PY
-expect_error "inf in a percent column" "$d" "column 'percent' must hold finite values"
+  expect_error "$1" "$d" "column 'percent' must hold finite values"
+}
+percent_case nan_percent _skeleton.csv 3 nan
+percent_case inf_percent _trajectory.csv 2 inf
 scene_case() {  # NAME PATTERN PYTHON-EXPRESSION-ON-s
   local d
   d=$(fresh "$1")
