@@ -5,6 +5,9 @@ include(GoogleTest)
 set(mcmotion_sanitizer_tests test_spatial test_joints test_kinematics test_dynamics test_closed_forms test_model test_io
     test_urdf test_urdf_hostile test_human test_contact test_trajectory_basis test_trajectory_spline test_nlp
     test_hessian)
+# Under the sanitizers these two run at -O1 (the rest at -O0, a third of -O1's compile time): their Jet
+# derivative checks took 487 s for one humanoid Hessian test at -O0 (2.3 s in Release).
+set(mcmotion_sanitizer_optimized test_nlp test_hessian)
 
 # One executable per translation unit keeps the Jet instantiations spread out (2-core machine).
 function(mcmotion_add_test name)
@@ -12,6 +15,9 @@ function(mcmotion_add_test name)
   target_link_libraries(${name} PRIVATE mcmotion::mcmotion mcmotion_build_flags GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${MCMOTION_CERES_JET_INCLUDE_DIR})
   target_compile_definitions(${name} PRIVATE MCMOTION_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  if(MCMOTION_SANITIZE AND name IN_LIST mcmotion_sanitizer_optimized)
+    target_compile_options(${name} PRIVATE -O1)
+  endif()
   if(name IN_LIST mcmotion_sanitizer_tests)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS sanitize)
   else()
