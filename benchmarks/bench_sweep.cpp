@@ -16,10 +16,7 @@ const spt::sweep::Spec& big_sweep() {
 }
 
 spt::sweep::Case one_case(const spt::sweep::Spec& s, std::size_t i) {
-  spt::sweep::Case c;
-  c.index = i;
-  c.values = spt::sweep::case_values(s, i);
-  c.name = spt::sweep::case_name(s, c.values);
+  spt::sweep::Case c = spt::sweep::case_at(s, i);
   spt::sweep::build_case(s, c);
   return c;
 }

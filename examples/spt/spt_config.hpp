@@ -216,11 +216,14 @@ struct Config {
     auto is_term = [&](const std::string& t) { return std::find(terms.begin(), terms.end(), t) != terms.end(); };
     for (const auto& t : interval_terms)
       need(is_term(t), "constraints.interval_terms: no constraint term called '" + printable(t) + "' (" + known + ")");
-    for (const auto* m : {&refine.term_truncation_tolerance, &refine.term_focus_margin})
-      for (const auto& [k, v] : *m)
-        need(is_term(k), std::string("constraints.") +
-                             (m == &refine.term_focus_margin ? "term_focus_margin" : "term_truncation_tolerance") +
-                             ": no constraint term called '" + printable(k) + "' (" + known + ")");
+    try {  // the library's own check (solve_refined makes it too), named by the configuration's keys
+      refine.check_term_names(terms);
+    } catch (const std::invalid_argument& e) {
+      static const std::string library = "refine options: ";
+      std::string m = e.what();
+      if (m.rfind(library, 0) == 0) m.replace(0, library.size(), "constraints.");
+      need(false, printable(m));
+    }
     for (const auto& [name, limit] : effort_override)
       need(safe_key(name), "subject.effort_override: '" + printable(name) +
                                "' is not a coordinate name (1 to 64 letters, digits, '_' or '-')");

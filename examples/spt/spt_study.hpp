@@ -54,13 +54,13 @@ struct StartPoint {
   std::optional<mcmotion::nlp::SolveResult> warm;  ///< multipliers carried to this problem's rows
 };
 
+/// The solution files of a run (--initial, a sweep's warm starts) by path, read and checked once (check_run).
+using StartFiles = std::map<std::string, SolutionFile>;
+
 /// The start: a given solution file (with its multipliers, if it has them), else the solved scenario with
 /// the nearest knee torque (healthy with healthy), else the initial guess. With `warm_start_multipliers`,
 /// the source's multipliers are carried row by row (the healthy case has knee torque-limit rows the
 /// passive cases do not).
-/// The solution files of a run (--initial, a sweep's warm starts) by path, read and checked once (check_run).
-using StartFiles = std::map<std::string, SolutionFile>;
-
 inline StartPoint choose_start(const Config& cfg, const Scenario& sc, const RunOptions& opt, ScenarioProblem& sp,
                                const std::map<std::string, Solved>& solved, const std::vector<Scenario>& all,
                                const StartFiles& files) {

@@ -465,6 +465,15 @@ inline std::string describe_values(const Spec& s, const std::vector<json>& value
   return d;
 }
 
+/// Case `i`'s index, values and name, without its configuration (build_case).
+inline Case case_at(const Spec& s, std::size_t i) {
+  Case c;
+  c.index = i;
+  c.values = case_values(s, i);
+  c.name = case_name(s, c.values);
+  return c;
+}
+
 /// \brief Every case's index, values and name, without its configuration (build_case). Throws
 /// std::invalid_argument for too many cases, a name too long or two cases of one name.
 inline std::vector<Case> case_names(const Spec& s, std::size_t max_cases, bool allow_more) {
@@ -477,10 +486,7 @@ inline std::vector<Case> case_names(const Spec& s, std::size_t max_cases, bool a
   std::unordered_map<std::string, std::size_t> names;
   names.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
-    Case& c = cases[i];
-    c.index = i;
-    c.values = case_values(s, i);
-    c.name = case_name(s, c.values);
+    Case& c = cases[i] = case_at(s, i);
     if (c.name.size() > kMaxNameLength)
       fail(s.source, "case " + std::to_string(i) + " (" + describe_values(s, c.values) + "): its name '" + c.name +
                          "' is longer than 128 characters (shorter values or keys)");

@@ -70,12 +70,11 @@ inline pid_t spawn_logged(const std::vector<std::string>& args, const std::strin
   std::vector<char*> argv;
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
+  const std::string parent = std::string(kParentVariable) + "=";
   std::vector<std::string> env_text;
   for (char** e = environ; *e; ++e)
-    if (std::strncmp(*e, kParentVariable, std::strlen(kParentVariable)) != 0 ||
-        (*e)[std::strlen(kParentVariable)] != '=')
-      env_text.emplace_back(*e);
-  env_text.push_back(std::string(kParentVariable) + "=" + std::to_string(::getpid()));
+    if (std::string(*e).rfind(parent, 0) != 0) env_text.emplace_back(*e);  // ours replaces an inherited one
+  env_text.push_back(parent + std::to_string(::getpid()));
   std::vector<char*> envp;
   for (auto& e : env_text) envp.push_back(e.data());
   envp.push_back(nullptr);
@@ -126,7 +125,7 @@ inline std::string outcome(int code) {
     case 3:
       return "outputs not written";
     case 4:
-      return "running in another process";
+      return kRunningElsewhere;
     case 130:
       return "stopped by a signal";
     default:

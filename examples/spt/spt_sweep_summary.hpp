@@ -29,15 +29,18 @@ inline const std::vector<std::string>& summary_fields() {
   return f;
 }
 
-/// Why a case has no results: "missing", "running …", "stale (…)" or "error: …"; empty when its results
-/// count.
+/// The state of a case whose lock another process holds (exit 4 of `--case`, the merge's status).
+inline const std::string kRunningElsewhere = "running in another process";
+
+/// Why a case has no results: "missing", kRunningElsewhere, "stale (…)" or "error: …"; empty when its
+/// results count.
 inline std::string case_state(const std::string& dir, const Case& c, const Record& r) {
   if (!r.exists) {
     std::error_code ec;
     if (std::filesystem::exists(case_folder(dir, c) + "/.lock", ec)) {
       try {
         FileLock probe(case_folder(dir, c) + "/.lock", false);
-        if (!probe.locked()) return "running in another process";
+        if (!probe.locked()) return kRunningElsewhere;
       } catch (const std::exception&) {
       }
     }
@@ -93,7 +96,7 @@ inline json summary_json(const Spec& s, const std::vector<Case>& cases, const st
       }
     }
     if (state.empty()) ++complete_cases;
-    else if (state == "missing" || state == "running in another process") ++missing;
+    else if (state == "missing" || state == kRunningElsewhere) ++missing;
     else ++failed;
     for (const auto& sc : s.scenarios) {
       json e = {{"name", c.name}, {"scenario", sc}, {"values", values_json(s, c.values)}};
@@ -132,7 +135,7 @@ inline json summary_json(const Spec& s, const std::vector<Case>& cases, const st
 inline std::string csv_value(const json& v) {
   if (v.is_null()) return "";
   if (v.is_string()) return csv_quoted(v.get<std::string>());
-  if (v.is_boolean()) return v.get<bool>() ? "\"true\"" : "\"false\"";
+  if (v.is_boolean()) return csv_quoted(v.get<bool>() ? "true" : "false");
   if (v.is_number_integer()) return csv_quoted(v.dump());
   if (v.is_number()) {
     std::ostringstream os;
@@ -145,11 +148,13 @@ inline std::string csv_value(const json& v) {
 /// The summary as CSV, every field quoted (RFC 4180): name, scenario, one column per axis (values.<key>), status, success, then summary_fields().
 inline std::string summary_csv(const Spec& s, const json& summary) {
   std::ostringstream os;
-  os << "\"name\",\"scenario\"";
-  for (const auto& a : s.axes) os << ',' << csv_quoted("values." + a.key);  // as in the JSON entries
-  os << ",\"status\",\"success\"";
-  for (const auto& f : summary_fields()) os << ',' << csv_quoted(f);
-  os << ",\"whole_motion_excess\"\n";
+  std::vector<std::string> header = {"name", "scenario"};
+  for (const auto& a : s.axes) header.push_back("values." + a.key);  // as in the JSON entries
+  header.insert(header.end(), {"status", "success"});
+  header.insert(header.end(), summary_fields().begin(), summary_fields().end());
+  header.push_back("whole_motion_excess");
+  for (std::size_t k = 0; k < header.size(); ++k) os << (k ? "," : "") << csv_quoted(header[k]);
+  os << '\n';
   for (const auto& e : summary.at("cases")) {
     os << csv_value(e.at("name")) << ',' << csv_value(e.at("scenario"));
     for (const auto& a : s.axes) os << ',' << csv_value(e.at("values").at(a.key));

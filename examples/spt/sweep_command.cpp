@@ -181,9 +181,9 @@ void check_case(const Spec& spec, const Hooks& hooks, const Case& c) {
 }
 
 /// \brief `--case I`: the task. With --warm-from-case J (what the runner and the Slurm script pass) it builds
-/// only case I and case J, without a look at the others (the sweep was validated when it was planned:
-/// at 100 000 cases the old full validation took a task 6.5 s); --warm-from NAME also computes every case's
-/// name; neither: every case is built, to find the nearest complete neighbour.
+/// only case I and case J, without a look at the others (the sweep was validated when it was planned;
+/// benchmarks/bench_sweep.cpp); --warm-from NAME also computes every case's name; neither: every case is
+/// built, to find the nearest complete neighbour.
 int run_task(const Command& cmd, const Hooks& hooks, const Spec& spec) {
   std::optional<Case> own, source;
   std::vector<Case> all;
@@ -198,10 +198,7 @@ int run_task(const Command& cmd, const Hooks& hooks, const Spec& spec) {
       return static_cast<std::size_t>(i);
     };
     auto make = [&](std::size_t i) {
-      Case c;
-      c.index = i;
-      c.values = case_values(spec, i);
-      c.name = case_name(spec, c.values);
+      Case c = case_at(spec, i);
       build_case(spec, c);
       if (cmd.threads) c.config.problem.threads = *cmd.threads;
       return c;

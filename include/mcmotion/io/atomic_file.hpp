@@ -3,9 +3,9 @@
 /// \brief Writes a file atomically: a new temporary file of a unique name in the same folder (created
 /// with O_EXCL, so a planted symbolic link is never followed and two writers never share it), written and
 /// closed, then renamed over the target, so a reader never sees a half-written result and a process that
-/// dies leaves the previous file intact (no fsync: power loss is not covered). A failed write (full disk, missing folder) throws
-/// std::runtime_error naming the file and the reason, and leaves no temporary file behind; a path with a
-/// NUL byte throws std::invalid_argument before anything is created.
+/// dies leaves the previous file intact (no fsync: power loss is not covered). A failed write (full disk,
+/// missing folder) throws std::runtime_error naming the file and the reason, and leaves no temporary file
+/// behind; a path with a NUL byte throws std::invalid_argument before anything is created.
 
 #include <fcntl.h>
 #include <sys/stat.h>
