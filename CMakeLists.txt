@@ -34,6 +34,10 @@ target_link_libraries(mcmotion INTERFACE Eigen3::Eigen tinyxml2::tinyxml2 Thread
 # Flags for the project's own binaries (not propagated to users).
 add_library(mcmotion_build_flags INTERFACE)
 target_compile_options(mcmotion_build_flags INTERFACE -Wall -Wextra -Wpedantic)
+# No floating-point contraction (FMA): GCC contracts a*b+c by default in C++, and where it does depends on
+# inlining, so a refactor that changes no arithmetic changed the last bits of the Jacobian (docs/nlp.md,
+# "Phases": one phase bit-identical before and after). Without contraction the bits follow the source.
+target_compile_options(mcmotion_build_flags INTERFACE -ffp-contract=off)
 if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   # GoogleTest's typed-test macros take an empty variadic argument
   target_compile_options(mcmotion_build_flags INTERFACE -Wno-gnu-zero-variadic-macro-arguments)

@@ -1,5 +1,5 @@
 find_package(benchmark REQUIRED)
-foreach(b bench_dynamics bench_trajectory bench_contact bench_nlp)
+foreach(b bench_dynamics bench_trajectory bench_contact bench_nlp bench_phases)
   add_executable(mcmotion_${b} ${b}.cpp)
   target_link_libraries(mcmotion_${b} PRIVATE mcmotion::mcmotion mcmotion_build_flags benchmark::benchmark_main)
   target_include_directories(mcmotion_${b} PRIVATE ${MCMOTION_CERES_JET_INCLUDE_DIR})

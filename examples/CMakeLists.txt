@@ -9,6 +9,11 @@ add_executable(mcmotion_planar_transfer planar_transfer.cpp)
 target_link_libraries(mcmotion_planar_transfer PRIVATE mcmotion::mcmotion mcmotion_build_flags)
 target_include_directories(mcmotion_planar_transfer PRIVATE ${MCMOTION_CERES_JET_INCLUDE_DIR})
 
+# The planar transfer in three contact phases (seated, lifted, seated: docs/nlp.md "Phases").
+add_executable(mcmotion_planar_phases planar_phases.cpp)
+target_link_libraries(mcmotion_planar_phases PRIVATE mcmotion::mcmotion mcmotion_build_flags)
+target_include_directories(mcmotion_planar_phases PRIVATE ${MCMOTION_CERES_JET_INCLUDE_DIR})
+
 # The sitting pivot transfer study (the project's main job): needs nlohmann-json and CLI11 (Debian:
 # nlohmann-json3-dev, libcli11-dev; scripts/install_deps.sh installs them).
 find_package(nlohmann_json 3 CONFIG QUIET)

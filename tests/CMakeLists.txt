@@ -27,9 +27,14 @@ endfunction()
 
 foreach(t test_spatial test_joints test_dynamics test_dynamics_jet test_closed_forms test_kinematics
           test_jet_derivatives test_rnea_derivatives test_urdf test_urdf_hostile test_model test_io test_no_alloc
-          test_trajectory_basis test_trajectory_spline test_contact test_contact_jet test_human test_nlp test_row_layout test_posture test_taylor test_taylor_pipeline test_interval test_hessian)
+          test_trajectory_basis test_trajectory_spline test_contact test_contact_jet test_human test_nlp test_row_layout test_posture test_taylor test_taylor_pipeline test_interval test_hessian test_phases test_phases_solve)
   mcmotion_add_test(${t})
 endforeach()
+
+if(MCMOTION_BUILD_EXAMPLES AND NOT MCMOTION_SANITIZE)
+  # The worked example of phases runs to convergence (exit 0 only when Ipopt converged).
+  add_test(NAME example_planar_phases COMMAND mcmotion_planar_phases)
+endif()
 
 if(MCMOTION_SANITIZE)
   # One target for the sanitizer job, so that its executables build in parallel (CMake's top-level

@@ -2,7 +2,7 @@
 // solution that holds between the samples where the grid solution does not, truncation and refinement.
 #include <mcmotion/nlp/certify.hpp>
 #include <mcmotion/nlp/report.hpp>
-#include <mcmotion/nlp/solve_refined.hpp>
+#include <mcmotion/nlp/ipopt_solver.hpp>
 
 #include "../examples/planar_transfer.hpp"
 #include "../examples/seated_humanoid.hpp"

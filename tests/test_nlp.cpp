@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <fstream>
 #include <mcmotion/nlp/report.hpp>
-#include <mcmotion/nlp/solve_refined.hpp>
+#include <mcmotion/nlp/ipopt_solver.hpp>
 #include <set>
 #include <sstream>
 

@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
-#include <mcmotion/nlp/solve_refined.hpp>
+#include <mcmotion/nlp/ipopt_solver.hpp>
 
 #include "spt_scene.hpp"
 

@@ -67,7 +67,7 @@ struct Certificate {
 
 /// \brief Bounds every row of every term that holds over the motion (the terms the fine-grid report checks
 /// between samples, end conditions excluded) at every instant of the motion at x.
-inline Certificate certify_constraints(const MotionProblem& p, const Eigen::VectorXd& x, const CertifyOptions& o = {}) {
+inline Certificate certify_constraints(const Phase& p, const Eigen::VectorXd& x, const CertifyOptions& o = {}) {
   if (o.pieces_per_span < 1 || o.max_depth < 0 || !(o.gap > 0.0))
     throw std::invalid_argument("certify_constraints: need pieces_per_span >= 1, max_depth >= 0, gap > 0");
   constexpr int K = kIntervalOrder;
@@ -148,6 +148,30 @@ inline Certificate certify_constraints(const MotionProblem& p, const Eigen::Vect
     if (worst[t].excess > out.max_excess || !(worst[t].excess == worst[t].excess)) {
       out.max_excess = worst[t].excess;
       out.worst = worst[t].term + " " + worst[t].row;
+    }
+  }
+  if (!out.failures.empty()) out.max_excess = std::numeric_limits<double>::infinity();
+  return out;
+}
+
+/// \brief The certificate of every phase of a motion at x, merged: term names "phase k | name" with several
+/// phases (one phase: that phase's certificate as it is).
+inline Certificate certify_constraints(const MotionProblem& p, const Eigen::VectorXd& x, const CertifyOptions& o = {}) {
+  if (p.n_phases() == 1) return certify_constraints(p.phase(0), x, o);
+  Certificate out;
+  for (int k = 0; k < p.n_phases(); ++k) {
+    const std::string prefix = "phase " + std::to_string(k) + " | ";
+    const Certificate c = certify_constraints(p.phase(k), p.phase_variables(x, k), o);
+    out.pieces += c.pieces;
+    out.max_error = std::max(out.max_error, c.max_error);
+    for (auto t : c.terms) {
+      t.term = prefix + t.term;
+      out.terms.push_back(t);
+    }
+    for (const auto& f : c.failures) out.failures.push_back(prefix + f);
+    if (c.max_excess > out.max_excess || !(c.max_excess == c.max_excess)) {
+      out.max_excess = c.max_excess;
+      out.worst = prefix + c.worst;
     }
   }
   if (!out.failures.empty()) out.max_excess = std::numeric_limits<double>::infinity();

@@ -10,6 +10,8 @@
 /// Packing, unpacking, bounds and which variables a point of the motion depends on.
 
 #include <algorithm>
+#include <cmath>
+#include <string>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -46,8 +48,10 @@ class DecisionVector {
                  int n_contacts, const DecisionSettings& s)
       : knots_(knots), param_(n_coordinates, knots, boundary), n_contacts_(n_contacts), settings_(s) {
     if (s.beta_control_points < 1) throw std::invalid_argument("motion problem: beta_control_points must be >= 1");
-    if (!(s.duration_min > 0.0) || s.duration_max < s.duration_min)
-      throw std::invalid_argument("motion problem: bad duration bounds");
+    if (!(s.duration_min > 0.0) || !(s.duration_max >= s.duration_min) || !std::isfinite(s.duration_min))
+      throw std::invalid_argument("motion problem: bad duration bounds (duration_min = " +
+                                  std::to_string(s.duration_min) + ", duration_max = " + std::to_string(s.duration_max) +
+                                  "): need 0 < duration_min <= duration_max");
     n_beta_ctrl_ = s.optimize_beta ? s.beta_control_points : 1;
     if (n_beta_ctrl_ > 1) {
       beta_knots_ =

@@ -18,6 +18,7 @@
 
 #include "mcmotion/math/polynomial.hpp"
 #include "mcmotion/nlp/row_layout.hpp"
+#include "mcmotion/nlp/sample_pipeline.hpp"
 
 namespace mcmotion {
 namespace nlp {

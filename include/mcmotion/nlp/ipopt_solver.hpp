@@ -1,11 +1,12 @@
 #pragma once
 /// \file
-/// \brief The Ipopt adapter: a thin TNLP that delegates to a MotionProblem, and `solve` (the only file
+/// \brief The Ipopt adapter: a thin TNLP that delegates to any Problem (problem.hpp: a Phase, a
+/// MotionProblem of several phases, …), and `solve` (the only file
 /// including Ipopt, and the one place where ±inf bounds become Ipopt's ±2e19). MUMPS; user options pass
 /// through; warm start from any X and multipliers; one callback per iteration
 /// (iteration, cost, infeasibilities, time) that can stop the solve; optional stalled-objective
 /// acceptance (stall_rule.hpp). Hessian: Ipopt's limited-memory approximation or the exact one
-/// (SolverOptions::hessian, MotionProblem::lagrangian_hessian).
+/// (SolverOptions::hessian, Problem::lagrangian_hessian). `solve_refined` with Ipopt: the overload at the end.
 
 #include <IpIpoptApplication.hpp>
 #include <IpIpoptData.hpp>
@@ -16,7 +17,8 @@
 #include <sstream>
 #include <string>
 
-#include "mcmotion/nlp/motion_problem.hpp"
+#include "mcmotion/nlp/problem.hpp"
+#include "mcmotion/nlp/solve_refined.hpp"
 #include "mcmotion/nlp/solve_result.hpp"
 #include "mcmotion/nlp/stall_rule.hpp"
 
@@ -60,7 +62,7 @@ inline std::string status_name(Ipopt::SolverReturn s) {
 
 class MotionTNLP : public Ipopt::TNLP {
  public:
-  MotionTNLP(MotionProblem& p, const Eigen::VectorXd& x0, const SolverOptions& o, const SolveResult* warm)
+  MotionTNLP(Problem& p, const Eigen::VectorXd& x0, const SolverOptions& o, const SolveResult* warm)
       : p_(p), x0_(x0), o_(o), warm_(warm), stall_(o.stall_iterations, o.stall_relative_change, o.stall_violation) {
     start_ = std::chrono::steady_clock::now();
   }
@@ -203,7 +205,7 @@ class MotionTNLP : public Ipopt::TNLP {
     time.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return ok;
   }
-  MotionProblem& p_;
+  Problem& p_;
   Eigen::VectorXd x0_;
   SolverOptions o_;
   const SolveResult* warm_;
@@ -213,7 +215,7 @@ class MotionTNLP : public Ipopt::TNLP {
 }  // namespace detail
 
 /// \brief The problem's size into a profile: variables, equality and inequality rows, rows per term, nonzeros.
-inline void describe(MotionProblem& problem, SolveProfile& profile, bool exact_hessian = false) {
+inline void describe(Problem& problem, SolveProfile& profile, bool exact_hessian = false) {
   Eigen::VectorXd lo, hi;
   problem.constraint_bounds(lo, hi);
   profile.variables = problem.n_variables();
@@ -222,9 +224,7 @@ inline void describe(MotionProblem& problem, SolveProfile& profile, bool exact_h
   profile.jacobian_nonzeros = problem.jacobian_nnz();
   profile.hessian_nonzeros = exact_hessian ? problem.hessian_nnz() : 0;
   profile.hessian_approximation = exact_hessian ? "exact" : "limited-memory";
-  profile.rows_per_term.clear();
-  for (const auto& ri : problem.row_info()) ++profile.rows_per_term[problem.terms()[ri.term]->name()];
-  if (problem.n_linear_rows()) profile.rows_per_term["linear"] = problem.n_linear_rows();
+  profile.rows_per_term = problem.rows_per_group();
 }
 
 namespace detail {
@@ -288,7 +288,7 @@ inline void check_solver_options(const SolverOptions& options) {
 
 /// \brief Solves the problem from x0. Warm start: pass a previous result as `warm` (its multipliers are
 /// used and Ipopt starts with a small barrier parameter), x0 may then be its x.
-inline SolveResult solve(MotionProblem& problem, const Eigen::VectorXd& x0, const SolverOptions& options = {},
+inline SolveResult solve(Problem& problem, const Eigen::VectorXd& x0, const SolverOptions& options = {},
                          const SolveResult* warm = nullptr) {
   if (x0.size() != problem.n_variables()) throw std::invalid_argument("solve: x0 has the wrong size");
   check_solver_options(options);
@@ -321,12 +321,21 @@ inline SolveResult solve(MotionProblem& problem, const Eigen::VectorXd& x0, cons
   }
   try {
     r.cost = problem.cost(r.x);
-    r.cost_terms = problem.cost_terms();
+    r.cost_terms = problem.cost_parts();
   } catch (const EvaluationError& e) {
     r.status += std::string(" (final point not evaluable: ") + e.what() + ")";
     r.success = false;
   }
   return r;
+}
+
+/// \brief solve_refined (solve_refined.hpp) with Ipopt's `solve` and these options.
+inline SolveResult solve_refined(MotionProblem& problem, const Eigen::VectorXd& x0, const SolverOptions& options,
+                                 const RefineOptions& refine = {}, const SolveResult* warm = nullptr) {
+  return solve_refined(
+      problem, x0,
+      [&options](Problem& p, const Eigen::VectorXd& x, const SolveResult* w) { return solve(p, x, options, w); },
+      refine, warm);
 }
 
 }  // namespace nlp

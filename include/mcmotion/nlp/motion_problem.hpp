@@ -1,470 +1,690 @@
 #pragma once
 /// \file
-/// \brief The motion problem of paper eqs. 1–2 as a sparse NLP (no Ipopt dependency here): a facade over
-/// the decision vector (decision_vector.hpp), the samples (sample_grid.hpp), the terms (term_set.hpp), the
-/// sample pipeline (sample_pipeline.hpp), the row layout (row_layout.hpp) and the rows over pieces
-/// (interval_rows.hpp). It evaluates the cost, the constraint rows and their exact first derivatives at
-/// X, caching the last X and spreading the samples over threads (one workspace per thread; each sample
-/// writes its own block, so results do not depend on the thread count).
+/// \brief A motion made of contact phases as one sparse NLP (docs/nlp.md, "Phases"): the phases
+/// (phase.hpp) side by side, X = [X_0, X_1, …] with X_k = [P^k, β^k, T_k], their rows one after the other,
+/// then the junction rows between consecutive phases (junction.hpp) and the total-duration row. Phases
+/// couple only through the junction rows, so the Jacobian and the Hessian stay block-banded. The cost is
+/// the sum of the phases' costs. Events at a junction (release at zero load, touch-down on the placement)
+/// are rows of the phases (events.hpp) added here.
 ///
-/// The problem is generic: its terms are what the formulation adds. paper_terms.hpp adds the paper's
-/// (eq. 5 placement and friction, torque limits, eq. 14 cost). Cost = Σ_integrands weight · T Σ_k w_k L(s_k)
-/// (Gauss–Legendre on every knot span) + Σ_trajectory costs weight · c(P, T). Constraints: the terms'
-/// rows at the samples or over pieces, and the exact linear velocity bounds of the spline (convex hull,
-/// for all t). Joint position limits are bounds on the control points.
+/// One phase is exactly today's single-phase problem: the one-phase constructor builds it, and every
+/// value, structure and key is the phase's own, to the bit. With several phases, row keys, messages and
+/// cost parts are prefixed "phase k | " (k from 0) and junction rows are keyed "junction k | …".
 
-#include <exception>
-#include <thread>
+#include <algorithm>
+#include <limits>
+#include <memory>
 
-#include "mcmotion/nlp/hessian_layout.hpp"
-#include "mcmotion/nlp/interval_rows.hpp"
-#include "mcmotion/nlp/sample_hessian.hpp"
-#include "mcmotion/trajectory/trajectory.hpp"
+#include "mcmotion/nlp/events.hpp"
+#include "mcmotion/nlp/junction.hpp"
+#include "mcmotion/nlp/multipliers.hpp"
+#include "mcmotion/nlp/phase.hpp"
+#include "mcmotion/nlp/time_map.hpp"
 
 namespace mcmotion {
 namespace nlp {
 
-struct MotionProblemSettings {
-  int degree = 5;
-  int n_ctrl = 10;
-  int nodes_per_span = 3;  ///< Gauss–Legendre samples per knot span
-  double duration_min = 0.2, duration_max = 20.0;
-  bool optimize_beta = true;
-  double beta_min = 0.05, beta_max = 20.0;
-  /// 1: one constant β per contact (the paper); n > 1: β_c(s) a clamped uniform B-spline of degree
-  /// min(3, n − 1) with n control points per contact, each within [beta_min, beta_max] (so β(s) is too)
-  int beta_control_points = 1;
-  bool velocity_limits = true;  ///< exact spline velocity bounds from the model's velocity limits
-  int threads = 1;
-  int interval_pieces = 1;  ///< pieces per knot span in interval mode
-  /// how a piece's rows become polynomials (interval_rows.hpp): Taylor series or Chebyshev interpolation
-  IntervalPolynomial interval_polynomial = IntervalPolynomial::Taylor;
-  double interval_equality_tolerance = 1e-3;  ///< |residual| bound of an equality row in interval mode
-
-  DecisionSettings decision() const {
-    return {optimize_beta, beta_min, beta_max, beta_control_points, duration_min, duration_max};
-  }
-  IntervalSettings interval() const { return {interval_pieces, interval_polynomial, interval_equality_tolerance}; }
-};
-
-class MotionProblem {
+class MotionProblem : public Problem {
  public:
   using VectorX = Eigen::VectorXd;
-  // Names kept from the single-file problem, for code written against it.
   using EvaluationError = nlp::EvaluationError;
   using PointValues = nlp::PointValues;
   using RowInfo = nlp::RowInfo;
   using PieceTruncation = nlp::PieceTruncation;
   using TermValue = nlp::TermValue;
 
+  /// \brief A one-phase problem (the arguments of Phase).
   /// \param constant_torque coordinates held at `targets` by the force distribution (eq. 7)
   /// \param boundary per-coordinate end conditions (fixed / tied control points); empty for none
   MotionProblem(const Model& model, std::vector<Contact> contacts, std::vector<std::string> constant_torque,
                 Eigen::VectorXd targets, MotionProblemSettings settings,
-                std::vector<CoordinateConditions> boundary = {})
-      : settings_(checked(settings)),
-        pipeline_(model, std::move(contacts), std::move(constant_torque), std::move(targets)), hessian_(pipeline_),
-        X_(model.nv(), KnotVector::clamped_uniform(settings.degree, settings.n_ctrl), boundary,
-           pipeline_.distribution().n_contacts(), settings.decision()),
-        grid_(X_, settings.nodes_per_span), interval_(X_, settings.interval()) {
-    if (settings.velocity_limits) velocity_rows_ = velocity_bounds(X_.knots(), model.velocity_limit());
+                std::vector<CoordinateConditions> boundary = {}) {
+    phases_.push_back(std::make_unique<Phase>(model, std::move(contacts), std::move(constant_torque),
+                                              std::move(targets), settings, std::move(boundary)));
+    col0_ = {0, phases_[0]->n_variables()};
   }
 
-  // The formulation.
-  /// \brief Adds a cost integrand weight · ∫ L dt.
-  void add_integrand(std::shared_ptr<IntegrandTerm> term) {
-    terms_.integrands.push_back(std::move(term));
-    cached_x_.resize(0);
-    second_order_checked_ = false;  // it may have no second derivatives
-  }
-  /// \brief Adds a cost weight · c(P, T) (trajectory_costs.hpp).
-  void add_trajectory_cost(std::shared_ptr<TrajectoryCost> term) {
-    terms_.trajectory_costs.push_back(std::move(term));
-    cached_x_.resize(0);
-    hessian_valid_ = false;  // its entries join the Hessian's structure (the rows do not change)
-  }
-  /// \brief Adds a constraint term (call before solving), imposed at the samples or over the pieces.
-  void add_constraint(std::shared_ptr<ConstraintTerm> term, Evaluation evaluation = Evaluation::Grid) {
-    terms_.add(std::move(term), evaluation);
-    layout_valid_ = false;
-  }
-  /// \brief Switches every term called `name` to grid or interval evaluation. Throws if there is none.
-  void set_evaluation(const std::string& name, Evaluation evaluation) {
-    terms_.set_evaluation(name, evaluation);
-    layout_valid_ = false;
-  }
-  const std::vector<std::shared_ptr<ConstraintTerm>>& terms() const { return terms_.constraints; }
-  const std::vector<std::shared_ptr<IntegrandTerm>>& integrands() const { return terms_.integrands; }
-  const std::vector<std::shared_ptr<TrajectoryCost>>& trajectory_costs() const { return terms_.trajectory_costs; }
-  const TermSet& term_set() const { return terms_; }
-  Evaluation evaluation(int term) const { return terms_.modes[term]; }
-  bool has_interval_terms() const { return terms_.has_interval_terms(); }
-
-  // The parts.
-  const Model& model() const { return pipeline_.model(); }
-  const std::vector<Contact>& contacts() const { return pipeline_.contacts(); }
-  const ForceDistribution& distribution() const { return pipeline_.distribution(); }
-  const SamplePipeline& pipeline() const { return pipeline_; }
-  const DecisionVector& decision() const { return X_; }
-  const KnotVector& knots() const { return X_.knots(); }
-  const ControlPointParameterization& parameterization() const { return X_.parameterization(); }
-  const MotionProblemSettings& settings() const { return settings_; }
-  int n_samples() const { return grid_.size(); }
-  double sample_time(int k) const { return grid_.points[k].s; }
-
-  // The decision vector (decision_vector.hpp).
-  int n_variables() const { return X_.size(); }
-  int duration_index() const { return X_.duration_index(); }
-  int beta_index(int contact, int i = 0) const { return X_.beta_index(contact, i); }
-  int n_beta_control_points() const { return X_.n_beta_control_points(); }
-  Eigen::MatrixXd control_points(const VectorX& x) const { return X_.control_points(x); }
-  double duration(const VectorX& x) const { return X_.duration(x); }
-  VectorX beta(const VectorX& x) const { return X_.beta(x); }
-  VectorX beta_at(const VectorX& x, double s) const { return X_.beta_at(x, s); }
-  SplineTrajectory trajectory(const VectorX& x) const {
-    return SplineTrajectory(X_.knots(), control_points(x), duration(x));
-  }
-  VectorX pack(const Eigen::MatrixXd& P, const VectorX& beta, double T) const { return X_.pack(P, beta, T); }
-  /// \brief Bounds of X (±inf where free).
-  void variable_bounds(VectorX& lo, VectorX& hi) const { X_.bounds(model(), lo, hi); }
-
-  // The rows (row_layout.hpp).
-  const RowLayout& layout() {
-    build_layout();
-    return layout_;
-  }
-  int n_constraints() { return layout().n_rows; }
-  /// \brief Row bounds (±inf where free).
-  void constraint_bounds(VectorX& lo, VectorX& hi) {
-    lo = layout().lower;
-    hi = layout_.upper;
-  }
-  /// \brief Sparsity of the constraint Jacobian (row, column), fixed.
-  void jacobian_structure(std::vector<int>& rows, std::vector<int>& cols) {
-    rows = layout().jac_rows;
-    cols = layout_.jac_cols;
-  }
-  int jacobian_nnz() { return static_cast<int>(layout().jac_rows.size()); }
-  const std::vector<RowInfo>& row_info() { return layout().rows; }
-  int n_linear_rows() const { return static_cast<int>(velocity_rows_.A.rows()); }
-  std::vector<std::string> row_keys() { return layout().keys(terms_); }
-
-  // The exact Hessian of the Lagrangian (sample_hessian.hpp, hessian_layout.hpp).
-  /// \brief Sparsity of σ∇²f + Σ λ_i ∇²g_i, lower triangle (row ≥ column), fixed. Throws
-  /// std::invalid_argument when the problem has rows over pieces (no second derivatives there).
-  void hessian_structure(std::vector<int>& rows, std::vector<int>& cols) {
-    rows = hessian_layout().rows;
-    cols = hessian_layout_.cols;
-  }
-  int hessian_nnz() { return hessian_layout().nnz(); }
-  /// \brief Empty if the exact Hessian is available (grid rows only; every term, integrand and trajectory
-  /// cost with second derivatives), else why not. Decided by one evaluation at x, kept until the formulation
-  /// changes; a point that cannot be evaluated decides nothing (empty, not kept).
-  std::string exact_hessian_unavailable(const VectorX& x) {
-    if (hessian_valid_ && second_order_checked_) return second_order_reason_;
+  /// \brief Appends a phase after the last one, joined to it by `junction` (its continuity and events).
+  /// Throws std::invalid_argument naming the phase and the field: a phase whose constant-torque joint is
+  /// not in a closed chain with its contacts, bad duration bounds, another model, another number of
+  /// coordinates, an event naming a contact that does not end or start there, end conditions on both
+  /// sides of the junction for the same derivative of a coordinate.
+  /// \return the new phase (add its terms there)
+  Phase& add_phase(const Junction& junction, const Model& model, std::vector<Contact> contacts,
+                   std::vector<std::string> constant_torque, Eigen::VectorXd targets, MotionProblemSettings settings,
+                   std::vector<CoordinateConditions> boundary = {}) {
+    const int k = n_phases();  // the new phase
+    const std::string where = "phase " + std::to_string(k) + ": ";
+    const Phase& prev = *phases_.back();
+    if (model.nv() != prev.model().nv())
+      throw std::invalid_argument(where + "a junction between phases of different sizes: " +
+                                  std::to_string(model.nv()) + " coordinates after " +
+                                  std::to_string(prev.model().nv()));
+    if (!same_model(model, prev.model()))
+      throw std::invalid_argument(where + "model '" + model.name + "' differs from phase 0's ('" +
+                                  phases_[0]->model().name + "'): phases must share one model");
+    if (!(junction.force_scale >= 0.0) || !std::isfinite(junction.force_scale))
+      throw std::invalid_argument(where + "junction force_scale must be >= 0 and finite");
+    if (!(junction.release_tolerance >= 0.0) || !std::isfinite(junction.release_tolerance))
+      throw std::invalid_argument(where + "junction release_tolerance must be >= 0 and finite");
+    const std::vector<CoordinateConditions> bc = boundary;
+    std::unique_ptr<Phase> next;
     try {
-      VectorX h;
-      lagrangian_hessian(x, 1.0, VectorX::Ones(n_constraints()), h);
-      second_order_reason_.clear();
-    } catch (const EvaluationError&) {
-      return {};
+      next = std::make_unique<Phase>(model, std::move(contacts), std::move(constant_torque), std::move(targets),
+                                     settings, std::move(boundary));
     } catch (const std::invalid_argument& e) {
-      second_order_reason_ = e.what();
+      throw std::invalid_argument(where + e.what());
     }
-    second_order_checked_ = hessian_valid_;  // false when the layout itself failed: checked again next time
-    return second_order_reason_;
-  }
-  /// \brief σ∇²f(x) + Σ λ_i ∇²g_i(x) in the order of hessian_structure. Throws EvaluationError if a point
-  /// fails, std::invalid_argument if a term, integrand or trajectory cost has no second derivatives.
-  void lagrangian_hessian(const VectorX& x, double sigma, const VectorX& lambda, VectorX& values) {
-    const HessianLayout& hl = hessian_layout();
-    if (x.size() != X_.size() || lambda.size() != layout_.n_rows)
-      throw std::invalid_argument("motion problem: lagrangian_hessian: x or lambda has the wrong size");
-    const Motion m = X_.unpack(x);
-    const int ns = n_samples();
-    std::vector<Eigen::MatrixXd> local(ns);
-    if (std::exception_ptr e =
-            for_each_point(ns, [&](int k, Workspace& w) { hessian_sample(k, m, sigma, lambda, w, local[k]); }))
-      std::rethrow_exception(e);
-    values.setZero(hl.nnz());
-    for (int k = 0; k < ns; ++k) {  // in sample order: independent of the thread count
-      const int n = static_cast<int>(local[k].rows());
-      int e = 0;
-      for (int a = 0; a < n; ++a)
-        for (int b = 0; b <= a; ++b) values[hl.sample_entries[k][e++]] += local[k](a, b);
-    }
-    std::vector<Eigen::Triplet<double>> entries;
-    for (std::size_t c = 0; c < terms_.trajectory_costs.size(); ++c) {
-      terms_.trajectory_costs[c]->hessian(m.P, m.T, entries);
-      if (entries.size() != hl.cost_entries[c].size())
-        throw std::logic_error("trajectory cost '" + terms_.trajectory_costs[c]->name() +
-                               "': hessian() changed its entries");
-      const double w = sigma * terms_.trajectory_costs[c]->weight();
-      for (std::size_t i = 0; i < entries.size(); ++i)
-        if (hl.cost_entries[c][i].first >= 0)
-          values[hl.cost_entries[c][i].first] += w * hl.cost_entries[c][i].second * entries[i].value();
-    }
+    check_events(junction, prev, *next, k);
+    check_end_conditions(prev, *next, bc, k);
+    Phase& earlier = *phases_.back();
+    phases_.push_back(std::move(next));
+    col0_.push_back(col0_.back() + phases_.back()->n_variables());
+    junctions_.push_back(junction);
+    add_events(junction, earlier, *phases_.back());
+    add_junction_rows(k - 1);
+    structure_valid_ = false;
+    return *phases_.back();
   }
 
-  // Evaluation at X (cached for the last X). Each throws EvaluationError if a point fails.
-  double cost(const VectorX& x) {
-    evaluate(x, false);
-    return cost_;
+  /// \brief Bounds on the whole motion's duration Σ T_k (a linear row). Throws if empty or negative, or
+  /// out of reach of the phases' own bounds.
+  void set_total_duration_bounds(double lo, double hi) {
+    double min_sum = 0.0, max_sum = 0.0;
+    for (const auto& p : phases_) {
+      min_sum += p->settings().duration_min;
+      max_sum += p->settings().duration_max;
+    }
+    if (!(lo >= 0.0) || !(hi >= lo) || !std::isfinite(lo) || std::isnan(hi))
+      throw std::invalid_argument("motion problem: total duration bounds [" + std::to_string(lo) + ", " +
+                                  std::to_string(hi) + "] are empty or negative");
+    if (hi < min_sum || lo > max_sum)
+      throw std::invalid_argument("motion problem: total duration bounds [" + std::to_string(lo) + ", " +
+                                  std::to_string(hi) + "] miss the phases' own range [" + std::to_string(min_sum) +
+                                  ", " + std::to_string(max_sum) + "]");
+    total_bounds_ = {lo, hi};
+    has_total_bounds_ = true;
+    structure_valid_ = false;
   }
-  /// \brief The cost terms at the last evaluated X as (name, weighted value): the integrands, then the
-  /// trajectory costs, in the order added; they sum to the cost.
-  const std::vector<NamedValue>& cost_terms() const { return cost_terms_; }
-  /// \brief Weighted integral of each integrand at the last evaluated X (the order of integrands()).
-  const VectorX& integrand_values() const { return integrand_values_; }
-  void cost_gradient(const VectorX& x, VectorX& grad) {
-    evaluate(x, true);
-    grad = grad_;
-  }
-  void constraints(const VectorX& x, VectorX& g) {
-    evaluate(x, false);
-    g = g_;
-  }
-  /// \brief Jacobian values in the order of jacobian_structure.
-  void constraint_jacobian(const VectorX& x, VectorX& values) {
-    evaluate(x, true);
-    values = jac_;
-  }
-  /// \brief Every term at normalized time s in double (fine-grid checks, outputs); ok = false with the
-  /// reason if the force distribution fails there.
-  PointValues evaluate_at(const VectorX& x, double s) const { return pipeline_.values(s, X_.unpack(x), terms_, X_); }
 
-  // Rows over pieces (interval_rows.hpp).
-  const std::vector<IntervalPiece>& pieces() const { return interval_.pieces(); }
-  const std::set<int>& interval_spans() const { return interval_.spans(); }
-  /// \brief Puts pieces (settings.interval_pieces each, or the refined ones already there) on exactly these
-  /// knot spans; the interval terms keep grid rows on the other spans. `parent`: see IntervalRows::set_spans.
+  // The phases.
+  int n_phases() const { return static_cast<int>(phases_.size()); }
+  Phase& phase(int k) { return *phases_.at(static_cast<std::size_t>(k)); }
+  const Phase& phase(int k) const { return *phases_.at(static_cast<std::size_t>(k)); }
+  const std::vector<Junction>& junctions() const { return junctions_; }
+  /// \brief First column of phase k in X (k = n_phases(): the size of X).
+  int phase_column(int k) const { return col0_.at(static_cast<std::size_t>(k)); }
+  /// \brief Phase k's variables in x.
+  VectorX phase_variables(const VectorX& x, int k) const {
+    check_size(x);
+    return x.segment(phase_column(k), phase(k).n_variables());
+  }
+  /// \brief X from every phase's variables, in order.
+  VectorX join(const std::vector<VectorX>& phase_x) const {
+    if (static_cast<int>(phase_x.size()) != n_phases())
+      throw std::invalid_argument("motion problem: join: " + std::to_string(phase_x.size()) + " vectors for " +
+                                  std::to_string(n_phases()) + " phases");
+    VectorX x(n_variables());
+    for (int k = 0; k < n_phases(); ++k) {
+      if (phase_x[k].size() != phase(k).n_variables())
+        throw std::invalid_argument("motion problem: join: phase " + std::to_string(k) + " has " +
+                                    std::to_string(phase(k).n_variables()) + " variables, not " +
+                                    std::to_string(phase_x[k].size()));
+      x.segment(phase_column(k), phase_x[k].size()) = phase_x[k];
+    }
+    return x;
+  }
+  /// \brief Row range [first, first + count) of phase k's rows.
+  std::pair<int, int> phase_rows(int k) {
+    sync();
+    return {row0_.at(static_cast<std::size_t>(k)), phase(k).n_constraints()};
+  }
+  /// \brief The junction and total-duration rows (after every phase's).
+  const std::vector<JunctionRow>& junction_rows() const { return junction_rows_; }
+  /// \brief The time map of the motion at x (where each phase starts, t ↦ (phase, s)).
+  TimeMap time_map(const VectorX& x) const {
+    std::vector<double> T;
+    for (int k = 0; k < n_phases(); ++k) T.push_back(x[phase_column(k) + phase(k).duration_index()]);
+    return TimeMap(T);
+  }
+  /// \brief Every term of the phase at time t of the whole motion (at a junction: the later phase).
+  PointValues evaluate_at_time(const VectorX& x, double t) const {
+    const TimeMap::Location l = time_map(x).locate(t);
+    return phase(l.phase).evaluate_at(phase_variables(x, l.phase), l.s);
+  }
+  /// \brief A warm start `start` (its x, and its multipliers when they have this problem's sizes) with
+  /// phase k's block replaced by a solution `single` of `single_problem`, a one-phase problem built like
+  /// phase k (its boundary conditions may differ: x goes through the control points, β and T): its x, its
+  /// bound multipliers when the variables match one to one, and the multipliers of the rows whose keys
+  /// phase k has.
+  SolveResult place_phase_solution(const SolveResult& start, int k, MotionProblem& single_problem,
+                                   const SolveResult& single) {
+    check_size(start.x);
+    if (single_problem.n_phases() != 1 || single.x.size() != single_problem.n_variables())
+      throw std::invalid_argument("motion problem: place_phase_solution: need a solution of a one-phase problem");
+    Phase& p = phase(k);
+    const Phase& q = single_problem.phase(0);
+    if (q.model().nv() != p.model().nv() || q.knots().n_ctrl() != p.knots().n_ctrl() ||
+        q.knots().degree() != p.knots().degree())
+      throw std::invalid_argument("motion problem: place_phase_solution: phase " + std::to_string(k) +
+                                  " has another spline (coordinates, degree or control points)");
+    SolveResult out = start;
+    const int n = n_variables(), m = n_constraints(), c0 = phase_column(k), nk = p.n_variables();
+    if (out.z_lower.size() != n || out.z_upper.size() != n || out.lambda.size() != m) {
+      out.z_lower.setZero(n);
+      out.z_upper.setZero(n);
+      out.lambda.setZero(m);
+    }
+    const VectorX beta = q.decision().n_beta_variables() == p.decision().n_beta_variables()
+                             ? q.beta(single.x)
+                             : VectorX::Ones(p.decision().n_contacts());
+    out.x.segment(c0, nk) = p.pack(q.control_points(single.x), beta, q.duration(single.x));
+    const bool same_variables = q.n_variables() == nk && p.pack(q.control_points(single.x), beta,
+                                                                 q.duration(single.x)) == single.x;
+    if (same_variables && single.z_lower.size() == nk && single.z_upper.size() == nk) {
+      out.z_lower.segment(c0, nk) = single.z_lower;
+      out.z_upper.segment(c0, nk) = single.z_upper;
+    }
+    if (single.lambda.size() == single_problem.n_constraints()) {
+      const SolveResult carried = carry_multipliers(single, single_problem.row_keys(), p.row_keys());
+      out.lambda.segment(phase_rows(k).first, p.n_constraints()) = carried.lambda;
+    }
+    return out;
+  }
+
+  // Problem (problem.hpp).
+  int n_variables() const override { return col0_.back(); }
+  int n_constraints() override {
+    sync();
+    return n_rows_;
+  }
+  void variable_bounds(VectorX& lo, VectorX& hi) const override {
+    if (single()) return phases_[0]->variable_bounds(lo, hi);
+    lo.resize(n_variables());
+    hi.resize(n_variables());
+    for (int k = 0; k < n_phases(); ++k) {
+      VectorX l, h;
+      phase(k).variable_bounds(l, h);
+      lo.segment(phase_column(k), l.size()) = l;
+      hi.segment(phase_column(k), h.size()) = h;
+    }
+  }
+  void constraint_bounds(VectorX& lo, VectorX& hi) override {
+    if (single()) return phases_[0]->constraint_bounds(lo, hi);
+    sync();
+    lo = lower_;
+    hi = upper_;
+  }
+  double cost(const VectorX& x) override {
+    if (single()) return phases_[0]->cost(x);
+    check_size(x);
+    double f = 0.0;
+    for (int k = 0; k < n_phases(); ++k) {
+      const double fk = guarded(k, [&] { return phase(k).cost(phase_variables(x, k)); });
+      f = k == 0 ? fk : f + fk;
+    }
+    return f;
+  }
+  void cost_gradient(const VectorX& x, VectorX& grad) override {
+    if (single()) return phases_[0]->cost_gradient(x, grad);
+    check_size(x);
+    grad.resize(n_variables());
+    for (int k = 0; k < n_phases(); ++k) {
+      VectorX gk;
+      guarded(k, [&] { phase(k).cost_gradient(phase_variables(x, k), gk); });
+      grad.segment(phase_column(k), gk.size()) = gk;
+    }
+  }
+  void constraints(const VectorX& x, VectorX& g) override {
+    if (single()) return phases_[0]->constraints(x, g);
+    check_size(x);
+    sync();
+    g.resize(n_rows_);
+    for (int k = 0; k < n_phases(); ++k) {
+      VectorX gk;
+      guarded(k, [&] { phase(k).constraints(phase_variables(x, k), gk); });
+      g.segment(row0_[k], gk.size()) = gk;
+    }
+    for (std::size_t r = 0; r < junction_rows_.size(); ++r) g[junction_row0_ + static_cast<int>(r)] = junction_rows_[r].value(x);
+  }
+  void jacobian_structure(std::vector<int>& rows, std::vector<int>& cols) override {
+    if (single()) return phases_[0]->jacobian_structure(rows, cols);
+    sync();
+    rows = jac_rows_;
+    cols = jac_cols_;
+  }
+  int jacobian_nnz() override {
+    if (single()) return phases_[0]->jacobian_nnz();
+    sync();
+    return static_cast<int>(jac_rows_.size());
+  }
+  void constraint_jacobian(const VectorX& x, VectorX& values) override {
+    if (single()) return phases_[0]->constraint_jacobian(x, values);
+    check_size(x);
+    sync();
+    values.resize(static_cast<Eigen::Index>(jac_rows_.size()));
+    int e = 0;
+    for (int k = 0; k < n_phases(); ++k) {
+      VectorX jk;
+      guarded(k, [&] { phase(k).constraint_jacobian(phase_variables(x, k), jk); });
+      values.segment(e, jk.size()) = jk;
+      e += static_cast<int>(jk.size());
+    }
+    for (const auto& row : junction_rows_)
+      for (const auto& entry : row.gradient(x)) values[e++] = entry.second;
+  }
+  void hessian_structure(std::vector<int>& rows, std::vector<int>& cols) override {
+    if (single()) return phases_[0]->hessian_structure(rows, cols);
+    sync_hessian();
+    rows = hess_rows_;
+    cols = hess_cols_;
+  }
+  int hessian_nnz() override {
+    if (single()) return phases_[0]->hessian_nnz();
+    sync_hessian();
+    return static_cast<int>(hess_rows_.size());
+  }
+  void lagrangian_hessian(const VectorX& x, double sigma, const VectorX& lambda, VectorX& values) override {
+    if (single()) return phases_[0]->lagrangian_hessian(x, sigma, lambda, values);
+    check_size(x);
+    sync_hessian();
+    if (lambda.size() != n_rows_)
+      throw std::invalid_argument("motion problem: lagrangian_hessian: lambda has the wrong size");
+    values.setZero(static_cast<Eigen::Index>(hess_rows_.size()));
+    for (int k = 0; k < n_phases(); ++k) {  // each phase's entries are its own: assigned
+      VectorX hk;
+      guarded(k, [&] {
+        phase(k).lagrangian_hessian(phase_variables(x, k), sigma, lambda.segment(row0_[k], phase(k).n_constraints()),
+                                    hk);
+      });
+      for (Eigen::Index e = 0; e < hk.size(); ++e) values[phase_hess_map_[k][e]] = hk[e];
+    }
+    for (std::size_t r = 0; r < junction_rows_.size(); ++r) {
+      const double l = lambda[junction_row0_ + static_cast<int>(r)];
+      const auto h = junction_rows_[r].hessian(x);
+      for (std::size_t e = 0; e < h.size(); ++e) values[junction_hess_map_[r][e]] += l * std::get<2>(h[e]);
+    }
+  }
+  std::string exact_hessian_unavailable(const VectorX& x) override {
+    if (single()) return phases_[0]->exact_hessian_unavailable(x);
+    for (int k = 0; k < n_phases(); ++k) {
+      const std::string why = phase(k).exact_hessian_unavailable(phase_variables(x, k));
+      if (!why.empty()) return "phase " + std::to_string(k) + ": " + why;
+    }
+    return {};
+  }
+  std::vector<std::string> row_keys() override {
+    if (single()) return phases_[0]->row_keys();
+    sync();
+    std::vector<std::string> keys;
+    for (int k = 0; k < n_phases(); ++k)
+      for (const auto& key : phase(k).row_keys()) keys.push_back(prefix(k) + key);
+    for (const auto& row : junction_rows_) keys.push_back(row.key);
+    return keys;
+  }
+  /// \brief The phases' cost parts at their last evaluated points, "phase k | name" with several phases.
+  std::vector<NamedValue> cost_parts() const override {
+    if (single()) return phases_[0]->cost_parts();
+    std::vector<NamedValue> out;
+    for (int k = 0; k < n_phases(); ++k)
+      for (const auto& [name, value] : phase(k).cost_parts()) out.push_back({prefix(k) + name, value});
+    return out;
+  }
+  /// \brief Rows of each constraint term summed over the phases; "linear"; "junction position",
+  /// "junction velocity", "junction acceleration", "junction beta"; "total duration".
+  std::map<std::string, int> rows_per_group() override {
+    if (single()) return phases_[0]->rows_per_group();
+    std::map<std::string, int> out;
+    for (int k = 0; k < n_phases(); ++k)
+      for (const auto& [name, n] : phase(k).rows_per_group()) out[name] += n;
+    for (const auto& row : junction_rows_) ++out[group_of(row.key)];
+    return out;
+  }
+
+  // One phase: the phase's own interface (throws std::logic_error with several phases: use phase(k)).
+  void add_integrand(std::shared_ptr<IntegrandTerm> term) { only("add_integrand").add_integrand(std::move(term)); }
+  void add_trajectory_cost(std::shared_ptr<TrajectoryCost> term) {
+    only("add_trajectory_cost").add_trajectory_cost(std::move(term));
+  }
+  void add_constraint(std::shared_ptr<ConstraintTerm> term, Evaluation evaluation = Evaluation::Grid) {
+    only("add_constraint").add_constraint(std::move(term), evaluation);
+  }
+  /// \brief Switches every term called `name` to grid or interval evaluation, in every phase that has one.
+  /// Throws if no phase has it.
+  void set_evaluation(const std::string& name, Evaluation evaluation) {
+    if (single()) return phases_[0]->set_evaluation(name, evaluation);
+    bool found = false;
+    for (auto& p : phases_)
+      for (const auto& t : p->terms())
+        if (t->name() == name) found = true;
+    if (!found) throw std::invalid_argument("motion problem: no constraint term called '" + name + "'");
+    for (auto& p : phases_)
+      for (const auto& t : p->terms())
+        if (t->name() == name) {
+          p->set_evaluation(name, evaluation);
+          break;
+        }
+  }
+  const std::vector<std::shared_ptr<ConstraintTerm>>& terms() const { return only("terms").terms(); }
+  const std::vector<std::shared_ptr<IntegrandTerm>>& integrands() const { return only("integrands").integrands(); }
+  const std::vector<std::shared_ptr<TrajectoryCost>>& trajectory_costs() const {
+    return only("trajectory_costs").trajectory_costs();
+  }
+  const TermSet& term_set() const { return only("term_set").term_set(); }
+  Evaluation evaluation(int term) const { return only("evaluation").evaluation(term); }
+  /// Whether some phase imposes a term over pieces.
+  bool has_interval_terms() const {
+    return std::any_of(phases_.begin(), phases_.end(), [](const auto& p) { return p->has_interval_terms(); });
+  }
+  /// The model (every phase's).
+  const Model& model() const { return phases_[0]->model(); }
+  const std::vector<Contact>& contacts() const { return only("contacts").contacts(); }
+  const ForceDistribution& distribution() const { return only("distribution").distribution(); }
+  const SamplePipeline& pipeline() const { return only("pipeline").pipeline(); }
+  const DecisionVector& decision() const { return only("decision").decision(); }
+  const KnotVector& knots() const { return only("knots").knots(); }
+  const ControlPointParameterization& parameterization() const { return only("parameterization").parameterization(); }
+  const MotionProblemSettings& settings() const { return only("settings").settings(); }
+  int n_samples() const { return only("n_samples").n_samples(); }
+  double sample_time(int k) const { return only("sample_time").sample_time(k); }
+  int duration_index() const { return only("duration_index").duration_index(); }
+  int beta_index(int contact, int i = 0) const { return only("beta_index").beta_index(contact, i); }
+  int n_beta_control_points() const { return only("n_beta_control_points").n_beta_control_points(); }
+  Eigen::MatrixXd control_points(const VectorX& x) const { return only("control_points").control_points(x); }
+  /// The whole motion's duration Σ T_k.
+  double duration(const VectorX& x) const {
+    if (single()) return phases_[0]->duration(x);
+    return time_map(x).duration();
+  }
+  VectorX beta(const VectorX& x) const { return only("beta").beta(x); }
+  VectorX beta_at(const VectorX& x, double s) const { return only("beta_at").beta_at(x, s); }
+  SplineTrajectory trajectory(const VectorX& x) const { return only("trajectory").trajectory(x); }
+  VectorX pack(const Eigen::MatrixXd& P, const VectorX& beta, double T) const { return only("pack").pack(P, beta, T); }
+  const RowLayout& layout() { return only("layout").layout(); }
+  const std::vector<RowInfo>& row_info() { return only("row_info").row_info(); }
+  int n_linear_rows() const { return only("n_linear_rows").n_linear_rows(); }
+  const std::vector<NamedValue>& cost_terms() const { return only("cost_terms").cost_terms(); }
+  const VectorX& integrand_values() const { return only("integrand_values").integrand_values(); }
+  PointValues evaluate_at(const VectorX& x, double s) const { return only("evaluate_at").evaluate_at(x, s); }
+  const std::vector<IntervalPiece>& pieces() const { return only("pieces").pieces(); }
+  const std::set<int>& interval_spans() const { return only("interval_spans").interval_spans(); }
   void set_interval_spans(const std::set<int>& spans, std::vector<int>* parent = nullptr) {
-    interval_.set_spans(X_, spans, parent);
-    layout_valid_ = false;
+    only("set_interval_spans").set_interval_spans(spans, parent);
   }
-  /// \brief Truncation of the interval rows on every piece, at `points` evenly spread times.
   std::vector<PieceTruncation> interval_truncation(const VectorX& x, int points = 9) {
-    build_layout();
-    return interval_.truncation(parts(), X_.unpack(x), points, [&](double s) { return evaluate_at(x, s); });
+    return only("interval_truncation").interval_truncation(x, points);
   }
-  /// \brief Whether every interval term's truncation on a piece is within that term's tolerance.
   bool within(const PieceTruncation& tr, const TermValue& tolerance) const {
-    for (int t : layout_.interval_terms)
-      if (!(tr.term_error[t] <= tolerance(terms_.constraints[t]->name()))) return false;
-    return true;
+    return only("within").within(tr, tolerance);
   }
-  /// \brief Knot spans where some interval row comes within `margin` of its bounds (or beyond), on
-  /// `points` + 1 times per span: where rows over pieces matter. Bounds are the optimization bounds.
   std::set<int> near_active_spans(const VectorX& x, double margin, int points = 20) const {
-    return near_active_spans(
-        x, [margin](const std::string&) { return margin; }, points);
+    return only("near_active_spans").near_active_spans(x, margin, points);
   }
-  /// \brief The same with a margin per term (in its rows' units); a negative margin leaves the term out.
   std::set<int> near_active_spans(const VectorX& x, const TermValue& margin, int points = 20) const {
-    return nlp::near_active_spans(X_.knots(), terms_, margin, points, [&](double s) { return evaluate_at(x, s); });
+    return only("near_active_spans").near_active_spans(x, margin, points);
   }
-  /// \brief Halves every piece whose truncation exceeds `tolerance` (up to `max_per_span` pieces per knot
-  /// span); returns how many were split. The rows change: re-solve from x afterwards.
   int refine_intervals(const VectorX& x, double tolerance, int max_per_span = 16, std::vector<int>* parent = nullptr) {
-    return refine_intervals(
-        x, [tolerance](const std::string&) { return tolerance; }, max_per_span, parent);
+    return only("refine_intervals").refine_intervals(x, tolerance, max_per_span, parent);
   }
-  /// \brief The same with a tolerance per term (in its rows' units).
   int refine_intervals(const VectorX& x, const TermValue& tolerance, int max_per_span = 16,
                        std::vector<int>* parent = nullptr) {
-    const auto tr = interval_truncation(x);
-    const int split = interval_.halve(
-        X_.knots(), [&](int p) { return p < static_cast<int>(tr.size()) && !within(tr[p], tolerance); }, max_per_span,
-        parent);
-    if (split) layout_valid_ = false;
-    return split;
+    return only("refine_intervals").refine_intervals(x, tolerance, max_per_span, parent);
   }
 
  private:
-  struct Workspace {
-    SamplePipeline::Workspace sample;
-    IntervalRows::Workspace piece;
-    SampleHessian::Workspace hessian;
-    Workspace(const SamplePipeline& p, const SampleHessian& h) : sample(p), piece(p), hessian(p, h) {}
-  };
-
-  /// Runs f(k, workspace) for k < n over the threads (point k on thread k mod threads); returns the
-  /// exception of the lowest thread that failed, if any.
+  bool single() const { return phases_.size() == 1 && !has_total_bounds_; }
+  const Phase& only(const char* what) const {
+    if (phases_.size() != 1)
+      throw std::logic_error(std::string("motion problem: ") + what + " is per phase in a problem of " +
+                             std::to_string(phases_.size()) + " phases: use phase(k)");
+    return *phases_[0];
+  }
+  Phase& only(const char* what) { return const_cast<Phase&>(static_cast<const MotionProblem*>(this)->only(what)); }
+  std::string prefix(int k) const { return "phase " + std::to_string(k) + " | "; }
+  static std::string group_of(const std::string& key) {
+    // "junction k | position | …" -> "junction position"; "total duration" as is
+    const auto a = key.find(" | ");
+    if (a == std::string::npos) return key;
+    const auto b = key.find(" | ", a + 3);
+    return "junction " + key.substr(a + 3, b == std::string::npos ? std::string::npos : b - a - 3);
+  }
+  void check_size(const VectorX& x) const {
+    if (x.size() != n_variables())
+      throw std::invalid_argument("motion problem: X has " + std::to_string(x.size()) + " entries, not " +
+                                  std::to_string(n_variables()));
+  }
+  /// Runs f for phase k; an EvaluationError is rethrown naming the phase.
   template <typename F>
-  std::exception_ptr for_each_point(int n, F&& f) {
-    const int nthreads = std::max(1, std::min(settings_.threads, n));
-    while (static_cast<int>(workspaces_.size()) < nthreads)
-      workspaces_.push_back(std::make_unique<Workspace>(pipeline_, hessian_));
-    std::vector<std::exception_ptr> errors(nthreads);
-    auto work = [&](int tid) {
-      try {
-        for (int k = tid; k < n; k += nthreads) f(k, *workspaces_[tid]);
-      } catch (...) {
-        errors[tid] = std::current_exception();
+  auto guarded(int k, F&& f) -> decltype(f()) {
+    try {
+      return f();
+    } catch (const EvaluationError& e) {
+      throw EvaluationError(prefix(k) + e.what());
+    }
+  }
+  static bool same_model(const Model& a, const Model& b) {
+    if (a.nv() != b.nv() || a.nq() != b.nq() || a.nbodies() != b.nbodies()) return false;
+    if (scalar_value(a.total_mass()) != scalar_value(b.total_mass())) return false;
+    for (int k = 0; k < a.nv(); ++k)
+      if (a.coordinate_name(k) != b.coordinate_name(k)) return false;
+    return true;
+  }
+  static bool has_contact(const Phase& p, const std::string& name) {
+    return std::any_of(p.contacts().begin(), p.contacts().end(), [&](const Contact& c) { return c.name == name; });
+  }
+  static void check_events(const Junction& j, const Phase& a, const Phase& b, int k) {
+    const std::string where = "phase " + std::to_string(k) + ": junction with phase " + std::to_string(k - 1) + ": ";
+    for (const auto& c : j.release) {
+      if (!has_contact(a, c) || has_contact(b, c))
+        throw std::invalid_argument(where + "release '" + c + "': " +
+                                    (has_contact(a, c) ? "the contact goes on in the next phase"
+                                                       : "no such contact in phase " + std::to_string(k - 1)) +
+                                    " (a released contact ends at the junction)");
+    }
+    for (const auto& c : j.touch_down) {
+      if (!has_contact(b, c) || has_contact(a, c))
+        throw std::invalid_argument(where + "touch_down '" + c + "': " +
+                                    (has_contact(b, c) ? "the contact is already there in the previous phase"
+                                                       : "no such contact in phase " + std::to_string(k)) +
+                                    " (a touch-down contact starts at the junction)");
+    }
+  }
+  /// Both sides of a junction conditioning the same derivative of a coordinate make its rows redundant.
+  static void check_end_conditions(const Phase& a, const Phase& b, const std::vector<CoordinateConditions>& bc,
+                                   int k) {
+    const auto& pa = a.parameterization();
+    for (std::size_t j = 0; j < bc.size(); ++j) {
+      const EndCondition& s = bc[j].start;
+      // the earlier phase's end, read back from its control points: fixed last point / tied last points
+      const int m = pa.n_ctrl(), J = static_cast<int>(j);
+      const bool a_pos = pa.variable(J, m - 1) < 0;
+      const bool a_vel = pa.variable(J, m - 1) == pa.variable(J, m - 2);
+      const bool a_acc = a_vel && pa.variable(J, m - 2) == pa.variable(J, m - 3);
+      const char* clash = (s.position && a_pos) ? "position" : (s.zero_velocity && a_vel) ? "velocity"
+                                                           : (s.zero_acceleration && a_acc) ? "acceleration"
+                                                                                            : nullptr;
+      if (clash)
+        throw std::invalid_argument("phase " + std::to_string(k) + ": coordinate '" + a.model().coordinate_name(J) +
+                                    "' has a start condition on its " + clash +
+                                    " and phase " + std::to_string(k - 1) +
+                                    " an end condition on it: the junction's continuity ties them, keep one");
+    }
+    (void)b;
+  }
+  /// The event rows of a junction into its phases.
+  void add_events(const Junction& j, Phase& a, Phase& b) {
+    const double weight = scalar_value(model().total_mass()) * model().gravity().linear.norm();
+    const double scale = j.force_scale > 0.0 ? j.force_scale : std::max(weight, 1e-12);
+    for (const auto& c : j.release) {
+      a.add_constraint(std::make_shared<ZeroContactForce>(a.distribution(), c, true, scale, j.release_tolerance));
+      a.unload(c, true);
+    }
+    if (j.hold_contacts) a.add_constraint(std::make_shared<EndPlacement>(a.contacts(), true));
+    for (const auto& c : j.touch_down) {
+      const auto& cs = b.contacts();
+      b.add_constraint(std::make_shared<EndPlacement>(
+          std::vector<Contact>{*std::find_if(cs.begin(), cs.end(), [&](const Contact& x) { return x.name == c; })},
+          false));
+      if (j.touch_down_unloaded) {
+        b.add_constraint(std::make_shared<ZeroContactForce>(b.distribution(), c, false, scale, j.release_tolerance));
+        b.unload(c, false);
       }
-    };
-    if (nthreads == 1) {
-      work(0);
-    } else {
-      std::vector<std::thread> pool;
-      for (int t = 0; t < nthreads; ++t) pool.emplace_back(work, t);
-      for (auto& th : pool) th.join();
     }
-    for (const auto& e : errors)
-      if (e) return e;
-    return nullptr;
   }
-
-  const HessianLayout& hessian_layout() {
-    build_layout();
-    if (!hessian_valid_) {
-      second_order_checked_ = false;
-      hessian_layout_ = HessianLayout::build(layout_, terms_, X_);
-      hessian_valid_ = true;
+  /// The rows of junction i (between phase i and i + 1).
+  void add_junction_rows(int i) {
+    const Phase &a = phase(i), &b = phase(i + 1);
+    const DecisionVector &Xa = a.decision(), &Xb = b.decision();
+    const Eigen::MatrixXd Fa = Xa.parameterization().control_points(VectorX::Zero(Xa.n_control_point_variables()));
+    const Eigen::MatrixXd Fb = Xb.parameterization().control_points(VectorX::Zero(Xb.n_control_point_variables()));
+    const int ca = phase_column(i), cb = phase_column(i + 1);
+    const std::string head = "junction " + std::to_string(i) + " | ";
+    const int top = static_cast<int>(junctions_[i].continuity);
+    static const char* names[3] = {"position", "velocity", "acceleration"};
+    for (int o = 0; o <= top; ++o)
+      for (int j = 0; j < model().nv(); ++j) {
+        JunctionRow r;
+        r.key = head + names[o] + " | " + model().coordinate_name(j);
+        r.order = o;
+        spline_end_weights(Xa, Fa, j, 1.0, o, ca, r.left, r.left_constant);
+        spline_end_weights(Xb, Fb, j, 0.0, o, cb, r.right, r.right_constant);
+        r.T_left = ca + Xa.duration_index();
+        r.T_right = cb + Xb.duration_index();
+        if (o == 0 && r.left.empty() && r.right.empty())
+          throw std::invalid_argument("phase " + std::to_string(i + 1) + ": coordinate '" +
+                                      model().coordinate_name(j) + "' is fixed on both sides of the junction");
+        junction_rows_.push_back(std::move(r));
+      }
+    if (!junctions_[i].beta_continuity || (!Xa.optimizes_beta() && !Xb.optimizes_beta())) return;
+    for (int c = 0; c < static_cast<int>(a.contacts().size()); ++c) {
+      const auto& cs = b.contacts();
+      const auto it = std::find_if(cs.begin(), cs.end(), [&](const Contact& x) { return x.name == a.contacts()[c].name; });
+      if (it == cs.end()) continue;
+      const int cb_index = static_cast<int>(it - cs.begin());
+      JunctionRow r;
+      r.key = head + "beta | " + a.contacts()[c].name;
+      beta_end_weights(Xa, c, 1.0, ca, r.left, r.left_constant);
+      beta_end_weights(Xb, cb_index, 0.0, cb, r.right, r.right_constant);
+      junction_rows_.push_back(std::move(r));
     }
-    return hessian_layout_;
   }
-
-  /// Sample k's local Hessian of λ·(its rows) + σ·(its cost T w_k L).
-  void hessian_sample(int k, const Motion& m, double sigma, const VectorX& lambda, Workspace& w, Eigen::MatrixXd& out) {
-    const Point& pt = grid_.points[k];
-    const int rows = layout_.sample_rows[k];
-    const PointRequest r{pt,  k, grid_.first(k), grid_.last(k), layout_.sample_terms[k], true, layout_.sample_vars[k],
-                         true};
-    pipeline_.rows(r, m, terms_, X_, w.sample);
-    VectorX W(rows + 1);
-    W.head(rows) = lambda.segment(layout_.sample_row0[k], rows);
-    W[rows] = sigma * m.T * pt.w;
-    hessian_.compute(pipeline_, r, m, terms_, X_, W, sigma * pt.w, w.sample, w.hessian, out);
-  }
-
-  static MotionProblemSettings checked(const MotionProblemSettings& s) {
-    if (s.threads < 1) throw std::invalid_argument("motion problem: threads must be >= 1");
-    return s;
-  }
-  ProblemParts parts() const { return ProblemParts{pipeline_, terms_, X_, layout_}; }
-
-  void build_layout() {
-    if (layout_valid_) return;
-    layout_ = RowLayout::build(terms_, grid_, interval_.pieces(), interval_.spans(), X_, velocity_rows_,
-                               settings_.interval_equality_tolerance);
-    interval_.prepare(layout_, X_);
-    hessian_valid_ = false;
-    g_.setZero(layout_.n_rows);
-    jac_.setZero(static_cast<Eigen::Index>(layout_.jac_rows.size()));
-    grad_.setZero(X_.size());
-    layout_valid_ = true;
-    cached_x_.resize(0);
-  }
-
-  /// Values (and derivatives) of every sample and piece at X; cached for the last X.
-  void evaluate(const VectorX& x, bool derivatives) {
-    build_layout();
-    if (x.size() != X_.size()) throw std::invalid_argument("motion problem: X has the wrong size");
-    const bool same = cached_x_.size() == x.size() && cached_x_ == x;
-    if (same && (cached_derivatives_ || !derivatives)) {
-      if (!cached_ok_) throw EvaluationError(cached_error_);
+  static void beta_end_weights(const DecisionVector& X, int contact, double s, int col0,
+                               std::vector<std::pair<int, double>>& w, double& constant) {
+    w.clear();
+    constant = 0.0;
+    if (!X.optimizes_beta()) {
+      constant = 1.0;  // β = 1 when not optimized
       return;
     }
-    cached_x_ = x;
-    cached_derivatives_ = derivatives;
-    cached_ok_ = false;
-    const Motion m = X_.unpack(x);
-    const ProblemParts pp = parts();
-    const int ns = n_samples(), np = static_cast<int>(layout_.piece_row0.size());
-    std::vector<VectorX> sample_cost(ns), sample_cost_grad(ns);
-    if (std::exception_ptr e = for_each_point(ns + np, [&](int k, Workspace& w) {
-          if (k < ns) evaluate_sample(k, m, derivatives, w.sample, sample_cost[k], sample_cost_grad[k]);
-          else interval_.evaluate(k - ns, pp, m, derivatives, w.sample, w.piece, g_, jac_);
-        })) {
-      try {
-        std::rethrow_exception(e);
-      } catch (const std::exception& ex) {
-        cached_error_ = ex.what();
+    const VectorX bw = X.beta_weights(s);
+    for (int i = 0; i < bw.size(); ++i)
+      if (bw[i] != 0.0) w.push_back({col0 + X.beta_index(contact, i), bw[i]});
+  }
+
+  /// Row offsets, bounds and the Jacobian structure, rebuilt when a phase's layout changed.
+  void sync() {
+    std::vector<int> rev;
+    for (auto& p : phases_) rev.push_back(p->revision());
+    if (structure_valid_ && rev == revisions_) return;
+    revisions_ = rev;
+    row0_.clear();
+    int rows = 0;
+    std::vector<double> lo, hi;
+    jac_rows_.clear();
+    jac_cols_.clear();
+    for (int k = 0; k < n_phases(); ++k) {
+      row0_.push_back(rows);
+      VectorX l, h;
+      phase(k).constraint_bounds(l, h);
+      lo.insert(lo.end(), l.data(), l.data() + l.size());
+      hi.insert(hi.end(), h.data(), h.data() + h.size());
+      std::vector<int> r, c;
+      phase(k).jacobian_structure(r, c);
+      for (std::size_t e = 0; e < r.size(); ++e) {
+        jac_rows_.push_back(r[e] + rows);
+        jac_cols_.push_back(c[e] + phase_column(k));
       }
-      throw EvaluationError(cached_error_);
+      rows += static_cast<int>(l.size());
     }
-    // Cost, summed in sample order (independent of the thread count).
-    integrand_values_.setZero(static_cast<Eigen::Index>(terms_.integrands.size()));
-    if (derivatives) grad_.setZero(X_.size());
-    for (int k = 0; k < ns; ++k) {
-      integrand_values_ += sample_cost[k];
-      if (derivatives)
-        for (std::size_t i = 0; i < layout_.sample_vars[k].size(); ++i)
-          grad_[layout_.sample_vars[k][i]] += sample_cost_grad[k][i];
+    // the total-duration row (re)built here: it depends on nothing but the phases' columns
+    junction_rows_.erase(std::remove_if(junction_rows_.begin(), junction_rows_.end(),
+                                        [](const JunctionRow& r) { return r.key == "total duration"; }),
+                         junction_rows_.end());
+    if (has_total_bounds_) {
+      JunctionRow r;
+      r.key = "total duration";
+      for (int k = 0; k < n_phases(); ++k) r.left.push_back({phase_column(k) + phase(k).duration_index(), 1.0});
+      junction_rows_.push_back(std::move(r));
     }
-    cost_terms_.clear();
-    for (std::size_t t = 0; t < terms_.integrands.size(); ++t)
-      cost_terms_.push_back({terms_.integrands[t]->name(), integrand_values_[static_cast<Eigen::Index>(t)]});
-    cost_ = integrand_values_.sum();
-    const ControlPointParameterization& param = X_.parameterization();
-    double grad_T = 0.0;  // the costs' T derivatives, summed before they join the integrands' (rounding as one term)
-    for (const auto& tc : terms_.trajectory_costs) {
-      Eigen::MatrixXd dP;
-      double dT = 0.0;
-      const double w = tc->weight(), value = w * tc->value(m.P, m.T, derivatives ? &dP : nullptr, &dT);
-      cost_terms_.push_back({tc->name(), value});
-      cost_ += value;
-      if (!derivatives) continue;
-      for (int j = 0; j < param.n_coordinates(); ++j)
-        for (int i = 0; i < param.n_ctrl(); ++i) {
-          const int v = param.variable(j, i);
-          if (v >= 0) grad_[v] += w * dP(j, i);
-        }
-      grad_T += w * dT;
+    junction_row0_ = rows;
+    for (const auto& r : junction_rows_) {
+      for (int c : r.columns()) {
+        jac_rows_.push_back(rows);
+        jac_cols_.push_back(c);
+      }
+      lo.push_back(r.key == "total duration" ? total_bounds_.first : 0.0);
+      hi.push_back(r.key == "total duration" ? total_bounds_.second : 0.0);
+      ++rows;
     }
-    if (derivatives) grad_[X_.duration_index()] += grad_T;
-    // Linear rows: A [p; T] with p the control points flattened coordinate-major.
-    if (velocity_rows_.A.rows()) {
-      VectorX z(param.n_coordinates() * param.n_ctrl() + 1);
-      for (int j = 0; j < param.n_coordinates(); ++j)
-        z.segment(j * param.n_ctrl(), param.n_ctrl()) = m.P.row(j).transpose();
-      z[z.size() - 1] = m.T;
-      g_.tail(velocity_rows_.A.rows()) = velocity_rows_.A * z;
-      if (derivatives)
-        for (std::size_t e = 0; e < layout_.linear_entries.size(); ++e)
-          jac_[layout_.linear_nnz0 + static_cast<int>(e)] = layout_.linear_entries[e];
+    n_rows_ = rows;
+    lower_ = Eigen::Map<VectorX>(lo.data(), rows);
+    upper_ = Eigen::Map<VectorX>(hi.data(), rows);
+    structure_valid_ = true;
+    hessian_valid_ = false;
+  }
+  /// The Hessian's structure: the phases' entries (disjoint blocks) and the junction rows' cross entries.
+  void sync_hessian() {
+    sync();
+    std::vector<std::vector<int>> pr(phases_.size()), pc(phases_.size());
+    for (int k = 0; k < n_phases(); ++k) phase(k).hessian_structure(pr[k], pc[k]);  // may rebuild a phase's
+    std::vector<int> rev;
+    for (auto& p : phases_) rev.push_back(p->revision());
+    if (rev != revisions_) sync();
+    if (hessian_valid_) return;
+    const long long n = n_variables();
+    std::vector<long long> keys;
+    for (int k = 0; k < n_phases(); ++k)
+      for (std::size_t e = 0; e < pr[k].size(); ++e)
+        keys.push_back((pr[k][e] + phase_column(k)) * n + pc[k][e] + phase_column(k));
+    const VectorX probe = VectorX::Ones(n_variables());  // the structure does not depend on x
+    std::vector<std::vector<std::tuple<int, int, double>>> jh;
+    for (const auto& r : junction_rows_) {
+      jh.push_back(r.hessian(probe));
+      for (const auto& e : jh.back()) keys.push_back(std::get<0>(e) * n + std::get<1>(e));
     }
-    cached_ok_ = true;
+    std::sort(keys.begin(), keys.end());
+    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+    hess_rows_.clear();
+    hess_cols_.clear();
+    for (long long key : keys) {
+      hess_rows_.push_back(static_cast<int>(key / n));
+      hess_cols_.push_back(static_cast<int>(key % n));
+    }
+    auto index = [&](long long key) {
+      return static_cast<int>(std::lower_bound(keys.begin(), keys.end(), key) - keys.begin());
+    };
+    phase_hess_map_.assign(phases_.size(), {});
+    for (int k = 0; k < n_phases(); ++k)
+      for (std::size_t e = 0; e < pr[k].size(); ++e)
+        phase_hess_map_[k].push_back(index((pr[k][e] + phase_column(k)) * n + pc[k][e] + phase_column(k)));
+    junction_hess_map_.assign(junction_rows_.size(), {});
+    for (std::size_t r = 0; r < jh.size(); ++r)
+      for (const auto& e : jh[r]) junction_hess_map_[r].push_back(index(std::get<0>(e) * n + std::get<1>(e)));
+    hessian_valid_ = true;
   }
 
-  /// Sample k's rows into g (and its Jacobian block); its cost T w_k L and gradient into cost, cost_grad.
-  void evaluate_sample(int k, const Motion& m, bool derivatives, SamplePipeline::Workspace& ws, VectorX& cost,
-                       VectorX& cost_grad) {
-    const Point& pt = grid_.points[k];
-    const int rows = layout_.sample_rows[k];
-    const std::vector<int>& vars = layout_.sample_vars[k];
-    pipeline_.rows(PointRequest{pt, k, grid_.first(k), grid_.last(k), layout_.sample_terms[k], true, vars, derivatives},
-                   m, terms_, X_, ws);
-    g_.segment(layout_.sample_row0[k], rows) = ws.y.head(rows);
-    cost = m.T * pt.w * ws.integrand;
-    if (!derivatives) return;
-    int e = layout_.sample_nnz0[k];
-    for (int r = 0; r < rows; ++r)
-      for (std::size_t c = 0; c < vars.size(); ++c) jac_[e++] = ws.dX(r, c);
-    cost_grad = m.T * pt.w * ws.dX.row(rows).transpose();
-    cost_grad[DecisionVector::local_column(vars, X_.duration_index())] += pt.w * ws.y[rows];
-  }
-
-  MotionProblemSettings settings_;
-  SamplePipeline pipeline_;
-  SampleHessian hessian_;
-  DecisionVector X_;
-  SampleGrid grid_;
-  IntervalRows interval_;
-  TermSet terms_;
-  SplineLinearBounds velocity_rows_;
-  bool layout_valid_ = false, hessian_valid_ = false, second_order_checked_ = false;
-  std::string second_order_reason_;
-  RowLayout layout_;
-  HessianLayout hessian_layout_;
-  // Evaluation cache
-  VectorX cached_x_, g_, jac_, grad_, integrand_values_;
-  bool cached_derivatives_ = false, cached_ok_ = false;
-  std::string cached_error_;
-  double cost_ = 0.0;
-  std::vector<NamedValue> cost_terms_;
-  std::vector<std::unique_ptr<Workspace>> workspaces_;
+  std::vector<std::unique_ptr<Phase>> phases_;
+  std::vector<Junction> junctions_;
+  std::vector<int> col0_;  ///< first column of each phase, then the size of X
+  std::vector<JunctionRow> junction_rows_;
+  bool has_total_bounds_ = false;
+  std::pair<double, double> total_bounds_{0.0, std::numeric_limits<double>::infinity()};
+  // Structure (sync)
+  bool structure_valid_ = false, hessian_valid_ = false;
+  std::vector<int> revisions_, row0_, jac_rows_, jac_cols_, hess_rows_, hess_cols_;
+  int n_rows_ = 0, junction_row0_ = 0;
+  VectorX lower_, upper_;
+  std::vector<std::vector<int>> phase_hess_map_, junction_hess_map_;
 };
 
 }  // namespace nlp

@@ -44,8 +44,8 @@ inline void check_paper_terms(const PaperTerms& s) {
 /// \brief The settings of a problem with the paper's terms: the generic problem's and the terms'.
 struct PaperProblemSettings : MotionProblemSettings, PaperTerms {};
 
-/// \brief Adds the paper's constraint and cost terms to `p` (once, before solving).
-inline void add_paper_terms(MotionProblem& p, const PaperTerms& s) {
+/// \brief Adds the paper's constraint and cost terms to one phase (once, before solving).
+inline void add_paper_terms(Phase& p, const PaperTerms& s) {
   check_paper_terms(s);
   const Model& model = p.model();
   const ForceDistribution& fd = p.distribution();
@@ -69,6 +69,11 @@ inline void add_paper_terms(MotionProblem& p, const PaperTerms& s) {
   const std::vector<int> limited = fd.torque_limited_coordinates(model);
   if (!limited.empty())
     p.add_constraint(std::make_shared<TorqueLimitConstraint>(model, limited, s.torque_limit_margin), s.evaluation);
+}
+
+/// \brief Adds the paper's terms to every phase of `p`.
+inline void add_paper_terms(MotionProblem& p, const PaperTerms& s) {
+  for (int k = 0; k < p.n_phases(); ++k) add_paper_terms(p.phase(k), s);
 }
 
 /// \brief A MotionProblem with the paper's terms (arguments as MotionProblem's).

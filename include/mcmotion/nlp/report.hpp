@@ -2,7 +2,8 @@
 /// \file
 /// \brief Constraint report of a solution on a fine grid (default 10x the optimization samples): every
 /// term's worst row — which term, which time, which contact/joint, by how much — and the rows that are
-/// active (at a bound within `active_tolerance`).
+/// active (at a bound within `active_tolerance`). A motion of several phases is checked phase by phase
+/// over the whole motion; each row is named by its phase ("phase k | friction").
 
 #include <functional>
 #include <sstream>
@@ -40,7 +41,7 @@ struct ConstraintReport {
 };
 
 /// `visit`, if given, sees every fine-grid point's values (e.g. to measure peaks in the same pass).
-inline ConstraintReport check_constraints(const MotionProblem& p, const Eigen::VectorXd& x, int factor = 10,
+inline ConstraintReport check_constraints(const Phase& p, const Eigen::VectorXd& x, int factor = 10,
                                           double active_tolerance = 1e-6,
                                           const std::function<void(double, const PointValues&)>& visit = {}) {
   ConstraintReport rep;
@@ -85,6 +86,38 @@ inline ConstraintReport check_constraints(const MotionProblem& p, const Eigen::V
     }
   }
   return rep;
+}
+
+/// \brief The report of every phase of a motion at x, merged: term names "phase k | name" with several
+/// phases (one phase: that phase's report as it is). `visit` sees the normalized time of the whole motion,
+/// t / Σ T_k (one phase: s).
+inline ConstraintReport check_constraints(const MotionProblem& p, const Eigen::VectorXd& x, int factor = 10,
+                                          double active_tolerance = 1e-6,
+                                          const std::function<void(double, const PointValues&)>& visit = {}) {
+  if (p.n_phases() == 1) return check_constraints(p.phase(0), x, factor, active_tolerance, visit);
+  const TimeMap tm = p.time_map(x);
+  ConstraintReport out;
+  for (int k = 0; k < p.n_phases(); ++k) {
+    const std::string prefix = "phase " + std::to_string(k) + " | ";
+    std::function<void(double, const PointValues&)> phase_visit;
+    if (visit) phase_visit = [&](double s, const PointValues& v) { visit(tm.time(k, s) / tm.duration(), v); };
+    const ConstraintReport r = check_constraints(p.phase(k), p.phase_variables(x, k), factor, active_tolerance, phase_visit);
+    out.grid_points += r.grid_points;
+    for (auto e : r.worst) {
+      e.term = prefix + e.term;
+      out.worst.push_back(e);
+    }
+    for (auto e : r.active) {
+      e.term = prefix + e.term;
+      out.active.push_back(e);
+    }
+    for (const auto& f : r.failures) out.failures.push_back(prefix + f);
+    if (r.max_violation > out.max_violation) {
+      out.max_violation = r.max_violation;
+      out.worst_term = r.worst_term.empty() ? "" : prefix + r.worst_term;
+    }
+  }
+  return out;
 }
 
 }  // namespace nlp

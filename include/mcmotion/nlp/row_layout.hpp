@@ -30,6 +30,7 @@
 
 #include "mcmotion/nlp/interval_pieces.hpp"
 #include "mcmotion/nlp/sample_grid.hpp"
+#include "mcmotion/nlp/term_set.hpp"
 #include "mcmotion/trajectory/bounds.hpp"
 
 namespace mcmotion {

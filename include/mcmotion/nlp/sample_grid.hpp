@@ -7,7 +7,8 @@
 #include <vector>
 
 #include "mcmotion/math/gauss_legendre.hpp"
-#include "mcmotion/nlp/sample_pipeline.hpp"
+#include "mcmotion/nlp/point.hpp"
+#include "mcmotion/nlp/terms.hpp"
 
 namespace mcmotion {
 namespace nlp {

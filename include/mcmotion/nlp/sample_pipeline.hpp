@@ -17,50 +17,11 @@
 
 #include "mcmotion/algorithm/kinematics_derivatives.hpp"
 #include "mcmotion/algorithm/rnea_derivatives.hpp"
-#include "mcmotion/nlp/decision_vector.hpp"
+#include "mcmotion/nlp/point.hpp"
 #include "mcmotion/nlp/term_set.hpp"
 
 namespace mcmotion {
 namespace nlp {
-
-/// A point of the motion with its spline basis (up to the second derivative) and β weights; w: its
-/// quadrature weight (0 off the quadrature), node: its Gauss node in the span (−1 elsewhere).
-struct Point {
-  double s = 0.0, w = 0.0;
-  int node = -1;
-  BasisValues<double> basis;
-  Eigen::VectorXd beta_weights;
-};
-
-inline Point make_point(const DecisionVector& X, double s, double w = 0.0, int node = -1) {
-  Point p;
-  p.s = s;
-  p.w = w;
-  p.node = node;
-  basis_derivatives(X.knots(), s, 2, p.basis);
-  p.beta_weights = X.beta_weights(s);
-  return p;
-}
-
-/// q, q̇, q̈ at a point from the control points and T (the one place the spline is evaluated for samples).
-inline void spline_state(const Point& pt, const Motion& m, Eigen::VectorXd& q, Eigen::VectorXd& v, Eigen::VectorXd& a) {
-  const int nv = static_cast<int>(m.P.rows()), K1 = static_cast<int>(pt.basis.d.cols());
-  q.setZero(nv);
-  v.setZero(nv);
-  a.setZero(nv);
-  for (int i = 0; i < K1; ++i) {
-    q += pt.basis.d(0, i) * m.P.col(pt.basis.first + i);
-    v += pt.basis.d(1, i) * m.P.col(pt.basis.first + i);
-    a += pt.basis.d(2, i) * m.P.col(pt.basis.first + i);
-  }
-  v /= m.T;
-  a /= m.T * m.T;
-}
-
-/// \brief Thrown when a point cannot be evaluated (e.g. Ω singular): the NLP solver backtracks.
-struct EvaluationError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 /// \brief Values at one time, in double (fine-grid checks, outputs): the state, Γ, the forces and each
 /// term's rows (empty where the term is not checked).

@@ -12,14 +12,13 @@
 #include <utility>
 #include <vector>
 
+#include "mcmotion/nlp/problem.hpp"
 #include "mcmotion/nlp/terms.hpp"
 #include "mcmotion/nlp/trajectory_costs.hpp"
 
 namespace mcmotion {
 namespace nlp {
 
-/// A named value (cost terms, per-term measurements).
-using NamedValue = std::pair<std::string, double>;
 /// A value for each constraint term, by name: tolerances and margins in the term's own units.
 using TermValue = std::function<double(const std::string& term)>;
 

@@ -1,166 +1,17 @@
 #pragma once
 /// \file
-/// \brief Terms of a motion problem evaluated at one time sample. One evaluation of a sample computes
-/// kinematics, dynamics and contact forces once (SampleView); terms only read them. Terms are written
-/// once as a template `compute<Scalar>` (Crocoddyl-style extension point) and instantiated for double
-/// (values) and for the Jet used for the derivatives.
+/// \brief The library of terms: torque and contact-force integrands, contact placement, friction cones and
+/// unilaterality, torque limits (their interfaces: term_interfaces.hpp).
 
 #include <limits>
 #include <memory>
 #include <string>
 
-#include "mcmotion/contact/force_distribution.hpp"
 #include "mcmotion/contact/friction.hpp"
-#include "mcmotion/math/jet.hpp"
-#include "mcmotion/math/taylor.hpp"
+#include "mcmotion/nlp/term_interfaces.hpp"
 
 namespace mcmotion {
 namespace nlp {
-
-/// Jet width of the derivative passes (widths other than 4, 8, 16 compile badly with GCC 12).
-constexpr int kJetWidth = 8;
-using Jet = ceres::Jet<double, kJetWidth>;
-/// Truncation order of the whole-interval evaluation (one above the default spline degree 5, so q itself is
-/// exact on a piece) and its scalar: Taylor coefficients carrying Jet derivatives.
-constexpr int kIntervalOrder = 6;
-using TaylorJet = Taylor<Jet, kIntervalOrder>;
-/// Scalar of the second-order passes (sample_hessian.hpp): first order along one direction u whose value and
-/// slope are Jets over a chunk of directions, so x.c[1].v[j] is the mixed second derivative ∂²x/∂u∂z_j.
-/// (A nested ceres::Jet<Jet, N> would share the value part over N directions u, but ceres' explicit
-/// constructors reject the double constants of the library's templates.)
-using HessianJet = Taylor<Jet, 1>;
-
-/// How a constraint term is imposed: at the time samples (Grid) or over every piece of the motion through
-/// the Bernstein coefficients of its polynomial on the piece (Interval, docs/interval.md).
-enum class Evaluation { Grid, Interval };
-
-/// The contacts of a term for each scalar it is evaluated with.
-struct ContactCopies {
-  Contact d;
-  ContactTpl<Jet> j;
-  ContactTpl<TaylorJet> t;
-  ContactTpl<HessianJet> h;
-  explicit ContactCopies(const Contact& c) : d(c), j(c.cast<Jet>()), t(c.cast<TaylorJet>()), h(c.cast<HessianJet>()) {}
-  template <typename S>
-  const ContactTpl<S>& get() const {
-    if constexpr (std::is_same<S, double>::value) return d;
-    else if constexpr (std::is_same<S, Jet>::value) return j;
-    else if constexpr (std::is_same<S, HessianJet>::value) return h;
-    else return t;
-  }
-};
-
-/// \brief Everything known at one sample, for any scalar.
-template <typename Scalar>
-struct SampleView {
-  using VectorX = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
-  const ModelTpl<Scalar>& model;
-  /// Placements and joint Jacobian (oMi, J) of q. Terms read only these: the motion problem's
-  /// derivative passes take the dynamics from their analytic derivatives, not from a Jet RNEA in `data`.
-  const DataTpl<Scalar>& data;
-  const ForceDistributionTpl<Scalar>& distribution;
-  const ForceDistributionDataTpl<Scalar>& forces;  ///< forces and Γ (forces.tau)
-  const VectorX &q, &v, &a;
-  double s;          ///< normalized time of the sample
-  int sample;        ///< its index
-  bool first, last;  ///< s = 0, s = 1
-};
-
-/// \brief Where a sample sits: s, its index, whether it is an end, and which quadrature node of its span.
-struct SampleInfo {
-  double s;
-  int index;
-  bool first, last;
-  int node;  ///< index of the Gauss node within its knot span (-1 at the ends)
-  int nodes_per_span;
-};
-
-/// \brief A vector of constraint rows lower <= c(sample) <= upper at the samples where it is active.
-class ConstraintTerm {
- public:
-  virtual ~ConstraintTerm() = default;
-  virtual std::string name() const = 0;
-  virtual int dim() const = 0;
-  /// Bounds of the rows (size dim()).
-  virtual void bounds(Eigen::VectorXd& lower, Eigen::VectorXd& upper) const = 0;
-  virtual bool active(const SampleInfo& info) const {
-    (void)info;
-    return true;
-  }
-  /// Bounds the fine-grid report checks (default: the optimization bounds; a term with a safety margin
-  /// reports against its true limits).
-  virtual void check_bounds(Eigen::VectorXd& lower, Eigen::VectorXd& upper) const { bounds(lower, upper); }
-  /// Whether the fine-grid report checks the term at a time between the samples (default: where it is
-  /// active; terms imposed at a subset of the samples but meant to hold everywhere return true).
-  virtual bool check_everywhere() const { return false; }
-  /// Whether the bounds are meant to hold at every instant, so an interval evaluation may impose them over
-  /// whole pieces (default: check_everywhere()).
-  virtual bool holds_everywhere() const { return check_everywhere(); }
-  virtual std::string row_label(int row) const { return std::to_string(row); }
-  virtual void calc(const SampleView<double>& view, Eigen::Ref<Eigen::VectorXd> out) const = 0;
-  virtual void calc(const SampleView<Jet>& view, Eigen::Ref<Eigen::Matrix<Jet, Eigen::Dynamic, 1>> out) const = 0;
-  /// On a piece: `view` holds Taylor polynomials in τ (view.s is the piece centre).
-  virtual void calc(const SampleView<TaylorJet>& view,
-                    Eigen::Ref<Eigen::Matrix<TaylorJet, Eigen::Dynamic, 1>> out) const = 0;
-  /// Second derivatives (the exact Hessian, sample_hessian.hpp). A term written directly against this
-  /// interface, without a `compute<Scalar>` template, has none: the Hessian path reports it by name.
-  virtual void calc(const SampleView<HessianJet>& view,
-                    Eigen::Ref<Eigen::Matrix<HessianJet, Eigen::Dynamic, 1>> out) const {
-    (void)view;
-    (void)out;
-    throw std::invalid_argument("constraint term '" + name() +
-                                "' has no second derivatives (it overrides calc without a compute<Scalar> template): "
-                                "use the limited-memory Hessian");
-  }
-};
-
-/// \brief Implements both calc overloads from `template <typename S> void compute(view, out) const`.
-template <class Derived>
-class ConstraintTermT : public ConstraintTerm {
- public:
-  void calc(const SampleView<double>& view, Eigen::Ref<Eigen::VectorXd> out) const final {
-    static_cast<const Derived*>(this)->compute(view, out);
-  }
-  void calc(const SampleView<Jet>& view, Eigen::Ref<Eigen::Matrix<Jet, Eigen::Dynamic, 1>> out) const final {
-    static_cast<const Derived*>(this)->compute(view, out);
-  }
-  void calc(const SampleView<TaylorJet>& view,
-            Eigen::Ref<Eigen::Matrix<TaylorJet, Eigen::Dynamic, 1>> out) const final {
-    static_cast<const Derived*>(this)->compute(view, out);
-  }
-  void calc(const SampleView<HessianJet>& view,
-            Eigen::Ref<Eigen::Matrix<HessianJet, Eigen::Dynamic, 1>> out) const final {
-    static_cast<const Derived*>(this)->compute(view, out);
-  }
-};
-
-/// \brief A cost integrand L(sample): the problem adds weight · ∫₀ᵀ L dt (Gauss–Legendre on each knot span).
-class IntegrandTerm {
- public:
-  virtual ~IntegrandTerm() = default;
-  virtual std::string name() const = 0;
-  virtual double weight() const = 0;
-  virtual double calc(const SampleView<double>& view) const = 0;
-  virtual Jet calc(const SampleView<Jet>& view) const = 0;
-  /// Second derivatives (see ConstraintTerm): none for an integrand without a compute<Scalar> template.
-  virtual HessianJet calc(const SampleView<HessianJet>& view) const {
-    (void)view;
-    throw std::invalid_argument("integrand '" + name() +
-                                "' has no second derivatives (it overrides calc without a compute<Scalar> template): "
-                                "use the limited-memory Hessian");
-  }
-};
-
-/// \brief Implements both calc overloads from `template <typename S> S compute(view) const`.
-template <class Derived>
-class IntegrandTermT : public IntegrandTerm {
- public:
-  double calc(const SampleView<double>& view) const final { return static_cast<const Derived*>(this)->compute(view); }
-  Jet calc(const SampleView<Jet>& view) const final { return static_cast<const Derived*>(this)->compute(view); }
-  HessianJet calc(const SampleView<HessianJet>& view) const final {
-    return static_cast<const Derived*>(this)->compute(view);
-  }
-};
 
 /// \brief Σ_j Γ_j² over the given coordinates (eq. 14's first term, weight a).
 class TorqueSquaredIntegrand : public IntegrandTermT<TorqueSquaredIntegrand> {
@@ -234,8 +85,8 @@ class ContactPlacementConstraint : public ConstraintTermT<ContactPlacementConstr
   }
   std::string row_label(int row) const override {
     for (const auto& cc : contacts_) {
-      const int d = contact_placement_dim(cc.d);
-      if (row < d) return cc.d.name + " row " + std::to_string(row);
+      const int d = contact_placement_dim(cc.get<double>());
+      if (row < d) return cc.get<double>().name + " row " + std::to_string(row);
       row -= d;
     }
     return "?";
@@ -298,7 +149,25 @@ class FrictionConstraint : public ConstraintTermT<FrictionConstraint> {
       const int k = i - fd.contact_first_point(fd.point_contact(i));
       mu_.push_back(c.points[k].mu);
       labels_.push_back(c.name + " point " + std::to_string(k));
+      contact_of_point_.push_back(c.name);
     }
+    unloaded_.assign(mu_.size(), 0);
+  }
+  /// Rows of the points unloaded at this end: the constant 1 (out of line: the loop above stays as it was).
+  template <typename Out>
+  void unloaded_rows(bool first, bool last, Out& out) const {
+    using S = typename std::decay_t<decltype(out[0])>;
+    for (std::size_t i = 0; i < mu_.size(); ++i)
+      if ((unloaded_[i] & 1 && first) || (unloaded_[i] & 2 && last)) out[2 * i] = out[2 * i + 1] = S(1.0);
+  }
+  /// The contact's points carry no load at that end (an event row holds their forces at zero): both rows
+  /// become the constant 1 there (satisfied, inactive; F_n ≥ ε cannot hold at a release).
+  bool unload(const std::string& contact, bool at_end) override {
+    bool any = false;
+    for (std::size_t i = 0; i < mu_.size(); ++i)
+      if (contact_of_point_[i] == contact) unloaded_[i] |= at_end ? 2 : 1, any = true;
+    any_unloaded_ = any_unloaded_ || any;
+    return any;
   }
   std::string name() const override { return "friction"; }
   int dim() const override { return 2 * static_cast<int>(mu_.size()); }
@@ -316,13 +185,16 @@ class FrictionConstraint : public ConstraintTermT<FrictionConstraint> {
                        : friction_cone<S>(v.forces.forces[i], S(mu_[i])) * (inv * inv);
       out[2 * i + 1] = unilaterality<S>(v.forces.forces[i], S(epsilon_)) * inv;
     }
+    if (any_unloaded_ && (v.first || v.last)) unloaded_rows(v.first, v.last, out);
   }
 
  private:
   double epsilon_, scale_;
   Cone cone_;
   std::vector<double> mu_;
-  std::vector<std::string> labels_;
+  std::vector<std::string> labels_, contact_of_point_;
+  std::vector<int> unloaded_;  ///< per point: 1 unloaded at the start, 2 at the end (bits)
+  bool any_unloaded_ = false;
 };
 
 /// \brief |Γ_k| ≤ (1 − margin) · effort limit for the given coordinates. A margin keeps the torque within
@@ -369,7 +241,7 @@ class FramePlacementConstraint : public ConstraintTermT<FramePlacementConstraint
                            OrientationMatch orientation, When when)
       : name_(name), when_(when), contact_(make_contact(model, name, frame, {ContactPoint{}}, target, orientation)) {}
   std::string name() const override { return name_; }
-  int dim() const override { return contact_placement_dim(contact_.d); }
+  int dim() const override { return contact_placement_dim(contact_.get<double>()); }
   /// \brief Replaces the equalities by lower <= residual <= upper (e.g. a frame anywhere along a seat):
   /// rows as contact_placement_residual (masked world position rows, then orientation rows).
   void set_bounds(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
@@ -386,7 +258,7 @@ class FramePlacementConstraint : public ConstraintTermT<FramePlacementConstraint
     const char* pos[] = {"x", "y", "z"};
     int k = 0;
     for (int a = 0; a < 3; ++a)
-      if (contact_.d.position_mask[a] && k++ == row) return pos[a];
+      if (contact_.get<double>().position_mask[a] && k++ == row) return pos[a];
     return "orientation " + std::to_string(row - k);
   }
   bool active(const SampleInfo& i) const override {
