@@ -9,6 +9,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <type_traits>
 
 #include "mcmotion/nlp/motion_problem.hpp"
 #include "mcmotion/nlp/multipliers.hpp"
@@ -26,8 +27,11 @@ using SolveFunction = std::function<SolveResult(Problem&, const Eigen::VectorXd&
 /// truncation and what the pieces leave uncovered; a grid-only problem is solved once. A per-term override
 /// naming no term of the problem throws std::invalid_argument (RefineOptions::check_term_names) before
 /// any solve.
-inline SolveResult solve_refined(MotionProblem& problem, const Eigen::VectorXd& x0, const SolveFunction& solve,
-                                 const RefineOptions& refine = {}, const SolveResult* warm = nullptr) {
+/// \param solve any callable SolveResult(Problem&, const Eigen::VectorXd& x0, const SolveResult* warm)
+template <typename Solve, typename = std::enable_if_t<std::is_invocable_r_v<SolveResult, const Solve&, Problem&,
+                                                                            const Eigen::VectorXd&, const SolveResult*>>>
+SolveResult solve_refined(MotionProblem& problem, const Eigen::VectorXd& x0, const Solve& solve,
+                          const RefineOptions& refine = {}, const SolveResult* warm = nullptr) {
   const int K = problem.n_phases();
   {
     std::vector<std::string> names;
