@@ -165,7 +165,7 @@ inline Problem problem(double knee_torque, mcmotion::nlp::PaperProblemSettings s
   return out;
 }
 
-/// Settings of the example: degree 5, 8 control points and 3 Gauss nodes per span in each phase, contacts
+/// Settings of the example: degree 5, 12 control points and 3 Gauss nodes per span in each phase, contacts
 /// exact at the middle node of each span and within ±5 mm at the others; phase durations in [0.2, 3] s.
 inline mcmotion::nlp::PaperProblemSettings default_settings() {
   mcmotion::nlp::PaperProblemSettings s;

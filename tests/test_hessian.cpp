@@ -39,47 +39,17 @@ nlp::MotionProblem humanoid_problem(int threads, Eigen::VectorXd& x, int beta_co
   return p;
 }
 
-Eigen::MatrixXd dense_hessian(nlp::MotionProblem& p, const Eigen::VectorXd& x, double sigma,
-                              const Eigen::VectorXd& lambda) {
-  std::vector<int> r, c;
-  p.hessian_structure(r, c);
-  Eigen::VectorXd v;
-  p.lagrangian_hessian(x, sigma, lambda, v);
-  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(p.n_variables(), p.n_variables());
-  for (std::size_t e = 0; e < r.size(); ++e) {
-    EXPECT_GE(r[e], c[e]) << "lower triangle";
-    H(r[e], c[e]) += v[e];
-    if (r[e] != c[e]) H(c[e], r[e]) += v[e];
-  }
-  return H;
-}
-
-/// ∇L = σ∇f + Jᵀλ, exact.
-Eigen::VectorXd lagrangian_gradient(nlp::MotionProblem& p, const Eigen::VectorXd& x, double sigma,
-                                    const Eigen::VectorXd& lambda) {
-  Eigen::VectorXd g;
-  p.cost_gradient(x, g);
-  return sigma * g + test::dense_jacobian(p, x).transpose() * lambda;
-}
-
 /// The Hessian against central differences of the exact gradient, column by column; every FD nonzero within
 /// the structure; the FD matrix symmetric.
 void check_hessian(nlp::MotionProblem& p, const Eigen::VectorXd& x, double sigma, const Eigen::VectorXd& lambda,
                    double tol) {
-  const Eigen::MatrixXd H = dense_hessian(p, x, sigma, lambda);
+  const Eigen::MatrixXd H = test::dense_hessian(p, x, sigma, lambda);
   std::vector<int> r, c;
   p.hessian_structure(r, c);
-  Eigen::MatrixXi structure = Eigen::MatrixXi::Zero(p.n_variables(), p.n_variables());
-  for (std::size_t e = 0; e < r.size(); ++e) structure(r[e], c[e]) = structure(c[e], r[e]) = 1;
   const int n = p.n_variables();
-  Eigen::MatrixXd F(n, n);
-  for (int k = 0; k < n; ++k) {
-    const double h = 1e-6 * std::max(1.0, std::abs(x[k]));
-    Eigen::VectorXd xp = x, xm = x;
-    xp[k] += h;
-    xm[k] -= h;
-    F.col(k) = (lagrangian_gradient(p, xp, sigma, lambda) - lagrangian_gradient(p, xm, sigma, lambda)) / (2 * h);
-  }
+  Eigen::MatrixXi structure = Eigen::MatrixXi::Zero(n, n);
+  for (std::size_t e = 0; e < r.size(); ++e) structure(r[e], c[e]) = structure(c[e], r[e]) = 1;
+  const Eigen::MatrixXd F = test::finite_difference_hessian(p, x, sigma, lambda, 1e-6);
   const double scale = std::max(1.0, F.cwiseAbs().maxCoeff());
   double outside = 0.0;
   for (int i = 0; i < n; ++i)

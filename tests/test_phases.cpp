@@ -7,7 +7,7 @@
 
 #include "../examples/planar_phases.hpp"
 #include "../examples/planar_transfer.hpp"
-#include "phase_checks.hpp"
+#include "nlp_checks.hpp"
 
 using namespace mcmotion;
 
@@ -168,24 +168,19 @@ TEST(Phases, JunctionAndEventRowsHaveExactFirstDerivatives) {
   planar_phases::Problem pp = planar_phases::problem(20.0, planar_phases::default_settings());
   nlp::MotionProblem& p = *pp.problem;
   const Eigen::VectorXd x = test_point(p, pp);
-  const Eigen::MatrixXd J = test::dense_jacobian_of(p, x);
+  const Eigen::MatrixXd J = test::dense_jacobian(p, x);
+  const Eigen::MatrixXd fd = test::finite_differences(p, x).jacobian;
   const auto keys = p.row_keys();
   double worst = 0;
   std::string where;
-  for (int k = 0; k < p.n_variables(); ++k) {
-    const double h = 1e-6 * std::max(1.0, std::abs(x[k]));
-    Eigen::VectorXd xp = x, xm = x, gp, gm;
-    xp[k] += h;
-    xm[k] -= h;
-    p.constraints(xp, gp);
-    p.constraints(xm, gm);
-    for (int i = 0; i < p.n_constraints(); ++i) {
-      const std::string& key = keys[i];
-      const bool junction_or_event = key.rfind("junction", 0) == 0 || key.find("release") != std::string::npos ||
-                                     key.find("touch_down") != std::string::npos ||
-                                     key.find("junction_placement") != std::string::npos;
-      if (!junction_or_event) continue;
-      const double e = std::abs((gp[i] - gm[i]) / (2 * h) - J(i, k)) / std::max(1.0, std::abs(J(i, k)));
+  for (int i = 0; i < p.n_constraints(); ++i) {
+    const std::string& key = keys[i];
+    const bool junction_or_event = key.rfind("junction", 0) == 0 || key.find("release") != std::string::npos ||
+                                   key.find("touch_down") != std::string::npos ||
+                                   key.find("junction_placement") != std::string::npos;
+    if (!junction_or_event) continue;
+    for (int k = 0; k < p.n_variables(); ++k) {
+      const double e = std::abs(fd(i, k) - J(i, k)) / std::max(1.0, std::abs(J(i, k)));
       if (e > worst) worst = e, where = key;
     }
   }
@@ -205,7 +200,9 @@ TEST(Phases, HessianMatchesFiniteDifferencesWithTwoAndThreePhases) {
     const double coarse = test::hessian_error(p, x, 0.7, lambda, 1e-5);
     const double fine = test::hessian_error(p, x, 0.7, lambda, 2.5e-6);
     EXPECT_LT(fine, 5e-3) << phases << " phases";
-    if (fine > 1e-7) EXPECT_GT(coarse / fine, 10.0) << phases << " phases: " << coarse << " then " << fine;
+    if (fine > 1e-7) {
+      EXPECT_GT(coarse / fine, 10.0) << phases << " phases: " << coarse << " then " << fine;
+    }
   }
 }
 
@@ -219,7 +216,7 @@ TEST(Phases, JunctionHessianAloneIsExact) {
   const int nj = static_cast<int>(p.junction_rows().size());
   lambda.tail(nj) = test_multipliers(nj);
   EXPECT_LT(test::hessian_error(p, x, 0.0, lambda), 1e-8);
-  const Eigen::MatrixXd H = test::dense_hessian_of(p, x, 0.0, lambda);
+  const Eigen::MatrixXd H = test::dense_hessian(p, x, 0.0, lambda);
   EXPECT_GT(H.cwiseAbs().maxCoeff(), 1e-3);  // there is curvature to check
 }
 

@@ -4,6 +4,7 @@
 // at first and second order; interval evaluation in one phase.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <mcmotion/nlp/ipopt_solver.hpp>
@@ -39,14 +40,15 @@ Solved& solved() {
   return s;
 }
 
-std::string derivative_check_log(nlp::Problem& p, const Eigen::VectorXd& x, const std::string& order) {
+std::string derivative_check_log(nlp::Problem& p, const Eigen::VectorXd& x, const std::string& order, double tol) {
   nlp::SolverOptions o = exact();
   const std::string log = testing::TempDir() + "/mcmotion_phases_check_" + order + ".txt";
   o.string_options["derivative_test"] = order;
-  // Ipopt's forward differences (perturbation 1e-8) err by up to 6e-3 relative here (the jerk cost's T^-5 terms,
-  // the smooth cones of nearly unloaded points; central differences in test_phases.cpp agree to 1e-5); a
-  // wrong entry is off by O(1).
-  o.numeric_options["derivative_test_tol"] = 2e-2;
+  o.numeric_options["derivative_test_tol"] = tol;
+  // At x itself: Ipopt's default moves the test point at random by up to 10 per variable
+  // (point_perturbation_radius), where this motion's configurations make the force distribution badly
+  // conditioned and forward differences of β-independent forces read 0.3-0.7 (round-off of 1e-8 steps).
+  o.numeric_options["point_perturbation_radius"] = 0.0;
   o.string_options["output_file"] = log;
   o.integer_options["file_print_level"] = 5;
   o.max_iterations = 0;
@@ -119,24 +121,50 @@ TEST(PhasesSolve, WarmStartsFromAOnePhaseSolutionAndFromAnEarlierSolution) {
   EXPECT_NEAR(again.cost, s.result.cost, 1e-6 * std::abs(s.result.cost));
 }
 
-// DISABLED (open, issue 33 note): at the unperturbed initial guess Ipopt's forward differences give the
-// lifted phase's hand-β gradient 0.3–0.7 where the exact one is 0 (β has no effect there: the lifted
-// phase's forces are unique); central differences at a perturbed point agree to 1e-6 (test_phases.cpp).
-// Run with --gtest_also_run_disabled_tests.
-TEST(PhasesSolve, DISABLED_IpoptDerivativeCheckerFindsNoErrorAtFirstAndSecondOrder) {
-  // Two phases (seated, lifted: a junction and a release) at the transfer's start; the touch-down rows of
-  // the third phase are checked by central differences in test_phases.cpp.
-  for (int phases : {2}) {
-    planar_phases::Problem pp = planar_phases::problem(20.0, planar_phases::default_settings(), phases);
-    planar_phases::Lift lift = planar_phases::lift_problem(20.0, planar_phases::default_settings());
-    const Eigen::VectorXd x = planar_phases::initial_guess(pp, lift).x;
-    for (const std::string order : {"first-order", "second-order"}) {
-      const std::string log = derivative_check_log(*pp.problem, x, order);
+TEST(PhasesSolve, IpoptDerivativeCheckerFindsNoErrorAtFirstAndSecondOrder) {
+  // Two and three phases (junctions, a release, a touch-down) at the transfer's start moved by 1% of each
+  // variable (inside its bounds), so that no entry is checked at a special value. Ipopt's second-order test
+  // evaluates the Hessian once per row (m times): it runs on the same motion with 7 control points and 2
+  // nodes per span (m = 315 and 496 rows, 13 s and 39 s; the full size, m = 1 211, takes 12 min).
+  // Ipopt's forward differences (step 1e-8) carry round-off: in the first order 1e-4 on the cost, in the
+  // second order up to 1.02e-2 on rows whose Jacobian entries reach 6e4 (phase 2's hip torque limit;
+  // central differences with h = 1e-4 give 1e-7 there against an exact 0) and 5e-3 on the lifted phase's β
+  // (exact 0: see below). A wrong entry is off by O(1).
+  for (const auto& [order, tol] : {std::pair<std::string, double>{"first-order", 1e-3}, {"second-order", 3e-2}}) {
+    nlp::PaperProblemSettings st = planar_phases::default_settings();
+    if (order == "second-order") st.n_ctrl = 7, st.nodes_per_span = 2;
+    for (int phases : {2, 3}) {
+      planar_phases::Problem pp = planar_phases::problem(20.0, st, phases);
+      planar_phases::Lift lift = planar_phases::lift_problem(20.0, st);
+      Eigen::VectorXd x = planar_phases::initial_guess(pp, lift).x, lo, hi;
+      pp.problem->variable_bounds(lo, hi);
+      for (int i = 0; i < x.size(); ++i)
+        x[i] = std::clamp(x[i] + 0.01 * std::sin(1.0 + 7.3 * i) * std::max(1.0, std::abs(x[i])), lo[i], hi[i]);
+      const std::string log = derivative_check_log(*pp.problem, x, order, tol);
       EXPECT_NE(log.find("No errors detected by derivative checker"), std::string::npos)
           << phases << " phases, " << order << ":\n"
           << log.substr(0, 3000);
     }
   }
+}
+
+TEST(PhasesSolve, TheLiftedPhasesForcesDoNotDependOnItsWeights) {
+  // Feet and hands carry the lifted body with as many force components as rows to balance (the planar base
+  // and the knee): the distribution is square, its forces unique, and β has no effect there; the exact
+  // derivatives with respect to it are 0.
+  Solved& s = solved();
+  nlp::Phase& lifted = s.pp.problem->phase(1);
+  const Eigen::VectorXd x = s.pp.problem->phase_variables(s.result.x, 1);
+  Eigen::VectorXd y = x;
+  for (int c = 0; c < static_cast<int>(lifted.contacts().size()); ++c)
+    for (int i = 0; i < lifted.n_beta_control_points(); ++i) y[lifted.beta_index(c, i)] *= 3.7 + c;
+  const double fx = lifted.cost(x), fy = lifted.cost(y);
+  EXPECT_NEAR(fx, fy, 1e-12 * std::abs(fx));
+  Eigen::VectorXd g;
+  lifted.cost_gradient(x, g);
+  for (int c = 0; c < static_cast<int>(lifted.contacts().size()); ++c)
+    for (int i = 0; i < lifted.n_beta_control_points(); ++i)
+      EXPECT_LT(std::abs(g[lifted.beta_index(c, i)]), 1e-9 * std::max(1.0, std::abs(fx))) << c << ", " << i;
 }
 
 TEST(PhasesSolve, ReportNamesThePhaseOfEachRow) {
@@ -155,19 +183,30 @@ TEST(PhasesSolve, ReportNamesThePhaseOfEachRow) {
 TEST(PhasesSolve, IntervalEvaluationInOnePhaseRefinesThatPhase) {
   Solved& s = solved();
   planar_phases::Problem pp = planar_phases::problem(20.0, planar_phases::default_settings());
+  const std::vector<std::string> grid_keys = pp.problem->row_keys();
   pp.problem->phase(1).set_evaluation("friction", nlp::Evaluation::Interval);  // the lift: no unloaded contact
   EXPECT_FALSE(pp.problem->phase(0).has_interval_terms());
   nlp::RefineOptions refine;
   refine.max_rounds = 2;
+  refine.focus_margin = 0.2;  // pieces on the spans whose cones come within 0.2 of their bound at the start
   nlp::SolverOptions o = exact();
   o.hessian = nlp::HessianMode::Auto;  // rows over pieces: the limited-memory Hessian
   o.max_iterations = 600;
-  const nlp::SolveResult r = nlp::solve_refined(*pp.problem, s.result.x, o, refine);
-  // The limited-memory solve of this example does not converge within 600 iterations (open, issue 33
-  // note); what is checked here is that the pieces, the refinement and the truncation are per phase.
-  std::printf("interval mode in phase 1: %s after %d iterations, %d refinements\n", r.status.c_str(), r.iterations,
-              r.refinements);
+  // Warm-started as the study does: the grid optimum and its multipliers, carried by row key. The
+  // limited-memory solve of this small example is slow to converge: measured, 283 iterations to Ipopt's
+  // acceptable level with this focus; with pieces on every span it ends in a failed restoration, and
+  // without the multipliers it reaches 600 iterations (issue 33 note, docs/nlp.md).
+  const nlp::SolveResult warm = nlp::carry_multipliers(s.result, grid_keys, pp.problem->row_keys());
+  const nlp::SolveResult r = nlp::solve_refined(*pp.problem, s.result.x, o, refine, &warm);
+  nlp::Phase& lifted = pp.problem->phase(1);
+  std::printf("interval mode in phase 1: %s after %d iterations, %d refinements, %zu pieces, cost %.9g (grid %.9g)\n",
+              r.status.c_str(), r.iterations, r.refinements, lifted.pieces().size(), r.cost, s.result.cost);
+  EXPECT_TRUE(r.status == "converged" || r.status == "acceptable") << r.status;
   ASSERT_TRUE(r.term_truncation.count("phase 1 | friction")) << "truncation keyed by phase";
-  EXPECT_FALSE(pp.problem->phase(1).pieces().empty());
+  EXPECT_FALSE(lifted.pieces().empty());
   EXPECT_TRUE(pp.problem->phase(0).pieces().empty() || !pp.problem->phase(0).has_interval_terms());
+  // Over whole spans the cones hold at every instant, not only at the samples: the cost can only rise, and
+  // little (the grid optimum is nearly feasible between samples).
+  EXPECT_GE(r.cost, s.result.cost - 1e-6 * s.result.cost);
+  EXPECT_LT(r.cost, s.result.cost * (1 + 1e-3));
 }

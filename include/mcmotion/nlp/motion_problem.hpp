@@ -26,7 +26,7 @@ namespace nlp {
 
 class MotionProblem : public Problem {
  public:
-  using VectorX = Eigen::VectorXd;
+  // Names of the single-phase problem's nested types, kept for code written against it.
   using EvaluationError = nlp::EvaluationError;
   using PointValues = nlp::PointValues;
   using RowInfo = nlp::RowInfo;
@@ -76,7 +76,7 @@ class MotionProblem : public Problem {
       throw std::invalid_argument(where + e.what());
     }
     check_events(junction, prev, *next, k);
-    check_end_conditions(prev, *next, bc, k);
+    check_end_conditions(prev, bc, k);
     Phase& earlier = *phases_.back();
     phases_.push_back(std::move(next));
     col0_.push_back(col0_.back() + phases_.back()->n_variables());
@@ -178,9 +178,9 @@ class MotionProblem : public Problem {
     const VectorX beta = q.decision().n_beta_variables() == p.decision().n_beta_variables()
                              ? q.beta(single.x)
                              : VectorX::Ones(p.decision().n_contacts());
-    out.x.segment(c0, nk) = p.pack(q.control_points(single.x), beta, q.duration(single.x));
-    const bool same_variables = q.n_variables() == nk && p.pack(q.control_points(single.x), beta,
-                                                                 q.duration(single.x)) == single.x;
+    const VectorX placed = p.pack(q.control_points(single.x), beta, q.duration(single.x));
+    out.x.segment(c0, nk) = placed;
+    const bool same_variables = q.n_variables() == nk && placed == single.x;
     if (same_variables && single.z_lower.size() == nk && single.z_upper.size() == nk) {
       out.z_lower.segment(c0, nk) = single.z_lower;
       out.z_upper.segment(c0, nk) = single.z_upper;
@@ -219,32 +219,32 @@ class MotionProblem : public Problem {
     if (single()) return phases_[0]->cost(x);
     check_size(x);
     double f = 0.0;
-    for (int k = 0; k < n_phases(); ++k) {
-      const double fk = guarded(k, [&] { return phase(k).cost(phase_variables(x, k)); });
+    for_each_phase(x, [&](int k, const VectorX& xk) {
+      const double fk = phase(k).cost(xk);
       f = k == 0 ? fk : f + fk;
-    }
+    });
     return f;
   }
   void cost_gradient(const VectorX& x, VectorX& grad) override {
     if (single()) return phases_[0]->cost_gradient(x, grad);
     check_size(x);
     grad.resize(n_variables());
-    for (int k = 0; k < n_phases(); ++k) {
-      VectorX gk;
-      guarded(k, [&] { phase(k).cost_gradient(phase_variables(x, k), gk); });
+    VectorX gk;
+    for_each_phase(x, [&](int k, const VectorX& xk) {
+      phase(k).cost_gradient(xk, gk);
       grad.segment(phase_column(k), gk.size()) = gk;
-    }
+    });
   }
   void constraints(const VectorX& x, VectorX& g) override {
     if (single()) return phases_[0]->constraints(x, g);
     check_size(x);
     sync();
     g.resize(n_rows_);
-    for (int k = 0; k < n_phases(); ++k) {
-      VectorX gk;
-      guarded(k, [&] { phase(k).constraints(phase_variables(x, k), gk); });
+    VectorX gk;
+    for_each_phase(x, [&](int k, const VectorX& xk) {
+      phase(k).constraints(xk, gk);
       g.segment(row0_[k], gk.size()) = gk;
-    }
+    });
     for (std::size_t r = 0; r < junction_rows_.size(); ++r) g[junction_row0_ + static_cast<int>(r)] = junction_rows_[r].value(x);
   }
   void jacobian_structure(std::vector<int>& rows, std::vector<int>& cols) override {
@@ -264,12 +264,12 @@ class MotionProblem : public Problem {
     sync();
     values.resize(static_cast<Eigen::Index>(jac_rows_.size()));
     int e = 0;
-    for (int k = 0; k < n_phases(); ++k) {
-      VectorX jk;
-      guarded(k, [&] { phase(k).constraint_jacobian(phase_variables(x, k), jk); });
+    VectorX jk;
+    for_each_phase(x, [&](int k, const VectorX& xk) {
+      phase(k).constraint_jacobian(xk, jk);
       values.segment(e, jk.size()) = jk;
       e += static_cast<int>(jk.size());
-    }
+    });
     for (const auto& row : junction_rows_)
       for (const auto& entry : row.gradient(x)) values[e++] = entry.second;
   }
@@ -291,14 +291,11 @@ class MotionProblem : public Problem {
     if (lambda.size() != n_rows_)
       throw std::invalid_argument("motion problem: lagrangian_hessian: lambda has the wrong size");
     values.setZero(static_cast<Eigen::Index>(hess_rows_.size()));
-    for (int k = 0; k < n_phases(); ++k) {  // each phase's entries are its own: assigned
-      VectorX hk;
-      guarded(k, [&] {
-        phase(k).lagrangian_hessian(phase_variables(x, k), sigma, lambda.segment(row0_[k], phase(k).n_constraints()),
-                                    hk);
-      });
+    VectorX hk;
+    for_each_phase(x, [&](int k, const VectorX& xk) {  // each phase's entries are its own: assigned
+      phase(k).lagrangian_hessian(xk, sigma, lambda.segment(row0_[k], phase(k).n_constraints()), hk);
       for (Eigen::Index e = 0; e < hk.size(); ++e) values[phase_hess_map_[k][e]] = hk[e];
-    }
+    });
     for (std::size_t r = 0; r < junction_rows_.size(); ++r) {
       const double l = lambda[junction_row0_ + static_cast<int>(r)];
       const auto h = junction_rows_[r].hessian(x);
@@ -453,13 +450,15 @@ class MotionProblem : public Problem {
       throw std::invalid_argument("motion problem: X has " + std::to_string(x.size()) + " entries, not " +
                                   std::to_string(n_variables()));
   }
-  /// Runs f for phase k; an EvaluationError is rethrown naming the phase.
+  /// Runs f(k, phase k's variables) for every phase in order; an EvaluationError is rethrown naming the phase.
   template <typename F>
-  auto guarded(int k, F&& f) -> decltype(f()) {
-    try {
-      return f();
-    } catch (const EvaluationError& e) {
-      throw EvaluationError(prefix(k) + e.what());
+  void for_each_phase(const VectorX& x, F&& f) {
+    for (int k = 0; k < n_phases(); ++k) {
+      try {
+        f(k, phase_variables(x, k));
+      } catch (const EvaluationError& e) {
+        throw EvaluationError(prefix(k) + e.what());
+      }
     }
   }
   static bool same_model(const Model& a, const Model& b) {
@@ -490,8 +489,7 @@ class MotionProblem : public Problem {
     }
   }
   /// Both sides of a junction conditioning the same derivative of a coordinate make its rows redundant.
-  static void check_end_conditions(const Phase& a, const Phase& b, const std::vector<CoordinateConditions>& bc,
-                                   int k) {
+  static void check_end_conditions(const Phase& a, const std::vector<CoordinateConditions>& bc, int k) {
     const auto& pa = a.parameterization();
     for (std::size_t j = 0; j < bc.size(); ++j) {
       const EndCondition& s = bc[j].start;
@@ -509,7 +507,6 @@ class MotionProblem : public Problem {
                                     " and phase " + std::to_string(k - 1) +
                                     " an end condition on it: the junction's continuity ties them, keep one");
     }
-    (void)b;
   }
   /// The event rows of a junction into its phases.
   void add_events(const Junction& j, Phase& a, Phase& b) {
@@ -635,12 +632,11 @@ class MotionProblem : public Problem {
   /// The Hessian's structure: the phases' entries (disjoint blocks) and the junction rows' cross entries.
   void sync_hessian() {
     sync();
-    std::vector<std::vector<int>> pr(phases_.size()), pc(phases_.size());
-    for (int k = 0; k < n_phases(); ++k) phase(k).hessian_structure(pr[k], pc[k]);  // may rebuild a phase's
-    std::vector<int> rev;
-    for (auto& p : phases_) rev.push_back(p->revision());
-    if (rev != revisions_) sync();
+    for (auto& p : phases_) p->hessian_nnz();  // builds a phase's Hessian layout if needed (a new revision)
+    sync();                                    // re-places the rows if one was rebuilt, and drops the Hessian's
     if (hessian_valid_) return;
+    std::vector<std::vector<int>> pr(phases_.size()), pc(phases_.size());
+    for (int k = 0; k < n_phases(); ++k) phase(k).hessian_structure(pr[k], pc[k]);
     const long long n = n_variables();
     std::vector<long long> keys;
     for (int k = 0; k < n_phases(); ++k)

@@ -56,13 +56,6 @@ using PhaseSettings = MotionProblemSettings;
 
 class Phase : public Problem {
  public:
-  using VectorX = Eigen::VectorXd;
-  // Names kept from the single-file problem, for code written against it.
-  using EvaluationError = nlp::EvaluationError;
-  using PointValues = nlp::PointValues;
-  using RowInfo = nlp::RowInfo;
-  using PieceTruncation = nlp::PieceTruncation;
-  using TermValue = nlp::TermValue;
 
   /// \param constant_torque coordinates held at `targets` by the force distribution (eq. 7)
   /// \param boundary per-coordinate end conditions (fixed / tied control points); empty for none
