@@ -8,6 +8,7 @@
 #include "../examples/planar_phases.hpp"
 #include "../examples/planar_transfer.hpp"
 #include "nlp_checks.hpp"
+#include "planar_phases_start.hpp"
 
 using namespace mcmotion;
 
@@ -17,13 +18,10 @@ bool same_bits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
 }
 
-/// A point of the transfer away from its initial guess (every variable moved a little, inside its bounds).
-Eigen::VectorXd test_point(nlp::MotionProblem& p, const planar_phases::Problem& pp) {
-  planar_phases::Lift lift = planar_phases::lift_problem(20.0, planar_phases::default_settings());
-  Eigen::VectorXd x = planar_phases::initial_guess(pp, lift).x, lo, hi;
-  p.variable_bounds(lo, hi);
-  for (int i = 0; i < x.size(); ++i) x[i] = std::min(hi[i], std::max(lo[i], x[i] + 1e-3 * std::sin(1.0 + 7.0 * i)));
-  return x;
+/// A point of the transfer away from its initial guess (every variable moved by 1e-3 at most).
+Eigen::VectorXd test_point(const planar_phases::Problem& pp) {
+  return test::moved_start(pp, planar_phases::default_settings(),
+                           [](int i, double) { return 1e-3 * std::sin(1.0 + 7.0 * i); });
 }
 
 Eigen::VectorXd test_multipliers(int m) {
@@ -78,7 +76,7 @@ TEST(Phases, EachBlockOfAMotionIsItsPhase) {
   planar_phases::Problem pp = planar_phases::problem(20.0, planar_phases::default_settings());
   nlp::MotionProblem& p = *pp.problem;
   ASSERT_EQ(p.n_phases(), 3);
-  const Eigen::VectorXd x = test_point(p, pp);
+  const Eigen::VectorXd x = test_point(pp);
   Eigen::VectorXd g, grad, J;
   p.constraints(x, g);
   p.cost_gradient(x, grad);
@@ -127,7 +125,7 @@ TEST(Phases, JunctionRowsAreContinuityInPhysicalTime) {
   // acceleration = T_k² T_{k+1}² (q̈_k(1) − q̈_{k+1}(0)); β = β^k(1) − β^{k+1}(0): from the trajectories.
   planar_phases::Problem pp = planar_phases::problem(20.0, planar_phases::default_settings());
   nlp::MotionProblem& p = *pp.problem;
-  const Eigen::VectorXd x = test_point(p, pp);
+  const Eigen::VectorXd x = test_point(pp);
   Eigen::VectorXd g;
   p.constraints(x, g);
   const int j0 = p.n_constraints() - static_cast<int>(p.junction_rows().size());
@@ -155,7 +153,7 @@ TEST(Phases, FirstDerivativesMatchFiniteDifferencesWithTwoAndThreePhases) {
   for (int phases : {2, 3}) {
     planar_phases::Problem pp = planar_phases::problem(20.0, planar_phases::default_settings(), phases);
     nlp::MotionProblem& p = *pp.problem;
-    const auto e = test::first_order_errors(p, test_point(p, pp));
+    const auto e = test::first_order_errors(p, test_point(pp));
     // Central differences with h = 1e-6: their truncation on the steepest rows (smooth friction cones at
     // small forces) is ~1e-5 relative; the junction and event rows are polynomials, exact to rounding.
     EXPECT_LT(e.jacobian, 1e-4) << phases << " phases, worst row " << p.row_keys()[e.worst_row];
@@ -167,7 +165,7 @@ TEST(Phases, FirstDerivativesMatchFiniteDifferencesWithTwoAndThreePhases) {
 TEST(Phases, JunctionAndEventRowsHaveExactFirstDerivatives) {
   planar_phases::Problem pp = planar_phases::problem(20.0, planar_phases::default_settings());
   nlp::MotionProblem& p = *pp.problem;
-  const Eigen::VectorXd x = test_point(p, pp);
+  const Eigen::VectorXd x = test_point(pp);
   const Eigen::MatrixXd J = test::dense_jacobian(p, x);
   const Eigen::MatrixXd fd = test::finite_differences(p, x).jacobian;
   const auto keys = p.row_keys();
@@ -191,7 +189,7 @@ TEST(Phases, HessianMatchesFiniteDifferencesWithTwoAndThreePhases) {
   for (int phases : {2, 3}) {
     planar_phases::Problem pp = planar_phases::problem(20.0, planar_phases::default_settings(), phases);
     nlp::MotionProblem& p = *pp.problem;
-    const Eigen::VectorXd x = test_point(p, pp);
+    const Eigen::VectorXd x = test_point(pp);
     EXPECT_EQ(p.exact_hessian_unavailable(x), "");
     // The smooth friction cones of nearly unloaded points (the hand here) have third derivatives of order
     // 1/δ²: central differences of the gradient err by O(h²) there. An exact Hessian makes the error fall
@@ -211,7 +209,7 @@ TEST(Phases, JunctionHessianAloneIsExact) {
   // quadratic in T), which differences of J reproduce to rounding.
   planar_phases::Problem pp = planar_phases::problem(20.0, planar_phases::default_settings());
   nlp::MotionProblem& p = *pp.problem;
-  const Eigen::VectorXd x = test_point(p, pp);
+  const Eigen::VectorXd x = test_point(pp);
   Eigen::VectorXd lambda = Eigen::VectorXd::Zero(p.n_constraints());
   const int nj = static_cast<int>(p.junction_rows().size());
   lambda.tail(nj) = test_multipliers(nj);
@@ -240,7 +238,7 @@ TEST(Phases, TimeMapLocatesEveryTime) {
 TEST(Phases, MotionStateAtAnyTimeComesFromItsPhase) {
   planar_phases::Problem pp = planar_phases::problem(20.0, planar_phases::default_settings());
   nlp::MotionProblem& p = *pp.problem;
-  const Eigen::VectorXd x = test_point(p, pp);
+  const Eigen::VectorXd x = test_point(pp);
   const nlp::TimeMap tm = p.time_map(x);
   EXPECT_NEAR(p.duration(x), tm.duration(), 1e-15);
   const double t = tm.start(1) + 0.3 * tm.phase_duration(1);

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "../examples/planar_phases.hpp"
+#include "planar_phases_start.hpp"
 
 using namespace mcmotion;
 
@@ -135,11 +136,9 @@ TEST(PhasesSolve, IpoptDerivativeCheckerFindsNoErrorAtFirstAndSecondOrder) {
     if (order == "second-order") st.n_ctrl = 7, st.nodes_per_span = 2;
     for (int phases : {2, 3}) {
       planar_phases::Problem pp = planar_phases::problem(20.0, st, phases);
-      planar_phases::Lift lift = planar_phases::lift_problem(20.0, st);
-      Eigen::VectorXd x = planar_phases::initial_guess(pp, lift).x, lo, hi;
-      pp.problem->variable_bounds(lo, hi);
-      for (int i = 0; i < x.size(); ++i)
-        x[i] = std::clamp(x[i] + 0.01 * std::sin(1.0 + 7.3 * i) * std::max(1.0, std::abs(x[i])), lo[i], hi[i]);
+      const Eigen::VectorXd x = test::moved_start(pp, st, [](int i, double xi) {
+        return 0.01 * std::sin(1.0 + 7.3 * i) * std::max(1.0, std::abs(xi));
+      });
       const std::string log = derivative_check_log(*pp.problem, x, order, tol);
       EXPECT_NE(log.find("No errors detected by derivative checker"), std::string::npos)
           << phases << " phases, " << order << ":\n"
