@@ -5,6 +5,7 @@ project(mcmotion VERSION 0.1.0 LANGUAGES CXX)
 option(MCMOTION_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MCMOTION_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
 option(MCMOTION_BUILD_EXAMPLES "Build the examples" ON)
+option(MCMOTION_BUILD_APPS "Build and install the mcmotion-spt command line (apps/spt)" ON)
 option(MCMOTION_NATIVE "Compile tests, examples and benchmarks with -march=native" OFF)
 option(MCMOTION_SANITIZE "Compile the project's binaries with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MCMOTION_BUILD_FUZZERS "Build the libFuzzer harnesses in fuzz/ (clang)" OFF)
@@ -54,15 +55,29 @@ if(MCMOTION_SANITIZE)
   target_link_options(mcmotion_build_flags INTERFACE ${mcmotion_sanitize_flags})
 endif()
 
+# Fixtures shared by the tests, the benchmarks and the examples (tests/support: small motion problems and
+# the seated humanoid).
+add_library(mcmotion_test_support INTERFACE)
+target_include_directories(mcmotion_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/tests/support
+                           ${MCMOTION_CERES_JET_INCLUDE_DIR})
+
+# The SPT study (apps/spt: the libraries mcmotion_spt_files and mcmotion_spt, which the tests, fuzzers and
+# the Python module link, and with MCMOTION_BUILD_APPS the mcmotion-spt command line): needs nlohmann-json
+# (Debian nlohmann-json3-dev; scripts/install_deps.sh installs it).
+find_package(nlohmann_json 3 CONFIG QUIET)
+if(nlohmann_json_FOUND)
+  add_subdirectory(apps/spt)
+else()
+  message(STATUS "mcmotion: nlohmann_json not found; the SPT study (apps/spt) is not built")
+endif()
 if(MCMOTION_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()
-# Python bindings (python/, docs/python.md): need nlohmann-json for the study bindings.
+# Python bindings (python/, docs/python.md): need the SPT study's library for the study bindings.
 set(MCMOTION_HAVE_PYTHON OFF)
 if(NOT MCMOTION_BUILD_PYTHON STREQUAL "OFF")
   include(mcmotionPython)
-  find_package(nlohmann_json 3 CONFIG QUIET)
-  if(MCMOTION_PYTHON_FOUND AND nlohmann_json_FOUND)
+  if(MCMOTION_PYTHON_FOUND AND TARGET mcmotion_spt)
     add_subdirectory(python)
     set(MCMOTION_HAVE_PYTHON ON)
   elseif(MCMOTION_BUILD_PYTHON STREQUAL "ON")

@@ -9,7 +9,7 @@
 #include <mcmotion/nlp/certify.hpp>
 #include <mcmotion/nlp/report.hpp>
 
-#include "../examples/seated_humanoid.hpp"
+#include "seated_humanoid.hpp"
 
 using namespace mcmotion;
 

@@ -1,10 +1,10 @@
-// Phases (motion_problem.hpp) on the three-phase planar transfer (examples/planar_phases.hpp: 7 dof,
+// Phases (motion_problem.hpp) on the three-phase planar transfer (tests/support/planar_phases.hpp: 7 dof,
 // 12 control points of degree 5 and 3 Gauss nodes per span in each phase): one full evaluation (f, g, ∇f,
 // J, H) of the motion against the same evaluations of its three phases alone (the blocks it places side by
 // side) in the same run; and the KKT size, Jacobian and Hessian nonzeros as phases are added (counters).
 #include <benchmark/benchmark.h>
 
-#include "../examples/planar_phases.hpp"
+#include "planar_phases.hpp"
 
 using namespace mcmotion;
 

@@ -3,7 +3,9 @@
 // name first) against the old one (every case's configuration built and validated: `expand`), same run.
 #include <benchmark/benchmark.h>
 
-#include "spt_sweep.hpp"
+#include <mcmotion/spt/sweep.hpp>
+
+namespace spt = mcmotion::spt;
 
 namespace {
 

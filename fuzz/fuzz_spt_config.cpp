@@ -7,7 +7,9 @@
 #include <cstdlib>
 #include <string>
 
-#include "spt_config.hpp"
+#include <mcmotion/spt/config.hpp>
+
+namespace spt = mcmotion::spt;
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

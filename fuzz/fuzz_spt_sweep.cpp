@@ -8,7 +8,9 @@
 #include <set>
 #include <string>
 
-#include "spt_sweep.hpp"
+#include <mcmotion/spt/sweep.hpp>
+
+namespace spt = mcmotion::spt;
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Sets everything up and runs the main job: the sitting pivot transfer study (the paper's seven
-# scenarios) with examples/spt/spt_paper.json, then the figures and the 3D viewer (index.html). Results in
+# scenarios) with apps/spt/spt_paper.json, then the figures and the 3D viewer (index.html). Results in
 # ./results (or $1).
 # Extra arguments after the folder go to mcmotion-spt (e.g. -s Sc5 --knee-torque 25).
 set -euo pipefail
@@ -11,10 +11,10 @@ out="${1:-results}"
 # vector units (benchmarks/README.md); the tests keep the portable build in ./build.
 MCMOTION_BUILD_DIR=build-main MCMOTION_CMAKE_ARGS="-DMCMOTION_NATIVE=ON" bash scripts/build.sh --target mcmotion-spt
 status=0
-./build-main/examples/mcmotion-spt --config examples/spt/spt_paper.json --output "$out" "$@" || status=$?
+./build-main/apps/spt/mcmotion-spt --config apps/spt/spt_paper.json --output "$out" "$@" || status=$?
 if [ "$status" -le 1 ]; then
   # Debian's interpreter: python3-matplotlib is installed for it (another python3 may come first in PATH).
-  /usr/bin/python3 examples/spt/plot_spt.py "$out"
-  /usr/bin/python3 examples/spt/make_viewer.py "$out"  # $out/index.html: the 3D viewer (docs/viewer.md)
+  /usr/bin/python3 apps/spt/plot_spt.py "$out"
+  /usr/bin/python3 apps/spt/make_viewer.py "$out"  # $out/index.html: the 3D viewer (docs/viewer.md)
 fi
 exit "$status"

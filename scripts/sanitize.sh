@@ -12,7 +12,7 @@ cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
 dir=build-asan
 cmake -S . -B "$dir" -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O0 -g1" \
-  -DMCMOTION_SANITIZE=ON -DMCMOTION_BUILD_FUZZERS=ON -DMCMOTION_BUILD_PYTHON=OFF -DMCMOTION_BUILD_EXAMPLES=OFF -DMCMOTION_BUILD_BENCHMARKS=OFF \
+  -DMCMOTION_SANITIZE=ON -DMCMOTION_BUILD_FUZZERS=ON -DMCMOTION_BUILD_PYTHON=OFF -DMCMOTION_BUILD_EXAMPLES=OFF -DMCMOTION_BUILD_APPS=OFF -DMCMOTION_BUILD_BENCHMARKS=OFF \
   -DMCMOTION_FUZZ_SECONDS="${MCMOTION_FUZZ_SECONDS:-60}" > "$dir.log" 2>&1 || { cat "$dir.log"; exit 1; }
 cmake --build "$dir" -j "$(nproc)" --target mcmotion_sanitizer_jobs
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1

@@ -12,7 +12,7 @@ set(mcmotion_sanitizer_optimized test_nlp test_hessian)
 # One executable per translation unit keeps the Jet instantiations spread out (2-core machine).
 function(mcmotion_add_test name)
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE mcmotion::mcmotion mcmotion_build_flags GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE mcmotion::mcmotion mcmotion_build_flags mcmotion_test_support GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${MCMOTION_CERES_JET_INCLUDE_DIR})
   target_compile_definitions(${name} PRIVATE MCMOTION_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   if(MCMOTION_SANITIZE AND name IN_LIST mcmotion_sanitizer_optimized)
@@ -53,17 +53,14 @@ add_test(NAME install_and_find_package
     -P ${CMAKE_CURRENT_SOURCE_DIR}/downstream/check_install.cmake)
 set_tests_properties(install_and_find_package PROPERTIES TIMEOUT 600)
 
-# The SPT study end to end (needs nlohmann-json like the example).
-find_package(nlohmann_json 3 CONFIG QUIET)
-if(nlohmann_json_FOUND)
+# The SPT study end to end (apps/spt: the study's library).
+if(TARGET mcmotion_spt)
   mcmotion_add_test(test_spt)
-  target_link_libraries(test_spt PRIVATE nlohmann_json::nlohmann_json)
-  target_include_directories(test_spt PRIVATE ${PROJECT_SOURCE_DIR}/examples/spt)
-  target_compile_definitions(test_spt PRIVATE MCMOTION_SPT_DIR="${PROJECT_SOURCE_DIR}/examples/spt")
-  # Sweep files, cases and the merged summary (no solver: a light translation unit).
+  target_link_libraries(test_spt PRIVATE mcmotion_spt)
+  target_compile_definitions(test_spt PRIVATE MCMOTION_SPT_DIR="${PROJECT_SOURCE_DIR}/apps/spt")
+  # Sweep files, cases and the merged summary (the files library alone: no solver).
   mcmotion_add_test(test_sweep)
-  target_link_libraries(test_sweep PRIVATE nlohmann_json::nlohmann_json)
-  target_include_directories(test_sweep PRIVATE ${PROJECT_SOURCE_DIR}/examples/spt)
+  target_link_libraries(test_sweep PRIVATE mcmotion_spt_files)
 endif()
 if(TARGET mcmotion-spt)
   # The command line reports bad input with exit code 2 and a message, without crashing.
@@ -93,10 +90,9 @@ endif()
 
 # The exported URDF read by urdfdom (the parser ROS tools use), when it is installed (scripts/install_deps.sh).
 find_package(urdfdom CONFIG QUIET)
-if(urdfdom_FOUND AND nlohmann_json_FOUND)
+if(urdfdom_FOUND AND TARGET mcmotion_spt)
   mcmotion_add_test(test_urdf_urdfdom)
-  target_link_libraries(test_urdf_urdfdom PRIVATE urdfdom::urdfdom_model nlohmann_json::nlohmann_json)
-  target_include_directories(test_urdf_urdfdom PRIVATE ${PROJECT_SOURCE_DIR}/examples/spt)
+  target_link_libraries(test_urdf_urdfdom PRIVATE urdfdom::urdfdom_model mcmotion_spt)
 endif()
 
 # The exported MJCF read by MuJoCo (Debian libmujoco-dev), an independent engine: its inverse and forward
@@ -105,10 +101,10 @@ endif()
 # libqhull-dev (not a dependency of libmujoco-dev), and CMake refuses a target with a missing folder.
 find_path(MCMOTION_MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
 find_library(MCMOTION_MUJOCO_LIBRARY mujoco)
-if(MCMOTION_MUJOCO_INCLUDE_DIR AND MCMOTION_MUJOCO_LIBRARY AND nlohmann_json_FOUND)
+if(MCMOTION_MUJOCO_INCLUDE_DIR AND MCMOTION_MUJOCO_LIBRARY AND TARGET mcmotion_spt)
   mcmotion_add_test(test_mjcf_mujoco)
-  target_link_libraries(test_mjcf_mujoco PRIVATE ${MCMOTION_MUJOCO_LIBRARY} nlohmann_json::nlohmann_json)
-  target_include_directories(test_mjcf_mujoco PRIVATE ${MCMOTION_MUJOCO_INCLUDE_DIR} ${PROJECT_SOURCE_DIR}/examples/spt)
+  target_link_libraries(test_mjcf_mujoco PRIVATE ${MCMOTION_MUJOCO_LIBRARY} mcmotion_spt)
+  target_include_directories(test_mjcf_mujoco PRIVATE ${MCMOTION_MUJOCO_INCLUDE_DIR})
 else()
   message(STATUS "mcmotion: MuJoCo not found (Debian: libmujoco-dev); the MJCF test is not built")
 endif()
@@ -136,11 +132,11 @@ if(TARGET mcmotion-spt)
   if(NOT EXISTS ${_py3})
     set(_py3 ${Python3_EXECUTABLE})
   endif()
-  add_test(NAME spt_viewer_page COMMAND ${_py3} ${PROJECT_SOURCE_DIR}/examples/spt/make_viewer.py ${_spt_out})
+  add_test(NAME spt_viewer_page COMMAND ${_py3} ${PROJECT_SOURCE_DIR}/apps/spt/make_viewer.py ${_spt_out})
   set_tests_properties(spt_viewer_page PROPERTIES FIXTURES_REQUIRED spt_outputs FIXTURES_SETUP spt_viewer TIMEOUT 300)
   add_test(NAME spt_viewer_rejects_bad_input
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer/make_viewer_hostile.sh ${_py3}
-            ${PROJECT_SOURCE_DIR}/examples/spt/make_viewer.py ${_spt_out} ${CMAKE_CURRENT_BINARY_DIR}/viewer_hostile)
+            ${PROJECT_SOURCE_DIR}/apps/spt/make_viewer.py ${_spt_out} ${CMAKE_CURRENT_BINARY_DIR}/viewer_hostile)
   set_tests_properties(spt_viewer_rejects_bad_input PROPERTIES FIXTURES_REQUIRED spt_outputs
                        FIXTURES_SETUP spt_viewer_odd TIMEOUT 300)
   find_program(MCMOTION_NODE node)
@@ -172,7 +168,7 @@ if(MCMOTION_HAVE_PYTHON)
     add_dependencies(mcmotion_python_reference mcmotion_python)  # built with the module ("make all" order)
     set(_py_env PYTHONPATH=${CMAKE_BINARY_DIR}/python PYTHONDONTWRITEBYTECODE=1
         MCMOTION_REFERENCE=$<TARGET_FILE:mcmotion_python_reference> MCMOTION_TEST_DATA_DIR=${CMAKE_CURRENT_SOURCE_DIR}/data
-        MCMOTION_SPT_DIR=${PROJECT_SOURCE_DIR}/examples/spt MCMOTION_TEST_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/python_work)
+        MCMOTION_SPT_DIR=${PROJECT_SOURCE_DIR}/apps/spt MCMOTION_TEST_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/python_work)
     set(_pytest ${CMAKE_COMMAND} -E env ${_py_env} ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider)
     set(_py ${CMAKE_CURRENT_SOURCE_DIR}/python)
     add_test(NAME python_library COMMAND ${_pytest} ${_py}/test_reference.py ${_py}/test_dynamics.py

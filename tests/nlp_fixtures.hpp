@@ -1,8 +1,8 @@
 #pragma once
 // The motion problems the NLP tests share: the planar example's small spline and the seated humanoid with
-// four contacts (examples/planar_transfer.hpp, examples/seated_humanoid.hpp).
-#include "../examples/planar_transfer.hpp"
-#include "../examples/seated_humanoid.hpp"
+// four contacts (tests/support/planar_transfer.hpp, tests/support/seated_humanoid.hpp).
+#include "support/planar_transfer.hpp"
+#include "support/seated_humanoid.hpp"
 
 namespace mcmotion::test {
 

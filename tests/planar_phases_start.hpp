@@ -1,10 +1,10 @@
 #pragma once
 // The start points of the phase tests: the planar transfer's initial guess (its lift solved alone and placed
-// in phase 1, examples/planar_phases.hpp), every variable moved a little and kept inside its bounds, so that
+// in phase 1, tests/support/planar_phases.hpp), every variable moved a little and kept inside its bounds, so that
 // no derivative is checked at a special value.
 #include <algorithm>
 
-#include "../examples/planar_phases.hpp"
+#include "support/planar_phases.hpp"
 
 namespace mcmotion::test {
 

@@ -4,8 +4,8 @@
 #include <mcmotion/nlp/report.hpp>
 #include <mcmotion/nlp/ipopt_solver.hpp>
 
-#include "../examples/planar_transfer.hpp"
-#include "../examples/seated_humanoid.hpp"
+#include "support/planar_transfer.hpp"
+#include "support/seated_humanoid.hpp"
 #include "nlp_checks.hpp"
 
 using namespace mcmotion;

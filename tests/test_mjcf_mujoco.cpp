@@ -16,7 +16,9 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
-#include "spt_scene.hpp"
+#include <mcmotion/spt/scene.hpp>
+
+namespace spt = mcmotion::spt;
 
 namespace {
 using mcmotion::Model;
@@ -197,7 +199,7 @@ TEST(MjcfMuJoCo, InverseAndForwardDynamicsEqualOurs) {
 TEST(MjcfMuJoCo, SptContactForcesGiveTheStudysTorques) {
   const nlohmann::json j =
       nlohmann::json::parse(std::ifstream(std::string(MCMOTION_TEST_DATA_DIR) + "/spt_sc5_states.json"));
-  const spt::Config cfg;  // the paper's study (examples/spt/spt_paper.json's subject and contacts)
+  const spt::Config cfg;  // the paper's study (apps/spt/spt_paper.json's subject and contacts)
   const auto human = spt::build_human(cfg);
   const Model& model = human.model;
   const auto contacts = spt::build_contacts(human, cfg);

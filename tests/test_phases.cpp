@@ -5,8 +5,8 @@
 
 #include <cstring>
 
-#include "../examples/planar_phases.hpp"
-#include "../examples/planar_transfer.hpp"
+#include "support/planar_phases.hpp"
+#include "support/planar_transfer.hpp"
 #include "nlp_checks.hpp"
 #include "planar_phases_start.hpp"
 

@@ -1,4 +1,4 @@
-// The three-phase planar transfer solved by Ipopt (examples/planar_phases.hpp): converged by Ipopt's own
+// The three-phase planar transfer solved by Ipopt (tests/support/planar_phases.hpp): converged by Ipopt's own
 // test; q, q̇, q̈, the joint torques and the contact forces continuous across each contact switch at the
 // optimum; warm starts from a one-phase solution and from an earlier solution; Ipopt's derivative checker
 // at first and second order; interval evaluation in one phase.
@@ -11,7 +11,7 @@
 #include <mcmotion/nlp/report.hpp>
 #include <sstream>
 
-#include "../examples/planar_phases.hpp"
+#include "support/planar_phases.hpp"
 #include "planar_phases_start.hpp"
 
 using namespace mcmotion;

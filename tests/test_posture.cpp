@@ -1,7 +1,7 @@
 // Static posture solver: hands, feet and seat exactly on their targets.
 #include <mcmotion/nlp/posture.hpp>
 
-#include "../examples/seated_humanoid.hpp"
+#include "support/seated_humanoid.hpp"
 #include "test_utils.hpp"
 
 using namespace mcmotion;

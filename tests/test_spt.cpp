@@ -8,7 +8,9 @@
 
 #include <filesystem>
 
-#include "spt_study.hpp"
+#include <mcmotion/spt/study.hpp>
+
+namespace spt = mcmotion::spt;
 
 namespace {
 
@@ -48,9 +50,9 @@ TEST(SptStudy, ThreeScenariosConvergeAndFesReducesHandForces) {
   // Sc7 (50 N.m) needs less from the arms than Sc6 (40 N.m).
   EXPECT_LT(results[2].peak_leading, results[1].peak_leading);
   EXPECT_LT(results[2].peak_trailing, results[1].peak_trailing);
-  for (const char* f : {"study_summary.json", "study_summary.csv", "Sc1_trajectory.csv", "Sc7_solution.json",
-                        "Sc7_summary.json", "Sc7_skeleton.csv", "Sc7_motion.xml", "model.xml", "model.urdf",
-                        "viewer_scene.json"})
+  for (const char* f :
+       {"study_summary.json", "study_summary.csv", "Sc1_trajectory.csv", "Sc7_solution.json", "Sc7_summary.json",
+        "Sc7_skeleton.csv", "Sc7_motion.xml", "model.xml", "model.urdf", "viewer_scene.json"})
     EXPECT_TRUE(std::filesystem::exists(run.output + "/" + f)) << f;
   // A solution file restarts its scenario.
   auto sp = spt::build_scenario(c, c.scenarios[2]);

@@ -1,4 +1,4 @@
-// Sweep files, their cases and the merged summary (examples/spt/spt_sweep*.hpp, docs/sweeps.md): case
+// Sweep files, their cases and the merged summary (apps/spt: mcmotion/spt/sweep*.hpp, docs/sweeps.md): case
 // order, names and configurations; every bad input named; the hash; the resolved sweep a task reads;
 // which cases count as complete, the warm-start source, and the summary of finished and missing cases.
 #include <gtest/gtest.h>
@@ -7,7 +7,9 @@
 
 #include <fstream>
 
-#include "spt_sweep_run.hpp"
+#include <mcmotion/spt/sweep_run.hpp>
+
+namespace spt = mcmotion::spt;
 
 namespace {
 
@@ -379,10 +381,19 @@ TEST_F(SweepFolder, WrongTypedRecordsAndSummariesAreUnreadableAndTheMergeGoesOn)
 // Issue 32 item 2: every word of a generated script is quoted. The array the Slurm script writes is read
 // back by bash itself: hostile words come back unchanged and run nothing.
 TEST(Sweep, ShellQuotedWordsReadBackUnchangedInBash) {
-  const std::string marker = std::filesystem::temp_directory_path().string() + "/mcmotion_quote_" +
-                             std::to_string(::getpid());
-  const std::vector<std::string> words = {"plain", "$(touch " + marker + ")", "`touch " + marker + "`",
-                                          "a b", "it's", "x\"y", "%A_%a", "semi;colon", "new\nline", "*", ""};
+  const std::string marker =
+      std::filesystem::temp_directory_path().string() + "/mcmotion_quote_" + std::to_string(::getpid());
+  const std::vector<std::string> words = {"plain",
+                                          "$(touch " + marker + ")",
+                                          "`touch " + marker + "`",
+                                          "a b",
+                                          "it's",
+                                          "x\"y",
+                                          "%A_%a",
+                                          "semi;colon",
+                                          "new\nline",
+                                          "*",
+                                          ""};
   std::string script = "W=(";
   for (const auto& w : words) script += " " + spt::sweep::shell_quote(w);
   script += ")\nfor w in \"${W[@]}\"; do printf '%s\\0' \"$w\"; done\n";

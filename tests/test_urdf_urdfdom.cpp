@@ -6,7 +6,9 @@
 
 #include <mcmotion/mcmotion.hpp>
 
-#include "spt_problem.hpp"
+#include <mcmotion/spt/problem.hpp>
+
+namespace spt = mcmotion::spt;
 
 namespace {
 using mcmotion::JointType;

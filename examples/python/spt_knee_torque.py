@@ -27,7 +27,7 @@ def main():
     ap.add_argument("--output", default="spt_python", help="folder for the figure (and the study's files)")
     args = ap.parse_args()
 
-    cfg = mcmotion.spt.default_config()  # the paper's study (examples/spt/spt_paper.json)
+    cfg = mcmotion.spt.default_config()  # the paper's study (apps/spt/spt_paper.json)
     cfg["subject"].update(mass=args.mass, height=args.height, sex=args.sex)
     cfg["solver"]["max_iterations"] = args.max_iterations
     subject = mcmotion.human.build_model(args.mass, args.height, args.sex, lock_head=True)

@@ -1,7 +1,7 @@
-// The sitting-pivot-transfer study of examples/spt: configurations as dicts or files, one scenario or the
+// The sitting-pivot-transfer study of apps/spt: configurations as dicts or files, one scenario or the
 // study with a progress callback, results and solutions as dicts of NumPy arrays.
 #include <mutex>
-#include <spt_study.hpp>
+#include <mcmotion/spt/study.hpp>
 
 #include "common.hpp"
 
@@ -230,7 +230,7 @@ void bind_spt(py::module_& m) {
   py::module_ s = submodule(m, "spt", "The sitting-pivot-transfer study of the paper (docs/spt.md)");
   s.def(
       "default_config", [] { return json_to_python(spt::config_to_json(spt::Config{})); },
-      "The paper's study configuration as a dict (the keys of examples/spt/spt_paper.json).");
+      "The paper's study configuration as a dict (the keys of apps/spt/spt_paper.json).");
   s.def(
       "load_config", [](const py::object& path) { return json_to_python(spt::config_to_json(config_from(path))); },
       py::arg("path"), "A configuration file read and checked as mcmotion-spt does, as a complete dict.");

@@ -4,8 +4,9 @@ import subprocess
 import sys
 
 
-def test_example_script_writes_its_figure(spt_dir, tmp_path):
-    script = os.path.join(spt_dir, "..", "python", "spt_knee_torque.py")
+def test_example_script_writes_its_figure(tmp_path):
+    here = os.path.dirname(os.path.abspath(__file__))
+    script = os.path.join(here, "..", "..", "examples", "python", "spt_knee_torque.py")
     out = tmp_path / "fig"
     p = subprocess.run([sys.executable, script, "--knee-torque", "20", "--mass", "68", "--height", "1.7",
                         "--max-iterations", "2", "--output", str(out)], capture_output=True, text=True)

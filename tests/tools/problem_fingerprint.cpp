@@ -1,20 +1,26 @@
 // Prints f and FNV-1a hashes of ∇f, g, J, H and of the structures of the planar example and of SPT scenario
 // Sc5 at their initial guesses: compiled against two versions of the headers, equal output means the same
 // numbers to the bit (docs/nlp.md, "Phases"). Not built by CMake; with the flags of the project's binaries:
-//   g++ -std=c++17 -O3 -march=native -ffp-contract=off -Iinclude -Iexamples -I/usr/include/eigen3 \
-//     -isystem /usr/include/coin tests/tools/problem_fingerprint.cpp -lipopt -ltinyxml2 -lpthread
-//   ./a.out examples/spt/spt_paper.json          (FP_DUMP=prefix also writes the vectors)
+//   g++ -std=c++17 -O3 -march=native -ffp-contract=off -Iinclude -Iapps/spt/include -Itests/support \
+//     -I/usr/include/eigen3 -isystem /usr/include/coin tests/tools/problem_fingerprint.cpp \
+//     apps/spt/src/config.cpp apps/spt/src/problem.cpp -lipopt -ltinyxml2 -lpthread
+//   ./a.out apps/spt/spt_paper.json              (FP_DUMP=prefix also writes the vectors)
 #include <cstdio>
-#include <cstring>
 #include <cstdlib>
+#include <cstring>
+#include <mcmotion/spt/config.hpp>
+#include <mcmotion/spt/problem.hpp>
 #include <string>
 #include "planar_transfer.hpp"
-#include "spt/spt_problem.hpp"
-#include "spt/spt_config.hpp"
+
+namespace spt = mcmotion::spt;
 static unsigned long long fnv(const Eigen::VectorXd& v) {
   unsigned long long h = 1469598103934665603ULL;
   const unsigned char* p = reinterpret_cast<const unsigned char*>(v.data());
-  for (std::size_t i = 0; i < sizeof(double) * v.size(); ++i) { h ^= p[i]; h *= 1099511628211ULL; }
+  for (std::size_t i = 0; i < sizeof(double) * v.size(); ++i) {
+    h ^= p[i];
+    h *= 1099511628211ULL;
+  }
   return h;
 }
 template <class P>
@@ -32,17 +38,23 @@ void print(const char* name, P& p, const Eigen::VectorXd& x) {
   p.hessian_structure(hr, hc);
   Eigen::VectorXd s(r.size() + c.size() + hr.size() + hc.size());
   int k = 0;
-  for (auto* v : {&r, &c, &hr, &hc}) for (int i : *v) s[k++] = i;
+  for (auto* v : {&r, &c, &hr, &hc})
+    for (int i : *v) s[k++] = i;
   if (std::getenv("FP_DUMP")) {
     std::string f = std::string(std::getenv("FP_DUMP")) + "_" + name + ".bin";
     FILE* o = std::fopen(f.c_str(), "wb");
-    for (auto* v : {&grad, &g, &J, &H}) { long n = v->size(); std::fwrite(&n, sizeof n, 1, o); std::fwrite(v->data(), 8, n, o); }
+    for (auto* v : {&grad, &g, &J, &H}) {
+      long n = v->size();
+      std::fwrite(&n, sizeof n, 1, o);
+      std::fwrite(v->data(), 8, n, o);
+    }
     std::fclose(o);
   }
-  std::printf("%s: n %d m %d nnzJ %d nnzH %d\n  f %a (%.17g)\n  |grad| %.17g hash %016llx\n  |g| %.17g hash %016llx\n"
-              "  |J| %.17g hash %016llx\n  |H| %.17g hash %016llx\n  structure hash %016llx\n",
-              name, p.n_variables(), p.n_constraints(), (int)J.size(), (int)H.size(), f, f, grad.norm(), fnv(grad),
-              g.norm(), fnv(g), J.norm(), fnv(J), H.norm(), fnv(H), fnv(s));
+  std::printf(
+      "%s: n %d m %d nnzJ %d nnzH %d\n  f %a (%.17g)\n  |grad| %.17g hash %016llx\n  |g| %.17g hash %016llx\n"
+      "  |J| %.17g hash %016llx\n  |H| %.17g hash %016llx\n  structure hash %016llx\n",
+      name, p.n_variables(), p.n_constraints(), (int)J.size(), (int)H.size(), f, f, grad.norm(), fnv(grad), g.norm(),
+      fnv(g), J.norm(), fnv(J), H.norm(), fnv(H), fnv(s));
 }
 int main(int argc, char** argv) {
   mcmotion::nlp::PaperProblemSettings st;

@@ -1,61 +1,19 @@
-#pragma once
-// Parameter sweeps of the SPT study (docs/sweeps.md): the sweep file, its cases (axis values, stable
-// file-safe names, configuration and its hash), each case's record, which cases are complete, the
-// warm-start source of a case and the merged summary. No solver here: running a case is the study's
-// (spt_study.hpp), running many is spt_sweep_run.hpp.
-#include <cmath>
-#include <climits>
-#include <cstdint>
-#include <ctime>
-#include <filesystem>
-#include <unordered_map>
+// The definitions of <mcmotion/spt/sweep.hpp> (the SPT study's library; the contracts are in the header).
+#include <mcmotion/spt/sweep.hpp>
 
-#include "spt_config.hpp"
-#include "spt_files.hpp"
-
-namespace spt {
+namespace mcmotion::spt {
 namespace sweep {
 
-using json = nlohmann::json;
-
-/// The axis that sets every passive-knee scenario's torque (what --knee-torque does).
-inline const std::string kKneeTorque = "knee_torque";
-/// No sweep has more cases than this, --yes or not (each is a folder and a Slurm array task).
-constexpr std::size_t kMaxCases = 100000;
-constexpr std::size_t kMaxNameLength = 128;
-
-struct Axis {
-  std::string key;  ///< "knee_torque" or a dotted configuration path ("subject.mass", "contacts.left_hand.position.1")
-  std::vector<json> values;
-  std::string label;  ///< the key's part in case names: its shortest dotted suffix unique among the axes
-};
-
-struct Spec {
-  std::string source;  ///< names the sweep in messages: "sweep 'file.json'"
-  json base;           ///< the configuration after the overrides, every key (config_to_json)
-  std::vector<std::string> scenarios;
-  std::vector<Axis> axes;
-  bool zip = false;  ///< "combine": "zip" (the i-th value of every axis) instead of the product
-};
-
-struct Case {
-  std::size_t index = 0;
-  std::string name;
-  std::vector<json> values;  ///< one per axis
-  Config config;
-  std::string hash;  ///< of the configuration and the scenarios (config_hash)
-};
-
-[[noreturn]] inline void fail(const std::string& source, const std::string& why) {
+[[noreturn]] void fail(const std::string& source, const std::string& why) {
   throw std::invalid_argument(source + ": " + why);
 }
 
-inline std::string strip_prefix(std::string m, const std::string& prefix) {
+std::string strip_prefix(std::string m, const std::string& prefix) {
   if (m.rfind(prefix, 0) == 0) m.erase(0, prefix.size());
   return m;
 }
 
-inline std::vector<std::string> split_path(const std::string& key) {
+std::vector<std::string> split_path(const std::string& key) {
   std::vector<std::string> parts;
   std::size_t from = 0;
   for (;;) {
@@ -66,20 +24,16 @@ inline std::vector<std::string> split_path(const std::string& key) {
   }
 }
 
-inline bool all_digits(const std::string& s) {
+bool all_digits(const std::string& s) {
   return !s.empty() && s.size() <= 9 && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
 }
 
-/// The configuration's name -> value maps: a sweep may set a key they do not hold yet (the reader
-/// checks the name: Ipopt's options, the model's coordinates, the constraint terms).
-inline bool open_map(const std::string& path) {
+bool open_map(const std::string& path) {
   return path == "subject.effort_override" || path == "solver.ipopt_options" ||
          path == "constraints.term_truncation_tolerance" || path == "constraints.term_focus_margin";
 }
 
-/// The node a dotted path names in the configuration JSON; nullptr when a part is missing. `open_leaf`
-/// is set when only the last part is missing, under an open_map.
-inline const json* find_path(const json& root, const std::vector<std::string>& parts, bool* open_leaf = nullptr) {
+const json* find_path(const json& root, const std::vector<std::string>& parts, bool* open_leaf) {
   const json* node = &root;
   std::string walked;
   if (open_leaf) *open_leaf = false;
@@ -98,17 +52,14 @@ inline const json* find_path(const json& root, const std::vector<std::string>& p
   return node;
 }
 
-/// Sets the value at a dotted path (objects are merged into an object, as the overrides are).
-inline void set_path(json& root, const std::vector<std::string>& parts, const json& value) {
+void set_path(json& root, const std::vector<std::string>& parts, const json& value) {
   json* node = &root;
   for (const auto& p : parts) node = node->is_array() ? &(*node)[std::stoul(p)] : &(*node)[p];
   if (node->is_object() && value.is_object()) node->merge_patch(value);
   else *node = value;
 }
 
-/// A value as it appears in case names: integral numbers as integers, others in their shortest exact form, strings with
-/// every byte outside [A-Za-z0-9._-] as '_', array elements joined by '_'.
-inline std::string name_part(const json& v) {
+std::string name_part(const json& v) {
   if (v.is_number_integer()) return v.dump();
   if (v.is_number()) {
     const double x = v.get<double>();
@@ -147,8 +98,7 @@ inline std::string name_part(const json& v) {
   return v.dump();  // true, false, null
 }
 
-/// 64-bit FNV-1a, as 16 hex digits.
-inline std::string fnv1a_hex(const std::string& text) {
+std::string fnv1a_hex(const std::string& text) {
   std::uint64_t h = 1469598103934665603ull;
   for (const unsigned char c : text) h = (h ^ c) * 1099511628211ull;
   char buf[24];
@@ -156,9 +106,7 @@ inline std::string fnv1a_hex(const std::string& text) {
   return buf;
 }
 
-/// What a case's results depend on: its configuration without the thread count (an execution setting:
-/// a case solved with 1 or 4 threads is the same case) and the scenarios it runs.
-inline std::string config_hash(const Config& c, const std::vector<std::string>& scenarios) {
+std::string config_hash(const Config& c, const std::vector<std::string>& scenarios) {
   json j = config_to_json(c);
   j["solver"].erase("threads");
   std::string text = j.dump();
@@ -166,12 +114,10 @@ inline std::string config_hash(const Config& c, const std::vector<std::string>& 
   return fnv1a_hex(text);
 }
 
-/// A value in a form where values that mean the same are equal: numbers of equal value (0, -0.0 and 0.0;
-/// 1 and 1.0) print alike, recursively in arrays and objects.
-inline std::string canonical(const json& v) {
+std::string canonical(const json& v) {
   if (v.is_number()) {
-    if (v.is_number_integer()) return v.is_number_unsigned() ? std::to_string(v.get<std::uint64_t>())
-                                                             : std::to_string(v.get<std::int64_t>());
+    if (v.is_number_integer())
+      return v.is_number_unsigned() ? std::to_string(v.get<std::uint64_t>()) : std::to_string(v.get<std::int64_t>());
     const double x = v.get<double>();
     if (x == 0) return "0";
     if (x == std::floor(x) && std::abs(x) < 9.2e18) return std::to_string(static_cast<std::int64_t>(x));
@@ -192,10 +138,7 @@ inline std::string canonical(const json& v) {
   return v.dump();
 }
 
-/// An axis's values: a non-empty array, or {"from", "to", "step"} (to included; integers when from and
-/// step are integers, computed with checked 64-bit arithmetic). Two values that mean the same (0 and -0.0)
-/// are refused: they would solve one case twice.
-inline std::vector<json> axis_values(const json& a, const std::string& where, const std::string& source) {
+std::vector<json> axis_values(const json& a, const std::string& where, const std::string& source) {
   if (a.is_array()) {
     if (a.empty()) fail(source, where + " is empty: give at least one value");
     if (a.size() > kMaxCases) fail(source, where + " has " + std::to_string(a.size()) + " values (at most 100000)");
@@ -254,9 +197,7 @@ inline std::vector<json> axis_values(const json& a, const std::string& where, co
   return v;
 }
 
-/// Refuses two axes of which one sets a part of the other ("subject" and "subject.mass"; a "position"
-/// array and its element "position.2"): the later would silently override the earlier.
-inline void check_overlap(const std::vector<Axis>& axes, const std::string& source) {
+void check_overlap(const std::vector<Axis>& axes, const std::string& source) {
   for (std::size_t i = 0; i < axes.size(); ++i)
     for (std::size_t k = 0; k < axes.size(); ++k) {
       const std::string &a = axes[i].key, &b = axes[k].key;
@@ -266,9 +207,7 @@ inline void check_overlap(const std::vector<Axis>& axes, const std::string& sour
     }
 }
 
-/// The label of each axis in case names: the shortest dotted suffix of its key that is not a bare index
-/// and that no other axis shares.
-inline void set_labels(std::vector<Axis>& axes) {
+void set_labels(std::vector<Axis>& axes) {
   for (auto& a : axes) {
     const auto parts = split_path(a.key);
     for (std::size_t take = 1; take <= parts.size(); ++take) {
@@ -288,8 +227,7 @@ inline void set_labels(std::vector<Axis>& axes) {
   }
 }
 
-/// The passive-knee scenarios of `c` among `selected`, in the configuration's order.
-inline std::vector<std::string> passive_scenarios(const Config& c, const std::vector<std::string>& selected) {
+std::vector<std::string> passive_scenarios(const Config& c, const std::vector<std::string>& selected) {
   std::vector<std::string> names;
   for (const auto& sc : c.scenarios)
     if (sc.knee_torque && std::find(selected.begin(), selected.end(), sc.name) != selected.end())
@@ -297,9 +235,7 @@ inline std::vector<std::string> passive_scenarios(const Config& c, const std::ve
   return names;
 }
 
-/// \brief Reads a sweep file's text (`source` names it in errors; `folder` resolves a relative "base"
-/// path). Checks everything that does not need the cases themselves; throws std::invalid_argument.
-inline Spec spec_from_text(const std::string& text, const std::string& source, const std::filesystem::path& folder) {
+Spec spec_from_text(const std::string& text, const std::string& source, const std::filesystem::path& folder) {
   Spec s;
   s.source = source;
   const json j = parse_json_text(text, source);                                // strict: UTF-8, no key twice
@@ -410,13 +346,12 @@ inline Spec spec_from_text(const std::string& text, const std::string& source, c
   return s;
 }
 
-inline Spec load_spec(const std::string& path) {
+Spec load_spec(const std::string& path) {
   return spec_from_text(read_text_file(path, "sweep"), "sweep '" + Config::printable(path) + "'",
                         std::filesystem::path(path).parent_path());
 }
 
-/// Number of cases (the product or the common length); kMaxCases + 1 when above kMaxCases.
-inline std::size_t case_count(const Spec& s) {
+std::size_t case_count(const Spec& s) {
   if (s.axes.empty()) return 1;
   if (s.zip) return s.axes.front().values.size();
   std::size_t n = 1;
@@ -427,8 +362,7 @@ inline std::size_t case_count(const Spec& s) {
   return n;
 }
 
-/// The case's axis values: the product with the first axis slowest, or the i-th of every axis.
-inline std::vector<json> case_values(const Spec& s, std::size_t index) {
+std::vector<json> case_values(const Spec& s, std::size_t index) {
   std::vector<json> v(s.axes.size());
   for (std::size_t k = s.axes.size(); k-- > 0;) {
     const auto& vals = s.axes[k].values;
@@ -438,15 +372,14 @@ inline std::vector<json> case_values(const Spec& s, std::size_t index) {
   return v;
 }
 
-inline std::string case_name(const Spec& s, const std::vector<json>& values) {
+std::string case_name(const Spec& s, const std::vector<json>& values) {
   if (s.axes.empty()) return "base";
   std::string n;
   for (std::size_t k = 0; k < s.axes.size(); ++k) n += (k ? "__" : "") + s.axes[k].label + "-" + name_part(values[k]);
   return n;
 }
 
-/// The configuration of a case: the base with the case's values set (knee_torque: every passive scenario).
-inline json case_config_json(const Spec& s, const std::vector<json>& values) {
+json case_config_json(const Spec& s, const std::vector<json>& values) {
   json j = s.base;
   for (std::size_t k = 0; k < s.axes.size(); ++k) {
     if (s.axes[k].key == kKneeTorque) {
@@ -459,14 +392,13 @@ inline json case_config_json(const Spec& s, const std::vector<json>& values) {
   return j;
 }
 
-inline std::string describe_values(const Spec& s, const std::vector<json>& values) {
+std::string describe_values(const Spec& s, const std::vector<json>& values) {
   std::string d;
   for (std::size_t k = 0; k < s.axes.size(); ++k) d += (k ? ", " : "") + s.axes[k].key + " = " + values[k].dump();
   return d;
 }
 
-/// Case `i`'s index, values and name, without its configuration (build_case).
-inline Case case_at(const Spec& s, std::size_t i) {
+Case case_at(const Spec& s, std::size_t i) {
   Case c;
   c.index = i;
   c.values = case_values(s, i);
@@ -474,9 +406,7 @@ inline Case case_at(const Spec& s, std::size_t i) {
   return c;
 }
 
-/// \brief Every case's index, values and name, without its configuration (build_case). Throws
-/// std::invalid_argument for too many cases, a name too long or two cases of one name.
-inline std::vector<Case> case_names(const Spec& s, std::size_t max_cases, bool allow_more) {
+std::vector<Case> case_names(const Spec& s, std::size_t max_cases, bool allow_more) {
   const std::size_t n = case_count(s);
   if (n > kMaxCases) fail(s.source, "more than 100000 cases: split the sweep");
   if (n > max_cases && !allow_more)
@@ -499,9 +429,7 @@ inline std::vector<Case> case_names(const Spec& s, std::size_t max_cases, bool a
   return cases;
 }
 
-/// \brief The case's configuration, read and validated (Config::validate), and its hash; throws
-/// std::invalid_argument naming the case, its values and the reason.
-inline void build_case(const Spec& s, Case& c) {
+void build_case(const Spec& s, Case& c) {
   try {
     c.config = config_from_json(case_config_json(s, c.values));
   } catch (const std::exception& e) {
@@ -511,18 +439,13 @@ inline void build_case(const Spec& s, Case& c) {
   c.hash = config_hash(c.config, s.scenarios);
 }
 
-/// \brief Every case, each configuration read and validated (case_names, then build_case for each); more
-/// than `max_cases` cases is an error unless `allow_more` (never above kMaxCases).
-inline std::vector<Case> expand(const Spec& s, std::size_t max_cases, bool allow_more) {
+std::vector<Case> expand(const Spec& s, std::size_t max_cases, bool allow_more) {
   std::vector<Case> cases = case_names(s, max_cases, allow_more);
   for (auto& c : cases) build_case(s, c);
   return cases;
 }
 
-/// The sweep as written into its output folder (DIR/sweep.json): the base inline with the overrides
-/// applied and the axes as explicit values in their order (the order makes the case names), so each task
-/// reads exactly the sweep it was planned from.
-inline std::string resolved_text(const Spec& s) {
+std::string resolved_text(const Spec& s) {
   nlohmann::ordered_json axes = nlohmann::ordered_json::object();
   for (const auto& a : s.axes) axes[a.key] = a.values;
   nlohmann::ordered_json j;
@@ -534,25 +457,8 @@ inline std::string resolved_text(const Spec& s) {
   return j.dump(2) + "\n";
 }
 
-// ---- A case's folder and record ----
-
-inline std::string case_folder(const std::string& dir, const Case& c) { return dir + "/cases/" + c.name; }
-inline std::string record_path(const std::string& dir, const Case& c) { return case_folder(dir, c) + "/case.json"; }
-
-/// What a case's record says, when it has one (`exists`).
-struct Record {
-  bool exists = false;
-  bool readable = false;
-  std::string error;  ///< why it is not readable
-  json data;
-  std::string hash;
-  int exit_code = -1;
-};
-
-/// Throws std::invalid_argument unless `j` has `key` of the type `is` checks (or null when `null_ok`);
-/// absent keys pass unless `required`.
-inline void need_type(const json& j, const char* key, bool (json::*is)() const noexcept, const char* type,
-                      bool required, bool null_ok = false) {
+void need_type(const json& j, const char* key, bool (json::*is)() const noexcept, const char* type, bool required,
+               bool null_ok) {
   if (!j.contains(key)) {
     if (required) throw std::invalid_argument(std::string("no \"") + key + "\"");
     return;
@@ -562,9 +468,7 @@ inline void need_type(const json& j, const char* key, bool (json::*is)() const n
     throw std::invalid_argument(std::string("\"") + key + "\" must be " + type + ", not " + v.dump().substr(0, 40));
 }
 
-/// A case's record, its types checked: a record that is truncated, foreign or of the wrong types is
-/// unreadable (`error` says why) and the case runs again; nothing here throws.
-inline Record read_record(const std::string& dir, const Case& c) {
+Record read_record(const std::string& dir, const Case& c) {
   Record r;
   std::error_code ec;
   if (!std::filesystem::exists(record_path(dir, c), ec)) return r;
@@ -589,30 +493,27 @@ inline Record read_record(const std::string& dir, const Case& c) {
   return r;
 }
 
-/// Complete: its record has this configuration's hash and says the study ran (exit 0, or 1 when some
-/// scenario was not accepted), and its summary exists. With `rerun_failed`, 1 does not count.
-inline bool complete(const std::string& dir, const Case& c, bool rerun_failed = false) {
+bool complete(const std::string& dir, const Case& c, bool rerun_failed) {
   const Record r = read_record(dir, c);
   std::error_code ec;
   return r.readable && r.hash == c.hash && (r.exit_code == 0 || (r.exit_code == 1 && !rerun_failed)) &&
          std::filesystem::exists(case_folder(dir, c) + "/study_summary.json", ec);
 }
 
-inline std::string utc_now() {
+std::string utc_now() {
   const std::time_t t = std::time(nullptr);
   char buf[32];
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
   return buf;
 }
 
-inline json values_json(const Spec& s, const std::vector<json>& values) {
+json values_json(const Spec& s, const std::vector<json>& values) {
   json v = json::object();
   for (std::size_t k = 0; k < s.axes.size(); ++k) v[s.axes[k].key] = values[k];
   return v;
 }
 
-/// The accepted scenarios of a complete case's study summary, by name.
-inline std::set<std::string> accepted_scenarios(const std::string& dir, const Case& c) {
+std::set<std::string> accepted_scenarios(const std::string& dir, const Case& c) {
   std::set<std::string> ok;
   try {
     const json st = read_json_file(case_folder(dir, c) + "/study_summary.json", "study summary");
@@ -624,29 +525,19 @@ inline std::set<std::string> accepted_scenarios(const std::string& dir, const Ca
   return ok;
 }
 
-/// The scenario a warm start from another case applies to: the case's passive-knee scenario.
-inline std::string passive_scenario(const Spec& s, const Case& c) {
+std::string passive_scenario(const Spec& s, const Case& c) {
   const auto names = passive_scenarios(c.config, s.scenarios);
   return names.empty() ? std::string() : names.front();
 }
 
-/// The index of the knee_torque axis; axes.size() without one.
-inline std::size_t knee_axis(const Spec& s) {
+std::size_t knee_axis(const Spec& s) {
   for (std::size_t k = 0; k < s.axes.size(); ++k)
     if (s.axes[k].key == kKneeTorque) return k;
   return s.axes.size();
 }
 
-/// \brief The warm-start source of a case (docs/sweeps.md): the complete case nearest along the
-/// knee-torque axis with every other axis value equal and its passive scenario accepted (the higher
-/// torque on a tie, the study's continuation direction); -1 without one, without a knee-torque axis or
-/// when the case's solver.warm_start is false.
-/// `is_complete[i]` says which cases count (those complete when the sweep was planned); `pending[i]`
-/// adds cases that run before this one (`--chain`), taken without the acceptance check (made when this
-/// case starts).
-inline long warm_start_source(const Spec& s, const std::vector<Case>& cases, std::size_t i,
-                              const std::vector<bool>& is_complete, const std::string& dir,
-                              const std::vector<bool>* pending = nullptr) {
+long warm_start_source(const Spec& s, const std::vector<Case>& cases, std::size_t i,
+                       const std::vector<bool>& is_complete, const std::string& dir, const std::vector<bool>* pending) {
   const std::size_t kt = knee_axis(s);
   if (kt == s.axes.size() || !cases[i].config.warm_start) return -1;  // solver.warm_start false: from the guess
   const std::string passive = passive_scenario(s, cases[i]);
@@ -668,21 +559,8 @@ inline long warm_start_source(const Spec& s, const std::vector<Case>& cases, std
   return best;
 }
 
-/// One case to run: its index, its warm-start source (a case index, -1: none) and whether that source
-/// runs in this sweep too (`--chain`: this case waits for it, and starts from it if it is accepted).
-struct PlanEntry {
-  std::size_t index = 0;
-  long source = -1;
-  bool source_runs = false;
-};
-
-/// \brief The cases to run (those not `done`) and their warm starts, fixed now so that the results do not
-/// depend on the order in which parallel cases finish. Without `chain`, sources are complete cases only,
-/// in case order. With `chain` (and a knee_torque axis), each subject group runs by decreasing knee torque
-/// (the study's continuation) and a case may also start from a case of this run with a higher torque: it
-/// then waits for it (a linear chain per group: the nearest such case is always the next higher one).
-inline std::vector<PlanEntry> plan_cases(const Spec& s, const std::vector<Case>& cases, const std::vector<bool>& done,
-                                         const std::string& dir, bool chain) {
+std::vector<PlanEntry> plan_cases(const Spec& s, const std::vector<Case>& cases, const std::vector<bool>& done,
+                                  const std::string& dir, bool chain) {
   std::vector<std::size_t> order;
   for (const auto& c : cases)
     if (!done[c.index]) order.push_back(c.index);
@@ -717,4 +595,4 @@ inline std::vector<PlanEntry> plan_cases(const Spec& s, const std::vector<Case>&
 }
 
 }  // namespace sweep
-}  // namespace spt
+}  // namespace mcmotion::spt

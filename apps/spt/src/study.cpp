@@ -1,69 +1,15 @@
-#pragma once
-// Running the SPT study: one scenario (build, start point, Ipopt, fine-grid check, outputs) and the whole
-// list (end postures once, warm starts from the nearest solved knee torque, study summary). A scenario
-// that fails is reported in its result and the study goes on.
-#include <chrono>
-#include <cstdio>
-#include <filesystem>
-#include <functional>
-#include <mcmotion/nlp/ipopt_solver.hpp>
+// The definitions of <mcmotion/spt/study.hpp> (the SPT study's library; the contracts are in the header).
+#include <mcmotion/spt/study.hpp>
 
-#include "spt_scene.hpp"
+namespace mcmotion::spt {
 
-namespace spt {
-
-struct RunOptions {
-  std::string output = "results";
-  std::string initial;  ///< start every scenario from this solution file
-  /// Start these scenarios from these solution files (a sweep's neighbouring case, docs/sweeps.md); unlike
-  /// `initial`, a start that fails is solved again from the guess, and a file of another problem size is
-  /// ignored (the scenario then starts as without it).
-  std::map<std::string, std::string> initial_for;
-  int progress_every = 25;  ///< Ipopt iterations between progress lines
-  bool quiet = false;
-  bool write_files = true;  ///< false: nothing is written (no folder, scenario files or summaries)
-  /// Called at every Ipopt iteration with the scenario's name; returning false stops that solve.
-  std::function<bool(const std::string&, const mcmotion::nlp::IterationInfo&)> progress;
-  /// Asked before each scenario: true skips the remaining ones (status "cancelled").
-  std::function<bool()> cancelled;
-  /// Called after each scenario's solve (accepted or not) while its problem exists, before its files are
-  /// written: a caller's own measurements of the solution `sr.x`.
-  std::function<void(const Scenario&, const ScenarioProblem&, const mcmotion::nlp::SolveResult& sr,
-                     const ScenarioResult&)>
-      on_solution;
-};
-
-inline double seconds_since(std::chrono::steady_clock::time_point t0) {
+double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-/// The study's Ipopt settings (`solver` section) and interval-mode refinement (`constraints` section).
-inline const mcmotion::nlp::SolverOptions& solver_options(const Config& cfg) { return cfg.solver; }
-inline const mcmotion::nlp::RefineOptions& refine_options(const Config& cfg) { return cfg.refine; }
-
-/// An accepted scenario, for its neighbours' warm starts: the solution and its rows' names.
-struct Solved {
-  mcmotion::nlp::SolveResult result;
-  std::vector<std::string> row_keys;
-};
-
-/// Where a scenario starts: X and, for a warm start, the solution whose multipliers come along.
-struct StartPoint {
-  Eigen::VectorXd x;
-  std::string from;                                ///< a solution file or a scenario name; empty: the initial guess
-  std::optional<mcmotion::nlp::SolveResult> warm;  ///< multipliers carried to this problem's rows
-};
-
-/// The solution files of a run (--initial, a sweep's warm starts) by path, read and checked once (check_run).
-using StartFiles = std::map<std::string, SolutionFile>;
-
-/// The start: a given solution file (with its multipliers, if it has them), else the solved scenario with
-/// the nearest knee torque (healthy with healthy), else the initial guess. With `warm_start_multipliers`,
-/// the source's multipliers are carried row by row (the healthy case has knee torque-limit rows the
-/// passive cases do not).
-inline StartPoint choose_start(const Config& cfg, const Scenario& sc, const RunOptions& opt, ScenarioProblem& sp,
-                               const std::map<std::string, Solved>& solved, const std::vector<Scenario>& all,
-                               const StartFiles& files) {
+StartPoint choose_start(const Config& cfg, const Scenario& sc, const RunOptions& opt, ScenarioProblem& sp,
+                        const std::map<std::string, Solved>& solved, const std::vector<Scenario>& all,
+                        const StartFiles& files) {
   mcmotion::nlp::MotionProblem& p = *sp.problem;
   StartPoint start;
   const Solved* source = nullptr;
@@ -107,11 +53,8 @@ inline StartPoint choose_start(const Config& cfg, const Scenario& sc, const RunO
   return start;
 }
 
-/// Solves from the start; accepted when Ipopt succeeds (or the stall rule accepts) and the fine grid and
-/// the whole-motion certificate confirm it. A failed warm start is solved again from the initial guess
-/// (`retry_from_guess`) and the better outcome kept. Fills r (measurements, status) and returns the solve.
-inline mcmotion::nlp::SolveResult solve_with_retries(const Config& cfg, const Scenario& sc, const RunOptions& opt,
-                                                     ScenarioProblem& sp, const StartPoint& start, ScenarioResult& r) {
+mcmotion::nlp::SolveResult solve_with_retries(const Config& cfg, const Scenario& sc, const RunOptions& opt,
+                                              ScenarioProblem& sp, const StartPoint& start, ScenarioResult& r) {
   mcmotion::nlp::MotionProblem& p = *sp.problem;
   mcmotion::nlp::SolverOptions so = solver_options(cfg);
   const std::string tag = sc.name;
@@ -170,9 +113,7 @@ inline mcmotion::nlp::SolveResult solve_with_retries(const Config& cfg, const Sc
   return sr;
 }
 
-/// Runs one write; a failure is added to `errors` instead of stopping the writes after it (one file that
-/// cannot be written must not cost the others).
-inline void try_write(std::vector<std::string>& errors, const std::function<void()>& write) {
+void try_write(std::vector<std::string>& errors, const std::function<void()>& write) {
   try {
     write();
   } catch (const std::exception& e) {
@@ -180,11 +121,8 @@ inline void try_write(std::vector<std::string>& errors, const std::function<void
   }
 }
 
-/// The scenario's files in `folder`: trajectory and skeleton CSV, solution (with its multipliers), MuJoCo
-/// keyframes and summary;
-/// throws std::runtime_error naming every file that could not be written after trying them all.
-inline void write_scenario_files(const std::string& folder, const Scenario& sc, const ScenarioProblem& sp,
-                                 const mcmotion::nlp::SolveResult& sr, const ScenarioResult& r) {
+void write_scenario_files(const std::string& folder, const Scenario& sc, const ScenarioProblem& sp,
+                          const mcmotion::nlp::SolveResult& sr, const ScenarioResult& r) {
   const std::string base = folder + "/" + sc.name;
   std::vector<std::string> errors;
   try_write(errors, [&] { mcmotion::io::write_file_atomically(base + "_trajectory.csv", trajectory_csv(sp, sr.x)); });
@@ -202,10 +140,9 @@ inline void write_scenario_files(const std::string& folder, const Scenario& sc, 
   throw std::runtime_error(all);
 }
 
-/// Solves one scenario; every failure ends up in the result (status), never as an exception.
-inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const RunOptions& opt,
-                                   const EndPostures* ends, std::map<std::string, Solved>& solved,
-                                   const std::vector<Scenario>& all, const StartFiles& files = {}) {
+ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const RunOptions& opt, const EndPostures* ends,
+                            std::map<std::string, Solved>& solved, const std::vector<Scenario>& all,
+                            const StartFiles& files) {
   ScenarioResult r;
   r.name = sc.name;
   r.knee_torque = sc.knee_torque;
@@ -237,7 +174,7 @@ inline ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const 
   return r;
 }
 
-inline void print_table(const std::vector<ScenarioResult>& rs) {
+void print_table(const std::vector<ScenarioResult>& rs) {
   std::printf("\n%-5s %8s %7s %21s %21s %9s %9s %9s %11s %11s %6s %7s  %s\n", "scen", "knee Nm", "T_f s",
               "leading hand N (%BW)", "trailing hand N (%BW)", "c_torque", "c_jerk", "c_time", "max viol", "whole mot.",
               "iter", "time s", "status");
@@ -263,10 +200,7 @@ inline void print_table(const std::vector<ScenarioResult>& rs) {
   }
 }
 
-/// \brief Every check a configuration needs before anything runs or is written: its own ranges
-/// (Config::validate), the subject's model (an effort_override of an unknown coordinate) and the Ipopt
-/// options (names, types, ranges). Throws std::invalid_argument naming the key.
-inline void check_config(const Config& c) {
+void check_config(const Config& c) {
   c.validate();
   try {
     static_cast<void>(build_human(c));
@@ -280,9 +214,7 @@ inline void check_config(const Config& c) {
   }
 }
 
-/// \brief check_config with the errors named after `source` (e.g. "spt config 'file.json'") instead of
-/// "spt config".
-inline void check_config(const Config& c, const std::string& source) {
+void check_config(const Config& c, const std::string& source) {
   try {
     check_config(c);
   } catch (const std::invalid_argument& e) {
@@ -293,12 +225,7 @@ inline void check_config(const Config& c, const std::string& source) {
   }
 }
 
-/// \brief Every check of the run's inputs, before anything is written: the configuration (check_config),
-/// the scenarios chosen, the output folder (a folder or nothing yet) and the solution files (--initial and
-/// the sweep's starts: read_solution_file; --initial also sized against the problem, its duration within
-/// its bounds). Throws std::invalid_argument.
-/// \return the solution files, read once (run_study starts from them)
-inline StartFiles check_run(const Config& cfg, const std::vector<Scenario>& scenarios, const RunOptions& opt) {
+StartFiles check_run(const Config& cfg, const std::vector<Scenario>& scenarios, const RunOptions& opt) {
   check_config(cfg);
   if (scenarios.empty()) throw std::invalid_argument("no scenario to run");
   for (const auto& s : scenarios)
@@ -330,14 +257,8 @@ inline StartFiles check_run(const Config& cfg, const std::vector<Scenario>& scen
   return files;
 }
 
-/// Runs `scenarios` (in order) and writes the study summary; returns the results. Bad input throws
-/// std::invalid_argument before anything is written (check_run), and so does an output folder that
-/// another study is writing into (its .study.lock is held); a folder or configuration record that
-/// cannot be written throws std::runtime_error before any solve; a scenario's outputs that cannot be
-/// written are in its status; the study summaries that cannot be written are in `write_errors` (without
-/// it, the first such failure throws after both were tried).
-inline std::vector<ScenarioResult> run_study(const Config& cfg, const std::vector<Scenario>& scenarios,
-                                             const RunOptions& opt, std::vector<std::string>* write_errors = nullptr) {
+std::vector<ScenarioResult> run_study(const Config& cfg, const std::vector<Scenario>& scenarios, const RunOptions& opt,
+                                      std::vector<std::string>* write_errors) {
   const StartFiles files = check_run(cfg, scenarios, opt);
   std::optional<FileLock> lock;  // one study at a time in a folder: two would mix their files
   if (opt.write_files) {
@@ -412,4 +333,4 @@ inline std::vector<ScenarioResult> run_study(const Config& cfg, const std::vecto
   return results;
 }
 
-}  // namespace spt
+}  // namespace mcmotion::spt

@@ -1,16 +1,10 @@
-#pragma once
-// The merged summary of a sweep (DIR/sweep_summary.json and .csv): one entry per case and scenario,
-// from whatever cases have finished; the others are listed with their status (missing, stale, error).
-#include <iomanip>
-#include <sstream>
+// The definitions of <mcmotion/spt/sweep_summary.hpp> (the SPT study's library; the contracts are in the header).
+#include <mcmotion/spt/sweep_summary.hpp>
 
-#include "spt_sweep.hpp"
-
-namespace spt {
+namespace mcmotion::spt {
 namespace sweep {
 
-/// The scenario summary fields copied into each entry (spt_outputs.hpp result_json), in CSV order.
-inline const std::vector<std::string>& summary_fields() {
+const std::vector<std::string>& summary_fields() {
   static const std::vector<std::string> f = {"knee_torque",
                                              "peak_force_leading_hand",
                                              "peak_force_trailing_hand",
@@ -29,12 +23,7 @@ inline const std::vector<std::string>& summary_fields() {
   return f;
 }
 
-/// The state of a case whose lock another process holds (exit 4 of `--case`, the merge's status).
-inline const std::string kRunningElsewhere = "running in another process";
-
-/// Why a case has no results: "missing", kRunningElsewhere, "stale (…)" or "error: …"; empty when its
-/// results count.
-inline std::string case_state(const std::string& dir, const Case& c, const Record& r) {
+std::string case_state(const std::string& dir, const Case& c, const Record& r) {
   if (!r.exists) {
     std::error_code ec;
     if (std::filesystem::exists(case_folder(dir, c) + "/.lock", ec)) {
@@ -53,13 +42,12 @@ inline std::string case_state(const std::string& dir, const Case& c, const Recor
   return {};
 }
 
-/// The entry of scenario `sc` in a case's study summary, its types checked (null: no entry). Throws
-/// std::invalid_argument naming the field of a malformed summary.
-inline json scenario_entry(const json& study, const std::string& sc) {
+json scenario_entry(const json& study, const std::string& sc) {
   if (!study.is_object()) throw std::invalid_argument("not a JSON object");
   need_type(study, "scenarios", &json::is_array, "an array", true);
   for (const auto& r : study.at("scenarios")) {
-    if (!r.is_object()) throw std::invalid_argument("\"scenarios\" holds " + r.dump().substr(0, 40) + ", not an object");
+    if (!r.is_object())
+      throw std::invalid_argument("\"scenarios\" holds " + r.dump().substr(0, 40) + ", not an object");
     need_type(r, "name", &json::is_string, "a string", true);
     if (r.at("name").get<std::string>() != sc) continue;
     need_type(r, "status", &json::is_string, "a string", false);
@@ -76,9 +64,7 @@ inline json scenario_entry(const json& study, const std::string& sc) {
   return nullptr;
 }
 
-/// \brief The summary of every case and scenario of the sweep in `dir`. A case whose record or study
-/// summary is unreadable (truncated, wrong types) is reported as an error, and the merge goes on.
-inline json summary_json(const Spec& s, const std::vector<Case>& cases, const std::string& dir) {
+json summary_json(const Spec& s, const std::vector<Case>& cases, const std::string& dir) {
   json entries = json::array();
   std::size_t complete_cases = 0, missing = 0, failed = 0, accepted = 0;
   for (const auto& c : cases) {
@@ -105,8 +91,8 @@ inline json summary_json(const Spec& s, const std::vector<Case>& cases, const st
         e["status"] = f.value("status", std::string());
         e["success"] = f.value("success", false);
         for (const auto& k : summary_fields()) e[k] = f.contains(k) ? f.at(k) : json(nullptr);
-        e["whole_motion_excess"] = f.contains("whole_motion") ? f.at("whole_motion").value("max_excess", json())
-                                                              : json(nullptr);
+        e["whole_motion_excess"] =
+            f.contains("whole_motion") ? f.at("whole_motion").value("max_excess", json()) : json(nullptr);
       } else {
         e["status"] = state.empty() ? "error: no result for this scenario" : state;
         e["success"] = false;
@@ -132,7 +118,7 @@ inline json summary_json(const Spec& s, const std::vector<Case>& cases, const st
           {"cases", entries}};
 }
 
-inline std::string csv_value(const json& v) {
+std::string csv_value(const json& v) {
   if (v.is_null()) return "";
   if (v.is_string()) return csv_quoted(v.get<std::string>());
   if (v.is_boolean()) return csv_quoted(v.get<bool>() ? "true" : "false");
@@ -145,8 +131,7 @@ inline std::string csv_value(const json& v) {
   return csv_quoted(v.dump());  // arrays and objects as JSON
 }
 
-/// The summary as CSV, every field quoted (RFC 4180): name, scenario, one column per axis (values.<key>), status, success, then summary_fields().
-inline std::string summary_csv(const Spec& s, const json& summary) {
+std::string summary_csv(const Spec& s, const json& summary) {
   std::ostringstream os;
   std::vector<std::string> header = {"name", "scenario"};
   for (const auto& a : s.axes) header.push_back("values." + a.key);  // as in the JSON entries
@@ -166,4 +151,4 @@ inline std::string summary_csv(const Spec& s, const json& summary) {
 }
 
 }  // namespace sweep
-}  // namespace spt
+}  // namespace mcmotion::spt

@@ -2,7 +2,7 @@
 """Writes RESULTS_DIR/index.html: the interactive 3D viewer of an SPT results folder (docs/viewer.md).
 
 The page is one self-contained file: three.js (Debian libjs-three r111, or --three DIR), the viewer code
-(examples/spt/viewer) and the motions are inlined, so it opens from file:// with no network. It reads
+(apps/spt/viewer) and the motions are inlined, so it opens from file:// with no network. It reads
 from the folder: study_summary.json, viewer_scene.json (both written by mcmotion-spt) and, per scenario,
 <Sc>_skeleton.csv (positions) and <Sc>_trajectory.csv (point forces); a scenario without them (a failed
 solve) is listed in the table but cannot be played.

@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "spt_config.hpp"
-#include "spt_sweep_run.hpp"
+#include <mcmotion/spt/config.hpp>
+#include <mcmotion/spt/sweep_run.hpp>
 
-namespace spt {
+namespace mcmotion::spt {
 namespace sweep {
 
 struct Hooks {
@@ -51,4 +51,4 @@ void add_commands(CLI::App& app, Command& cmd);
 int run_command(const Command& cmd, const Hooks& hooks);
 
 }  // namespace sweep
-}  // namespace spt
+}  // namespace mcmotion::spt

@@ -7,7 +7,7 @@
 
 #include <unistd.h>
 
-namespace spt {
+namespace mcmotion::spt {
 namespace sweep {
 
 void add_commands(CLI::App& app, Command& cmd) {
@@ -210,7 +210,8 @@ int run_task(const Command& cmd, const Hooks& hooks, const Spec& spec) {
     } else if (cmd.warm_from) {
       if (*cmd.warm_from != "-") {
         const auto names = case_names(spec, kMaxCases, true);
-        const auto it = std::find_if(names.begin(), names.end(), [&](const Case& c) { return c.name == *cmd.warm_from; });
+        const auto it =
+            std::find_if(names.begin(), names.end(), [&](const Case& c) { return c.name == *cmd.warm_from; });
         if (it == names.end())
           throw std::invalid_argument("--warm-from: no case '" + Config::printable(*cmd.warm_from) + "' in the sweep");
         source = make(it->index);
@@ -340,4 +341,4 @@ int run_command(const Command& cmd, const Hooks& hooks) {
 }
 
 }  // namespace sweep
-}  // namespace spt
+}  // namespace mcmotion::spt

@@ -13,20 +13,12 @@
 #include <stdexcept>
 #include <string>
 
-namespace spt {
+namespace mcmotion::spt {
 
 /// A CSV field in quotes, inner quotes doubled (RFC 4180).
-inline std::string csv_quoted(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
+std::string csv_quoted(const std::string& s);
 
-inline void write_json(const std::string& path, const nlohmann::json& j) {
-  // Invalid UTF-8 in a string (a file name given on the command line) becomes U+FFFD instead of making
-  // dump() throw, which once lost every summary of the study.
-  mcmotion::io::write_file_atomically(path, j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
-}
+void write_json(const std::string& path, const nlohmann::json& j);
 
 /// An exclusive lock on a file (flock, released when the descriptor closes, also when the process dies).
 class FileLock {
@@ -51,4 +43,4 @@ class FileLock {
   int fd_ = -1;
 };
 
-}  // namespace spt
+}  // namespace mcmotion::spt

@@ -1,34 +1,17 @@
-#pragma once
-// Running a sweep's cases (docs/sweeps.md): locks, child processes (`--jobs`, one `--case I` process per
-// case), the Slurm array and merge job (`--slurm`), and the merge (summary, CSV, figures). POSIX only.
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/file.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
-#include <unistd.h>
+// The definitions of <mcmotion/spt/sweep_run.hpp> (the SPT study's library; the contracts are in the header).
+#include <mcmotion/spt/sweep_run.hpp>
 
-#include <chrono>
-#include <csignal>
-#include <cstdlib>
-
-#include "spt_sweep_summary.hpp"
-
-extern char** environ;
-
-namespace spt {
+namespace mcmotion::spt {
 namespace sweep {
 
-/// This program's own file (what children and Slurm tasks run).
-inline std::string self_executable() {
+std::string self_executable() {
   std::error_code ec;
   const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (ec) throw std::runtime_error("cannot find this program's file (/proc/self/exe): " + ec.message());
   return p.string();
 }
 
-/// The full path of `program` on the PATH; empty when it is not there.
-inline std::string find_on_path(const std::string& program) {
+std::string find_on_path(const std::string& program) {
   const char* path = std::getenv("PATH");
   if (!path) return {};
   std::string all = path;
@@ -43,19 +26,13 @@ inline std::string find_on_path(const std::string& program) {
   }
 }
 
-inline std::string shell_quote(const std::string& s) {
+std::string shell_quote(const std::string& s) {
   std::string out = "'";
   for (const char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return out + "'";
 }
 
-/// The environment variable that tells a `--case` process the pid of the sweep runner that started it:
-/// the case then asks for SIGTERM when that parent dies (kill -9 of the runner stops its cases too).
-inline const char* kParentVariable = "MCMOTION_SWEEP_PARENT";
-
-/// \brief In a `--case` process started by run_local: SIGTERM when the runner dies (prctl
-/// PR_SET_PDEATHSIG). Returns false when the runner is already gone (the case must not start).
-inline bool follow_parent() {
+bool follow_parent() {
   const char* v = std::getenv(kParentVariable);
   if (!v) return true;
   const long parent = std::strtol(v, nullptr, 10);
@@ -64,9 +41,7 @@ inline bool follow_parent() {
   return ::getppid() == static_cast<pid_t>(parent);  // it died before prctl: no signal will come
 }
 
-/// Starts `args` with stdout and stderr into `log` (truncated), its environment this process's plus
-/// kParentVariable; returns the child's pid.
-inline pid_t spawn_logged(const std::vector<std::string>& args, const std::string& log) {
+pid_t spawn_logged(const std::vector<std::string>& args, const std::string& log) {
   std::vector<char*> argv;
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
@@ -89,8 +64,7 @@ inline pid_t spawn_logged(const std::vector<std::string>& args, const std::strin
   return pid;
 }
 
-/// Runs a command through the shell and returns its standard output and exit status (stderr passes).
-inline std::pair<std::string, int> run_capture(const std::vector<std::string>& args) {
+std::pair<std::string, int> run_capture(const std::vector<std::string>& args) {
   std::string cmd;
   for (const auto& a : args) cmd += (cmd.empty() ? "" : " ") + shell_quote(a);
   FILE* p = ::popen(cmd.c_str(), "r");
@@ -102,7 +76,7 @@ inline std::pair<std::string, int> run_capture(const std::vector<std::string>& a
   return {out, WIFEXITED(st) ? WEXITSTATUS(st) : 128 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0)};
 }
 
-inline std::string clock_text(double seconds) {
+std::string clock_text(double seconds) {
   const long s = std::lround(std::max(0.0, seconds));
   char buf[32];
   if (s >= 3600) std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", s / 3600, s / 60 % 60, s % 60);
@@ -110,11 +84,7 @@ inline std::string clock_text(double seconds) {
   return buf;
 }
 
-/// The `--warm-from-case` argument of a planned case: its source's index, or -1.
-inline std::string warm_from_arg(const PlanEntry& e) { return std::to_string(e.source); }
-
-/// What a child's exit code means for its case.
-inline std::string outcome(int code) {
+std::string outcome(int code) {
   switch (code) {
     case 0:
       return "every scenario accepted";
@@ -133,20 +103,8 @@ inline std::string outcome(int code) {
   }
 }
 
-namespace detail {
-inline volatile std::sig_atomic_t g_stop = 0;
-inline void on_stop_signal(int) { g_stop = 1; }
-}  // namespace detail
-
-/// \brief Runs the planned cases, `jobs` at a time, each as `self sweep SWEEP -o DIR --case I --warm-from-case J
-/// --threads T` with its output in DIR/logs/<case>.log, a case whose source runs too (`--chain`) after
-/// that source ended; prints a progress line with an ETA after each.
-/// SIGINT/SIGTERM stop the children (SIGTERM: they end their solve and write no record, so their cases
-/// stay missing); so does this process's death, even by kill -9 (follow_parent). Returns the number of
-/// cases that did not end with exit 0, 1 or 4 (running in another process: not a failure); -1 when
-/// interrupted.
-inline long run_local(const std::vector<Case>& cases, const std::vector<PlanEntry>& plan, const std::string& dir,
-                      int jobs, int threads, bool quiet) {
+long run_local(const std::vector<Case>& cases, const std::vector<PlanEntry>& plan, const std::string& dir, int jobs,
+               int threads, bool quiet) {
   const std::string self = self_executable(), sweep_file = dir + "/sweep.json";
   std::filesystem::create_directories(dir + "/logs");
   struct sigaction sa {
@@ -212,10 +170,11 @@ inline long run_local(const std::vector<Case>& cases, const std::vector<PlanEntr
     if (!quiet) {
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double eta = busy / done * static_cast<double>(plan.size() - done) / std::max(1, jobs);
-      std::printf("[%zu/%zu] %s: %s (%.1f s)  |  %ld not accepted, %ld failed, %ld elsewhere, %zu running  |  %s "
-                  "elapsed, ETA %s\n",
-                  done, plan.size(), c.name.c_str(), outcome(code).c_str(), took, not_accepted, bad, elsewhere,
-                  running.size(), clock_text(elapsed).c_str(), done < plan.size() ? clock_text(eta).c_str() : "0:00");
+      std::printf(
+          "[%zu/%zu] %s: %s (%.1f s)  |  %ld not accepted, %ld failed, %ld elsewhere, %zu running  |  %s "
+          "elapsed, ETA %s\n",
+          done, plan.size(), c.name.c_str(), outcome(code).c_str(), took, not_accepted, bad, elsewhere, running.size(),
+          clock_text(elapsed).c_str(), done < plan.size() ? clock_text(eta).c_str() : "0:00");
       std::fflush(stdout);
     }
   }
@@ -229,16 +188,7 @@ inline long run_local(const std::vector<Case>& cases, const std::vector<PlanEntr
   return detail::g_stop ? -1 : bad;
 }
 
-/// Slurm settings of `--slurm` (sbatch options; empty: Slurm's defaults).
-struct SlurmOptions {
-  std::string partition, time, mem, job_name = "mcmotion-sweep";
-  int max_parallel = 0;  ///< the array's %M (0: no limit)
-  std::vector<std::string> extra;
-};
-
-/// Checks `--slurm` before anything is written: sbatch on the PATH and options that sbatch can take as
-/// one argument each. Returns sbatch's path.
-inline std::string check_slurm(const SlurmOptions& o) {
+std::string check_slurm(const SlurmOptions& o) {
   const std::string sbatch = find_on_path("sbatch");
   if (sbatch.empty()) throw std::invalid_argument("--slurm: no 'sbatch' on the PATH (is this a Slurm login node?)");
   auto plain = [](const std::string& v, const std::string& what) {
@@ -258,16 +208,13 @@ inline std::string check_slurm(const SlurmOptions& o) {
   return sbatch;
 }
 
-/// A folder as the literal part of an sbatch filename pattern: '%' doubled (sbatch expands %A, %j, ...).
-/// A backslash would turn the pattern's expansion off altogether: check_slurm_folder refuses it.
-inline std::string slurm_pattern_literal(const std::string& s) {
+std::string slurm_pattern_literal(const std::string& s) {
   std::string out;
   for (const char c : s) out += c == '%' ? std::string("%%") : std::string(1, c);
   return out;
 }
 
-/// The sweep folder of `--slurm`, checked before anything is written: sbatch takes it in --output.
-inline void check_slurm_folder(const std::string& folder) {
+void check_slurm_folder(const std::string& folder) {
   const std::string dir = std::filesystem::absolute(folder).lexically_normal().string();
   if (dir.find('\\') != std::string::npos)
     throw std::invalid_argument("--slurm: the sweep folder '" + Config::printable(dir) +
@@ -276,13 +223,7 @@ inline void check_slurm_folder(const std::string& folder) {
     throw std::invalid_argument("--slurm: the sweep folder '" + Config::printable(dir) + "' has a control character");
 }
 
-struct Submitted {
-  std::string array_job, merge_job;
-  std::size_t tasks = 0;
-};
-
-/// The job id `sbatch --parsable` printed ("123" or "123;cluster").
-inline std::string job_id(const std::string& out) {
+std::string job_id(const std::string& out) {
   std::string id;
   for (const char c : out) {
     if (c >= '0' && c <= '9') id += c;
@@ -291,9 +232,7 @@ inline std::string job_id(const std::string& out) {
   return id;
 }
 
-/// The planned cases as array tasks: one case each, or with `--chain` one chain each (a case and the cases
-/// that wait for it, in order).
-inline std::vector<std::vector<const PlanEntry*>> array_tasks(const std::vector<PlanEntry>& plan) {
+std::vector<std::vector<const PlanEntry*>> array_tasks(const std::vector<PlanEntry>& plan) {
   std::vector<std::vector<const PlanEntry*>> tasks;
   std::map<long, std::size_t> task_of;  // case index -> its task
   for (const auto& e : plan) {
@@ -306,12 +245,9 @@ inline std::vector<std::vector<const PlanEntry*>> array_tasks(const std::vector<
   return tasks;
 }
 
-/// \brief Writes DIR/slurm/{sweep_array.sh, sweep_merge.sh}, submits the array (one task per entry of
-/// array_tasks: a case, or a chain of cases run in order) and the merge job after it (afterany), records
-/// both in DIR/slurm/jobs.json. Throws std::runtime_error when sbatch refuses (its message is on stderr).
-inline Submitted submit_slurm(const std::string& sbatch, const std::vector<Case>& cases,
-                              const std::vector<PlanEntry>& plan, const std::string& folder, int threads,
-                              const SlurmOptions& o, bool figures, const std::string& heatmap) {
+Submitted submit_slurm(const std::string& sbatch, const std::vector<Case>& cases, const std::vector<PlanEntry>& plan,
+                       const std::string& folder, int threads, const SlurmOptions& o, bool figures,
+                       const std::string& heatmap) {
   const std::string self = self_executable();
   // The tasks run elsewhere, perhaps in another folder: every path in the scripts is absolute.
   const std::string dir = std::filesystem::absolute(folder).lexically_normal().string();
@@ -378,8 +314,7 @@ inline Submitted submit_slurm(const std::string& sbatch, const std::vector<Case>
   return s;
 }
 
-/// `--heatmap A,B`: two axis keys of the sweep (empty: plot_sweep.py chooses).
-inline void check_heatmap(const Spec& s, const std::string& heatmap) {
+void check_heatmap(const Spec& s, const std::string& heatmap) {
   if (heatmap.empty()) return;
   const auto comma = heatmap.find(',');
   const std::string a = heatmap.substr(0, comma), b = comma == std::string::npos ? "" : heatmap.substr(comma + 1);
@@ -389,8 +324,7 @@ inline void check_heatmap(const Spec& s, const std::string& heatmap) {
                                   "' is not an axis of the sweep (give two axis keys: A,B)");
 }
 
-/// The figure script: next to this program (build tree) or in ../share/mcmotion (installed).
-inline std::string plot_script() {
+std::string plot_script() {
   const std::filesystem::path exe_dir = std::filesystem::path(self_executable()).parent_path();
   for (const auto& p : {exe_dir / "plot_sweep.py", exe_dir / ".." / "share" / "mcmotion" / "plot_sweep.py"}) {
     std::error_code ec;
@@ -399,10 +333,8 @@ inline std::string plot_script() {
   return {};
 }
 
-/// \brief Writes DIR/sweep_summary.json and .csv (under DIR/.merge.lock: one merge at a time) and, with
-/// `figures`, runs plot_sweep.py. Returns the summary; `errors` gets what could not be written or drawn.
-inline json merge(const Spec& s, const std::vector<Case>& cases, const std::string& dir, bool figures,
-                  const std::string& heatmap, std::vector<std::string>& errors) {
+json merge(const Spec& s, const std::vector<Case>& cases, const std::string& dir, bool figures,
+           const std::string& heatmap, std::vector<std::string>& errors) {
   json summary;
   {
     FileLock lock(dir + "/.merge.lock", true);
@@ -432,4 +364,4 @@ inline json merge(const Spec& s, const std::vector<Case>& cases, const std::stri
 }
 
 }  // namespace sweep
-}  // namespace spt
+}  // namespace mcmotion::spt

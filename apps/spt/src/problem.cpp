@@ -1,27 +1,14 @@
-#pragma once
-// One SPT scenario as a motion problem (paper §IV): the human model of the subject, both feet (four sole
-// corners each) and both palms held on their Table IV-A placements during the lift phase, the back
-// frame on the initial seat at t = 0 and on the final seat at t = T_f (rest to rest), knees passive at a
-// constant torque (Sc2–Sc7) or actuated (Sc1). End postures come from the static posture solver; the
-// initial guess from postures along a lifted path of the back frame, fitted by the spline.
-#include <memory>
-#include <tuple>
+// The definitions of <mcmotion/spt/problem.hpp> (the SPT study's library; the contracts are in the header).
+#include <mcmotion/spt/problem.hpp>
 
-#include <mcmotion/mcmotion.hpp>
-#include <mcmotion/nlp/paper_terms.hpp>
-#include <mcmotion/nlp/posture.hpp>
-#include <mcmotion/trajectory/fit.hpp>
+namespace mcmotion::spt {
 
-#include "spt_config.hpp"
-
-namespace spt {
-
-inline mcmotion::SE3 placement_se3(const Placement& p) {
+mcmotion::SE3 placement_se3(const Placement& p) {
   return mcmotion::SE3(
       mcmotion::rotation_about_axis(Eigen::Vector3d(Eigen::Vector3d::UnitZ()), p.yaw_deg * M_PI / 180.0), p.position);
 }
 
-inline mcmotion::human::HumanModel build_human(const Config& c) {
+mcmotion::human::HumanModel build_human(const Config& c) {
   mcmotion::human::Subject s;
   s.mass = c.mass;
   s.height = c.height;
@@ -32,16 +19,12 @@ inline mcmotion::human::HumanModel build_human(const Config& c) {
   return mcmotion::human::build_model(s, o);
 }
 
-/// Names of the contacts, in the order of the problem (also the order of β).
-inline const std::vector<std::string>& contact_names() {
+const std::vector<std::string>& contact_names() {
   static const std::vector<std::string> n = {"right_foot", "left_foot", "right_hand", "left_hand"};
   return n;
 }
 
-/// Feet: the four sole corners; hands: the four palm-patch corners or one point at the palm centre
-/// (`hand_points`). Palms face down on the handles: the handle pushes up along the palm's z axis; with
-/// `hand_grip` = "handle" the hand may turn about the handle (the palm's y axis).
-inline std::vector<mcmotion::Contact> build_contacts(const mcmotion::human::HumanModel& h, const Config& c) {
+std::vector<mcmotion::Contact> build_contacts(const mcmotion::human::HumanModel& h, const Config& c) {
   using namespace mcmotion;
   std::vector<Contact> out;
   for (const auto& [side, where] : {std::pair<std::string, Placement>{"r_", c.right_foot}, {"l_", c.left_foot}})
@@ -59,13 +42,11 @@ inline std::vector<mcmotion::Contact> build_contacts(const mcmotion::human::Huma
   return out;
 }
 
-/// The back ("seat") frame on a placement, as a posture target (full orientation: the pelvis level).
-inline mcmotion::Contact back_target(const mcmotion::Model& m, const std::string& name, const mcmotion::SE3& where) {
+mcmotion::Contact back_target(const mcmotion::Model& m, const std::string& name, const mcmotion::SE3& where) {
   return mcmotion::make_contact(m, name, "seat", {mcmotion::ContactPoint{}}, where, mcmotion::OrientationMatch::Yaw);
 }
 
-/// The sitting posture moved rigidly so that the back frame lands on `where` (the posture solver's start).
-inline Eigen::VectorXd sitting_on(const mcmotion::human::HumanModel& h, const mcmotion::SE3& where) {
+Eigen::VectorXd sitting_on(const mcmotion::human::HumanModel& h, const mcmotion::SE3& where) {
   using namespace mcmotion;
   Eigen::VectorXd q = h.sitting;
   const double yaw = std::atan2(where.rotation(1, 0), where.rotation(0, 0));
@@ -78,9 +59,7 @@ inline Eigen::VectorXd sitting_on(const mcmotion::human::HumanModel& h, const mc
   return q;
 }
 
-/// Arms set for palms down on handles beside the hips (upper arm down, elbow slightly bent, forearm
-/// pronated, wrist extended): the posture solver's reference, so it picks this branch of the arm IK.
-inline Eigen::VectorXd hands_on_handles(const mcmotion::human::HumanModel& h, Eigen::VectorXd q) {
+Eigen::VectorXd hands_on_handles(const mcmotion::human::HumanModel& h, Eigen::VectorXd q) {
   for (const std::string s : {"l_", "r_"}) {
     q[h.model.idx_v(s + "shoulder_abduction")] = 0.2;
     q[h.model.idx_v(s + "elbow")] = 0.5;
@@ -90,18 +69,8 @@ inline Eigen::VectorXd hands_on_handles(const mcmotion::human::HumanModel& h, Ei
   return q;
 }
 
-struct EndPostures {
-  Eigen::VectorXd start, end;
-  double back_shift = 0.0;  ///< m, how far behind the Table IV-A point the back sits (see solve_end_postures)
-};
-
-/// Static postures with hands and feet on their placements and the back on each seat, within the joint
-/// ranges: the initial guess's end postures (the optimizer moves them). A seat is a surface: the back sits
-/// `back_shift_guess` behind the configured back points (world −x), or at the nearest multiple of 5 mm
-/// within [0, seat_depth] where both postures are reachable; the shift is reported. The final posture
-/// starts from the mirror image of the initial one (Table IV-A is symmetric).
-inline EndPostures solve_end_postures(const mcmotion::human::HumanModel& h,
-                                      const std::vector<mcmotion::Contact>& contacts, const Config& c) {
+EndPostures solve_end_postures(const mcmotion::human::HumanModel& h, const std::vector<mcmotion::Contact>& contacts,
+                               const Config& c) {
   using namespace mcmotion;
   auto solve_on = [&](const SE3& seat, const Eigen::VectorXd* q0, const char* which) {
     std::vector<Contact> targets = contacts;
@@ -136,20 +105,7 @@ inline EndPostures solve_end_postures(const mcmotion::human::HumanModel& h,
                            std::to_string(c.seat_depth) + " m behind the configured seat point (" + last + ")");
 }
 
-/// Everything one scenario needs; the problem refers to `human.model`, so this is not copyable.
-struct ScenarioProblem {
-  mcmotion::human::HumanModel human;
-  std::vector<mcmotion::Contact> contacts;
-  EndPostures ends;
-  std::unique_ptr<mcmotion::nlp::MotionProblem> problem;
-  ScenarioProblem() = default;
-  ScenarioProblem(const ScenarioProblem&) = delete;
-  ScenarioProblem& operator=(const ScenarioProblem&) = delete;
-};
-
-/// Builds the scenario's problem. `ends` may be passed in (they do not depend on the knee torque).
-inline std::unique_ptr<ScenarioProblem> build_scenario(const Config& c, const Scenario& sc,
-                                                       const EndPostures* ends = nullptr) {
+std::unique_ptr<ScenarioProblem> build_scenario(const Config& c, const Scenario& sc, const EndPostures* ends) {
   auto out = std::make_unique<ScenarioProblem>();
   out->human = build_human(c);
   const mcmotion::Model& m = out->human.model;
@@ -190,10 +146,7 @@ inline std::unique_ptr<ScenarioProblem> build_scenario(const Config& c, const Sc
   return out;
 }
 
-/// Initial guess: postures with hands and feet on their placements along a path of the back frame from
-/// the initial to the final seat (straight line lifted by `lift_height`·sin(πs), yaw interpolated),
-/// fitted by the spline under the boundary conditions; β = beta_initial; T = duration_initial.
-inline Eigen::VectorXd initial_guess(const ScenarioProblem& sp, const Config& c) {
+Eigen::VectorXd initial_guess(const ScenarioProblem& sp, const Config& c) {
   using namespace mcmotion;
   const nlp::MotionProblem& p = *sp.problem;
   const Model& m = sp.human.model;
@@ -226,4 +179,4 @@ inline Eigen::VectorXd initial_guess(const ScenarioProblem& sp, const Config& c)
   return x;
 }
 
-}  // namespace spt
+}  // namespace mcmotion::spt

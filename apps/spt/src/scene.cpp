@@ -1,20 +1,9 @@
-#pragma once
-// The SPT scene for other tools: the environment (floor, seats, handles), the subject as MJCF with the
-// contact points as sites (results/model.xml) and each motion as MuJoCo keyframes (<Sc>_motion.xml), and
-// what the browser viewer draws (viewer_scene.json: segments sized from the model, contacts, environment).
-// The viewer (examples/spt/viewer) and MuJoCo get the environment from the same environment_geoms.
-#include <functional>
-#include <mcmotion/multibody/mjcf.hpp>
+// The definitions of <mcmotion/spt/scene.hpp> (the SPT study's library; the contracts are in the header).
+#include <mcmotion/spt/scene.hpp>
 
-#include "spt_outputs.hpp"
+namespace mcmotion::spt {
 
-namespace spt {
-
-/// Floor, both seats and both handles (viewing only: the contacts are the problem's, not collisions).
-/// A seat is the surface the back frame slides on: from `seat_depth` behind its configured point to just in
-/// front of it along world x (spt_problem.hpp), 36 cm wide, its top at the point's height; a handle is a
-/// 3 cm bar under the palm target, along the palm's y axis (the axis the hand may turn about).
-inline std::vector<mcmotion::mjcf::Geom> environment_geoms(const Config& c) {
+std::vector<mcmotion::mjcf::Geom> environment_geoms(const Config& c) {
   using mcmotion::SE3;
   std::vector<mcmotion::mjcf::Geom> g;
   g.push_back(
@@ -39,9 +28,7 @@ inline std::vector<mcmotion::mjcf::Geom> environment_geoms(const Config& c) {
   return g;
 }
 
-/// MJCF options of the study's model: the environment, and every contact point as a site named as in the
-/// trajectory CSV (point_name: "<contact>_p<k>").
-inline mcmotion::mjcf::Options mjcf_options(const mcmotion::ForceDistribution& fd, const Config& c) {
+mcmotion::mjcf::Options mjcf_options(const mcmotion::ForceDistribution& fd, const Config& c) {
   mcmotion::mjcf::Options o;
   o.world_geoms = environment_geoms(c);
   for (int i = 0; i < fd.n_points(); ++i)
@@ -51,22 +38,18 @@ inline mcmotion::mjcf::Options mjcf_options(const mcmotion::ForceDistribution& f
   return o;
 }
 
-/// The study's subject as MJCF (with the environment and the contact points): the `model.xml` of a results
-/// folder (`fd`: a distribution over build_contacts(human, c)).
-inline std::string scene_mjcf(const mcmotion::human::HumanModel& human, const mcmotion::ForceDistribution& fd,
-                              const Config& c) {
+std::string scene_mjcf(const mcmotion::human::HumanModel& human, const mcmotion::ForceDistribution& fd,
+                       const Config& c) {
   return mcmotion::mjcf::to_string(human.model, mjcf_options(fd, c));
 }
 
-/// A motion as MuJoCo keyframes (q and q̇ at `n` + 1 evenly spaced times), including `model.xml` beside it.
-inline std::string motion_keyframes(const ScenarioProblem& sp, const Eigen::VectorXd& x, int n = 100) {
+std::string motion_keyframes(const ScenarioProblem& sp, const Eigen::VectorXd& x, int n) {
   const Eigen::VectorXd s = Eigen::VectorXd::LinSpaced(n + 1, 0.0, 1.0);
   const SampledMotion m = sample_motion(sp, x, s);
   return mcmotion::mjcf::keyframes_to_string("model.xml", m.time, m.q, &m.v);
 }
 
-/// Landmarks the skeleton CSV holds (frames of the human model), besides the pelvis and torso origins.
-inline const std::vector<std::string>& skeleton_frames() {
+const std::vector<std::string>& skeleton_frames() {
   static const std::vector<std::string> f = [] {
     std::vector<std::string> out = {"seat", "head_top"};
     for (const char* side : {"l_", "r_"})
@@ -79,11 +62,7 @@ inline const std::vector<std::string>& skeleton_frames() {
   return f;
 }
 
-/// World positions on `n` + 1 evenly spaced times (the trajectory CSV's every other row, for the viewer
-/// and the animations): columns time, percent, then <landmark>_x/_y/_z for the pelvis and torso origins,
-/// skeleton_frames(), the centre of mass ("com"), every contact point (point_name) and each contact frame's
-/// z axis ("<contact>_normal": the axis of its friction cones).
-inline std::string skeleton_csv(const ScenarioProblem& sp, const Eigen::VectorXd& x, int n = 100) {
+std::string skeleton_csv(const ScenarioProblem& sp, const Eigen::VectorXd& x, int n) {
   using namespace mcmotion;
   const Model& m = sp.human.model;
   const auto& fd = sp.problem->distribution();
@@ -122,12 +101,8 @@ inline std::string skeleton_csv(const ScenarioProblem& sp, const Eigen::VectorXd
   return os.str();
 }
 
-/// What the viewer draws (viewer_scene.json): landmarks averaged from others (neck, toes, heels), the body
-/// as capsules between landmarks with the radius of a 1000 kg/m³ cylinder of the segment's mass and
-/// length in the model's reference posture (q = 0), the contacts with their points and colours, the
-/// environment (environment_geoms) and the body weight.
-inline nlohmann::json viewer_scene_json(const mcmotion::human::HumanModel& human, const mcmotion::ForceDistribution& fd,
-                                        const Config& c) {
+nlohmann::json viewer_scene_json(const mcmotion::human::HumanModel& human, const mcmotion::ForceDistribution& fd,
+                                 const Config& c) {
   using namespace mcmotion;
   const Model& m = human.model;
   Data d(m);
@@ -205,4 +180,4 @@ inline nlohmann::json viewer_scene_json(const mcmotion::human::HumanModel& human
           {"axes", "x forward, y left, z up (m)"}};
 }
 
-}  // namespace spt
+}  // namespace mcmotion::spt

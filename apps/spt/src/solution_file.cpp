@@ -1,28 +1,9 @@
-#pragma once
-// A solution file of the study (spt_outputs.hpp solution_json) read once and checked: X, its β layout and
-// its multipliers, without the problem (spt_outputs.hpp sizes X against a problem). Light: the fuzz
-// harness (fuzz/fuzz_spt_solution.cpp) builds it alone.
-#include <cmath>
+// The definitions of <mcmotion/spt/solution_file.hpp> (the SPT study's library; the contracts are in the header).
+#include <mcmotion/spt/solution_file.hpp>
 
-#include "spt_config.hpp"
+namespace mcmotion::spt {
 
-namespace spt {
-
-/// Largest solution file read (one motion's X and multipliers: ~100 kB).
-constexpr std::int64_t kMaxSolutionBytes = std::int64_t(16) << 20;
-
-/// A solution file (solution_json) read once and its types checked: X, its β layout, its multipliers.
-struct SolutionFile {
-  std::string path;
-  std::vector<double> x;         ///< every entry finite
-  int beta_control_points = 1;   ///< of the problem it was solved in
-  nlohmann::json multipliers;    ///< the "multipliers" object, or null
-};
-
-/// \brief Checks the text of a solution file (`path` names it): a JSON object with an array "x" of finite
-/// numbers, an optional "beta_control_points" in 1..20 and "multipliers" object. Throws
-/// std::invalid_argument naming the file and the field.
-inline SolutionFile solution_file_from_text(const std::string& text, const std::string& path) {
+SolutionFile solution_file_from_text(const std::string& text, const std::string& path) {
   const std::string where = "solution '" + Config::printable(path) + "'";
   const nlohmann::json j = parse_json_text(text, where);
   if (!j.is_object() || !j.contains("x") || !j.at("x").is_array())
@@ -50,16 +31,12 @@ inline SolutionFile solution_file_from_text(const std::string& text, const std::
   return f;
 }
 
-/// \brief Reads and checks a solution file: a regular file of at most kMaxSolutionBytes
-/// (solution_file_from_text). Throws std::invalid_argument naming the file and the reason.
-inline SolutionFile read_solution_file(const std::string& path) {
+SolutionFile read_solution_file(const std::string& path) {
   return solution_file_from_text(read_text_file(path, "solution", kMaxSolutionBytes), path);
 }
 
-/// The multipliers of a solution file for X = `x`: false when the file has none or they belong to another
-/// number of variables; a malformed "multipliers" entry throws.
-inline bool solution_multipliers(const SolutionFile& f, const Eigen::VectorXd& x, mcmotion::nlp::SolveResult& out,
-                                 std::vector<std::string>& row_keys) {
+bool solution_multipliers(const SolutionFile& f, const Eigen::VectorXd& x, mcmotion::nlp::SolveResult& out,
+                          std::vector<std::string>& row_keys) {
   if (f.multipliers.is_null()) return false;
   std::vector<double> zl, zu, lambda;
   try {
@@ -69,11 +46,12 @@ inline bool solution_multipliers(const SolutionFile& f, const Eigen::VectorXd& x
     lambda = m.at("lambda").get<std::vector<double>>();
     row_keys = m.at("row_keys").get<std::vector<std::string>>();
   } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument("solution '" + Config::printable(f.path) + "': malformed \"multipliers\" (" +
-                                e.what() + ")");
+    throw std::invalid_argument("solution '" + Config::printable(f.path) + "': malformed \"multipliers\" (" + e.what() +
+                                ")");
   }
   if (lambda.size() != row_keys.size())
-    throw std::invalid_argument("solution '" + Config::printable(f.path) + "': \"lambda\" and \"row_keys\" differ in size");
+    throw std::invalid_argument("solution '" + Config::printable(f.path) +
+                                "': \"lambda\" and \"row_keys\" differ in size");
   for (const auto* v : {&zl, &zu, &lambda})
     if (!std::all_of(v->begin(), v->end(), [](double d) { return std::isfinite(d); }))
       throw std::invalid_argument("solution '" + Config::printable(f.path) + "': a multiplier is not finite");
@@ -86,4 +64,4 @@ inline bool solution_multipliers(const SolutionFile& f, const Eigen::VectorXd& x
   return true;
 }
 
-}  // namespace spt
+}  // namespace mcmotion::spt

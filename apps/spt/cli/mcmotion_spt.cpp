@@ -7,8 +7,11 @@
 // `mcmotion-spt sweep` and `mcmotion-spt merge` run parameter sweeps (sweep_command.cpp, docs/sweeps.md).
 #include <CLI/CLI.hpp>
 
-#include "spt_study.hpp"
+#include <mcmotion/spt/study.hpp>
+
 #include "sweep_command.hpp"
+
+namespace spt = mcmotion::spt;
 
 namespace {
 
