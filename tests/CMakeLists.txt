@@ -3,8 +3,8 @@ include(GoogleTest)
 
 # The core and parser tests the sanitizer job builds (scripts/sanitize.sh): ctest label "sanitize".
 set(mcmotion_sanitizer_tests test_spatial test_joints test_kinematics test_dynamics test_closed_forms test_model test_io
-    test_urdf test_urdf_hostile test_human test_contact test_trajectory_basis test_trajectory_spline test_nlp
-    test_hessian)
+    test_urdf test_urdf_hostile test_human test_isb_moments test_contact test_trajectory_basis test_trajectory_spline
+    test_nlp test_hessian)
 # Under the sanitizers these two run at -O1 (the rest at -O0, a third of -O1's compile time): their Jet
 # derivative checks took 487 s for one humanoid Hessian test at -O0 (2.3 s in Release).
 set(mcmotion_sanitizer_optimized test_nlp test_hessian)
@@ -27,7 +27,7 @@ endfunction()
 
 foreach(t test_spatial test_joints test_dynamics test_dynamics_jet test_closed_forms test_kinematics
           test_jet_derivatives test_rnea_derivatives test_urdf test_urdf_hostile test_model test_io test_no_alloc
-          test_trajectory_basis test_trajectory_spline test_contact test_contact_jet test_human test_nlp test_row_layout test_posture test_taylor test_taylor_pipeline test_interval test_hessian test_phases test_phases_solve)
+          test_trajectory_basis test_trajectory_spline test_contact test_contact_jet test_human test_isb_moments test_nlp test_row_layout test_posture test_taylor test_taylor_pipeline test_interval test_hessian test_phases test_phases_solve)
   mcmotion_add_test(${t})
 endforeach()
 

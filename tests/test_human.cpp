@@ -224,6 +224,93 @@ TEST(HumanModel, SoleCornersLieOnTheSoleMirroredLeftRight) {
   EXPECT_THROW(sole_corners(h, "x_", 0.8, 1.0), std::invalid_argument);
 }
 
+TEST(HumanModel, SeatPatchesLieInTheSeatPlaneWhenSittingUnderTheIschiaAndTheProximalThighs) {
+  for (const double height : {1.55, 1.75, 1.95}) {
+    Subject sub;
+    sub.height = height;
+    const HumanModel h = build_model(sub);
+    const double H = height;
+    const auto bl = buttock_corners(h, "l_", 0.6, 1.2), br = buttock_corners(h, "r_", 0.6, 1.2);
+    const auto tl = thigh_seat_corners(h, "l_", 0.5, 0.7), tr = thigh_seat_corners(h, "r_", 0.5, 0.7);
+    expect_mirrored_corners(bl, br, 0.6, 1.2);
+    expect_mirrored_corners(tl, tr, 0.5, 0.7);
+    // Each patch spans a plane (non-collinear corners: it carries a couple, and the closed form stays regular).
+    for (const auto* c : {&bl, &tl}) {
+      Eigen::Matrix<double, 3, 3> D;
+      for (int k = 1; k < 4; ++k) D.col(k - 1) = (*c)[k].offset - (*c)[0].offset;
+      EXPECT_EQ(Eigen::FullPivLU<Eigen::Matrix3d>(D).rank(), 2);
+    }
+    EXPECT_NEAR(bl[2].offset.x() - bl[0].offset.x(), 0.04 * H, 1e-12);  // 0.04 H square
+    EXPECT_NEAR(std::abs(bl[0].offset.y() - bl[1].offset.y()), 0.04 * H, 1e-12);
+    const double Lt = h.length[kThigh];
+    EXPECT_NEAR(tl[2].offset.x() - tl[0].offset.x(), 0.40 * Lt, 1e-12);  // 20 % to 60 % of the thigh
+    Data d(h.model);
+    forward_kinematics(h.model, d, h.sitting);
+    update_frame_placements(h.model, d);
+    auto frame = [&](const std::string& n) -> const SE3& { return d.oMf[h.model.frame_id(n)]; };
+    const SE3& seat = frame("seat");
+    for (const char* s : {"l_", "r_"}) {
+      const std::string p = s;
+      for (const char* f : {"buttock", "thigh_seat"}) {
+        const SE3& M = frame(p + f);
+        EXPECT_NEAR(M.translation.z(), h.seat_height, 1e-12) << p + f;
+        EXPECT_TRUE(M.rotation.isApprox(Eigen::Matrix3d::Identity(), 1e-12)) << p + f;  // z up, x forward
+      }
+      for (const char* c : {"buttock_posterior_lateral", "buttock_anterior_medial", "thigh_seat_proximal_medial",
+                            "thigh_seat_distal_lateral"})
+        EXPECT_NEAR(frame(p + c).translation.z(), h.seat_height, 1e-12) << p + c;
+      // The ischium is the seat point moved sideways by 0.035 H; the thigh patch lies between hip and knee.
+      const Eigen::Vector3d ischium = frame(p + "buttock").translation;
+      EXPECT_NEAR(ischium.x(), seat.translation.x(), 1e-12);
+      EXPECT_NEAR(std::abs(ischium.y() - seat.translation.y()), 0.035 * H, 1e-12);
+      const double hip = frame(p + "hip_center").translation.x(), knee = frame(p + "knee_center").translation.x();
+      EXPECT_NEAR(frame(p + "thigh_seat_proximal_lateral").translation.x(), hip + 0.2 * (knee - hip), 1e-12);
+      EXPECT_NEAR(frame(p + "thigh_seat_distal_lateral").translation.x(), hip + 0.6 * (knee - hip), 1e-12);
+      EXPECT_NEAR(frame(p + "thigh_seat").translation.y(), frame(p + "hip_center").translation.y(), 1e-12);
+    }
+    EXPECT_GT(frame("l_buttock").translation.y(), frame("r_buttock").translation.y());  // left is +y
+  }
+  const HumanModel h = build_model(Subject{});
+  EXPECT_THROW(buttock_corners(h, "left", 1.0, 1.0), std::invalid_argument);
+  EXPECT_THROW(thigh_seat_corners(h, "", 1.0, 1.0), std::invalid_argument);
+}
+
+// The pre-lift phase's support: seated at rest with the feet on the floor and the buttock and thigh patches
+// on the seat, knees passive at zero torque (eq. 7), hands free. The closed form (eqs. 8-13) balances the
+// body with every point pushing (no pull), the seat carrying most of the weight.
+TEST(HumanModel, SittingAtRestTheSeatPatchesAndTheFeetHoldTheBodyWithPushingForcesOnly) {
+  const HumanModel h = build_model(Subject{});
+  const Model& m = h.model;
+  Data d(m);
+  forward_kinematics(m, d, h.sitting);
+  update_frame_placements(m, d);
+  std::vector<Contact> contacts;
+  for (const char* s : {"l_", "r_"}) {
+    const std::string p = s;
+    contacts.push_back(make_contact(m, p + "foot", p + "sole", sole_corners(h, p, 0.8, 1.0),
+                                    d.oMf[m.frame_id(p + "sole")]));
+    contacts.push_back(make_contact(m, p + "buttock", p + "buttock", buttock_corners(h, p, 0.6, 1.0),
+                                    d.oMf[m.frame_id(p + "buttock")]));
+    contacts.push_back(make_contact(m, p + "thigh", p + "thigh_seat", thigh_seat_corners(h, p, 0.6, 1.0),
+                                    d.oMf[m.frame_id(p + "thigh_seat")]));
+  }
+  const ForceDistribution fd(m, contacts, {"l_knee", "r_knee"});
+  ForceDistributionData out(fd);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m.nv());
+  ASSERT_TRUE(fd.compute(m, d, h.sitting, zero, zero, Eigen::VectorXd::Ones(6), Eigen::VectorXd::Zero(2), out));
+  double total = 0, seat = 0;
+  for (int c = 0; c < fd.n_contacts(); ++c) {
+    const Eigen::Vector3d F = fd.resultant(out.world_forces, c);
+    total += F.z();
+    if (c % 3 != 0) seat += F.z();
+  }
+  const double weight = -m.total_mass() * m.gravity().linear.z();
+  EXPECT_NEAR(total, weight, 1e-8 * weight);
+  EXPECT_GT(seat, 0.7 * weight);
+  for (int i = 0; i < fd.n_points(); ++i) EXPECT_GT(out.forces[i].z(), 0.0) << i;  // contact frame z: normal
+  EXPECT_LT(out.omega_condition_number(), 1e8);
+}
+
 TEST(HumanModel, PalmCornersSpanTheHeelOfTheHandToTheKnucklesMirroredLeftRight) {
   const HumanModel h = build_model(Subject{});
   const auto l = palm_corners(h, "l_", 1.0, 2.0), r = palm_corners(h, "r_", 1.0, 2.0);

@@ -1,9 +1,11 @@
 #!/usr/bin/python3
 """Figures of the SPT study from the results folder written by mcmotion-spt.
 
-fig3_arm_torques.png   shoulder flexion/extension, shoulder adduction/abduction and elbow torques of the
-                       leading (left) and trailing (right) arms vs % of T_f, one curve per scenario (paper Fig. 3;
-                       flexion and adduction positive, as in the paper).
+fig3_arm_torques.png   shoulder flexion/extension, shoulder adduction/abduction and elbow flexion/extension
+                       moments of the leading (left) and trailing (right) arms vs % of T_f, one curve per
+                       scenario (paper Fig. 3; flexion and adduction positive, as in the paper), in the ISB
+                       joint coordinate systems (the isb_* columns; results without them: the Euler-coordinate
+                       torques).
 fig4_peak_hand_forces.png  peak resultant force under the leading and the trailing hand per scenario (Fig. 4).
 <Sc>_animation.gif     a stick figure of each motion with the seats, hands and feet.
 
@@ -40,9 +42,13 @@ def label(sc):
 
 def fig3(results, scenarios):
     # Panels: rows = elbow, shoulder flexion, shoulder adduction; columns = leading (left), trailing (right).
-    quantities = [("elbow", 1.0, "elbow flexion(+)/extension(-)"),
-                  ("shoulder_flexion", 1.0, "shoulder flexion(+)/extension(-)"),
-                  ("shoulder_abduction", -1.0, "shoulder adduction(+)/abduction(-)")]
+    # ISB joint moments (anatomical signs); the Euler-coordinate torques for results written before them.
+    quantities = [(("isb_", "elbow_flexion", 1.0), ("tau_", "elbow", 1.0), "elbow flexion(+)/extension(-)"),
+                  (("isb_", "shoulder_flexion", 1.0), ("tau_", "shoulder_flexion", 1.0),
+                   "shoulder flexion(+)/extension(-)"),
+                  (("isb_", "shoulder_adduction", 1.0), ("tau_", "shoulder_abduction", -1.0),
+                   "shoulder adduction(+)/abduction(-)")]
+    isb = True
     fig, axes = plt.subplots(3, 2, figsize=(11, 10), sharex=True)
     cmap = plt.get_cmap("viridis")
     for k, sc in enumerate(scenarios):
@@ -53,20 +59,23 @@ def fig3(results, scenarios):
         style = dict(color="k", lw=2.2, ls="--") if sc["knee_torque"] is None else dict(color=cmap(k / max(1, len(scenarios) - 1)), lw=1.4)
         if not sc.get("success"):
             style.update(ls=":", lw=1.0)
-        for row, (q, sign, _) in enumerate(quantities):
+        for row, (new, old, _) in enumerate(quantities):
             for col, side in enumerate(("l_", "r_")):
-                axes[row, col].plot(t["percent"], [sign * v for v in t["tau_" + side + q]], label=label(sc), **style)
+                pre, q, sign = new if new[0] + side + new[1] in t else old
+                isb = isb and pre == "isb_"
+                axes[row, col].plot(t["percent"], [sign * v for v in t[pre + side + q]], label=label(sc), **style)
     for row, (_, _, name) in enumerate(quantities):
         for col, arm in enumerate(("leading (left) arm", "trailing (right) arm")):
             ax = axes[row, col]
             ax.set_title("%s: %s" % (arm, name), fontsize=10)
             ax.axhline(0, color="0.6", lw=0.6)
-            ax.set_ylabel("torque (N m)")
+            ax.set_ylabel("moment (N m)")
             ax.grid(alpha=0.3)
     for ax in axes[-1]:
         ax.set_xlabel("% of T_f")
     axes[0, 0].legend(fontsize=8, ncol=2)
-    fig.suptitle("Arm joint torques during the lift phase (cf. paper Fig. 3)")
+    fig.suptitle("Arm joint moments during the lift phase (cf. paper Fig. 3)"
+                 + (", ISB joint coordinate systems" if isb else ", Euler-coordinate torques"))
     fig.tight_layout()
     save_atomically(fig, os.path.join(results, "fig3_arm_torques.png"), dpi=120)
     plt.close(fig)

@@ -76,6 +76,8 @@ py::dict motion_dict(const spt::ScenarioProblem& sp, const Eigen::VectorXd& x, c
   d["point_forces"] = blocks_of_three(sm.world_forces);
   d["point_forces_local"] = blocks_of_three(sm.forces);
   d["resultants"] = blocks_of_three(sm.resultants);
+  d["isb_moments"] = sm.isb;
+  d["isb_moment_names"] = spt::isb_moment_names();
   d["ok"] = py::array(py::cast(sm.ok)).attr("astype")("bool");
   d["coordinate_names"] = coords;
   d["contact_names"] = contacts;
@@ -244,8 +246,10 @@ void bind_spt(py::module_& m) {
       "iterations, cost, duration (s), peak_force_leading_hand / peak_force_trailing_hand (N), ...), the "
       "solution x, and the motion on `samples` evenly spaced times: time (n,) s, percent, q, v, a, tau (n, nv) "
       "in rad, rad/s, rad/s^2, N m; point_forces and point_forces_local (n, n_points, 3) N (environment on "
-      "body, world axes / contact frames); resultants (n, n_contacts, 3) N, world; ok (n,); and the names of "
-      "the coordinates, contacts and points. Nothing is written unless `output` (a folder) is given; `initial` "
+      "body, world axes / contact frames); resultants (n, n_contacts, 3) N, world; isb_moments (n, 14) N m, "
+      "the shoulder and elbow moments in the ISB joint coordinate systems and the shoulder JCS's distance from "
+      "its singularity (columns isb_moment_names; flexion, adduction, internal rotation, pronation positive); ok (n,); and the names of the coordinates, contacts "
+      "and points. Nothing is written unless `output` (a folder) is given; `initial` "
       "starts every scenario from a solution file. progress(scenario, info) is called at every Ipopt iteration "
       "(info: iteration, cost, infeasibility, dual_infeasibility, seconds); returning False stops that solve, "
       "an exception (Ctrl-C included) stops the study and is raised. knee_torque overrides every passive-knee "

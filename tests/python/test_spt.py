@@ -42,6 +42,12 @@ def test_result_has_the_documented_arrays(solved):
     assert abs(lead.max() - r["peak_force_leading_hand"]) <= 0.05 * r["peak_force_leading_hand"]  # fine grid vs samples
     knee = r["coordinate_names"].index("l_knee")
     np.testing.assert_allclose(r["tau"][:, knee], -30.0, atol=1e-6)  # the passive knee holds its FES torque
+    # ISB moments: the elbow's JCS is orthonormal with e1 the hinge, so its flexion is the elbow torque.
+    assert r["isb_moments"].shape == (n, 14) and len(r["isb_moment_names"]) == 14
+    for side in ("l_", "r_"):
+        col = r["isb_moment_names"].index(side + "elbow_flexion")
+        elbow = r["coordinate_names"].index(side + "elbow")
+        np.testing.assert_allclose(r["isb_moments"][:, col], r["tau"][:, elbow], atol=1e-8)
     assert [c[1]["iteration"] for c in calls] == [0, 1, 2, 3] and all(c[0] == "Sc5" for c in calls)
     assert set(calls[0][1]) == {"iteration", "cost", "infeasibility", "dual_infeasibility", "seconds"}
 
@@ -63,6 +69,8 @@ def test_outputs_and_solution_file_agree_with_the_result(solved):
     # the trajectory CSV holds the same motion
     csv = np.genfromtxt(out / "Sc5_trajectory.csv", delimiter=",", names=True)
     np.testing.assert_allclose(csv["tau_l_knee"], r["tau"][:, r["coordinate_names"].index("l_knee")], atol=1e-7)
+    for k, name in enumerate(r["isb_moment_names"]):
+        np.testing.assert_allclose(csv["isb_" + name], r["isb_moments"][:, k], rtol=1e-8, atol=1e-7)
     with pytest.raises(ValueError, match="outside"):
         sol.evaluate([sol.duration * 1.01])
     with pytest.raises(ValueError, match="variables"):

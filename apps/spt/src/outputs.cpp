@@ -1,6 +1,9 @@
 // The definitions of <mcmotion/spt/outputs.hpp> (the SPT study's library; the contracts are in the header).
 #include <mcmotion/spt/outputs.hpp>
 
+#include <mcmotion/contact/external_forces.hpp>
+#include <mcmotion/human/isb_moments.hpp>
+
 namespace mcmotion::spt {
 
 nlohmann::json optional_json(const std::optional<double>& v) {
@@ -119,6 +122,18 @@ void measure_solution(ScenarioProblem& sp, const Scenario& sc, const Eigen::Vect
   r.body_weight = sp.human.model.total_mass() * sp.human.model.gravity().linear.norm();
 }
 
+const std::vector<std::string>& isb_moment_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const char* side : {"l_", "r_"})
+      for (const char* q : {"shoulder_flexion", "shoulder_adduction", "shoulder_internal_rotation", "elbow_flexion",
+                            "elbow_varus", "elbow_pronation", "shoulder_jcs_sine"})
+        n.push_back(std::string(side) + q);
+    return n;
+  }();
+  return names;
+}
+
 SampledMotion sample_motion(const ScenarioProblem& sp, const Eigen::VectorXd& x, const Eigen::VectorXd& s) {
   const mcmotion::nlp::MotionProblem& p = *sp.problem;
   const auto& fd = p.distribution();
@@ -131,7 +146,10 @@ SampledMotion sample_motion(const ScenarioProblem& sp, const Eigen::VectorXd& x,
   m.world_forces.setConstant(n, 3 * np, NAN);
   m.forces.setConstant(n, 3 * np, NAN);
   m.resultants.setConstant(n, 3 * nc, NAN);
+  m.isb.setConstant(n, static_cast<int>(isb_moment_names().size()), NAN);
   m.ok.setZero(n);
+  const mcmotion::Model& model = sp.human.model;
+  mcmotion::Data d(model);
   for (int i = 0; i < n; ++i) {
     const auto v = p.evaluate_at(x, s[i]);
     const std::pair<const Eigen::VectorXd*, Eigen::MatrixXd*> rows[] = {
@@ -145,6 +163,17 @@ SampledMotion sample_motion(const ScenarioProblem& sp, const Eigen::VectorXd& x,
       m.forces.row(i).segment<3>(3 * j) = v.forces[j].transpose();
     }
     for (int c = 0; c < nc; ++c) m.resultants.row(i).segment<3>(3 * c) = fd.resultant(v.world_forces, c).transpose();
+    // The joints' transmitted wrenches with the contact forces as external forces (rnea's Γ is v.tau).
+    mcmotion::forward_kinematics(model, d, v.q);
+    mcmotion::update_frame_placements(model, d);
+    mcmotion::rnea(model, d, v.q, v.v, v.a, mcmotion::contact_external_forces(model, d, fd, v.world_forces));
+    for (int side = 0; side < 2; ++side) {
+      const std::string p = side == 0 ? "l_" : "r_";
+      const mcmotion::human::JcsMoment sh = mcmotion::human::shoulder_moment_isb(sp.human, d, p);
+      m.isb.row(i).segment<3>(7 * side) = sh.anatomical.transpose();
+      m.isb.row(i).segment<3>(7 * side + 3) = mcmotion::human::elbow_moment_isb(sp.human, d, p).anatomical.transpose();
+      m.isb(i, 7 * side + 6) = sh.sin_e1_e3;
+    }
   }
   return m;
 }
@@ -170,6 +199,7 @@ std::string trajectory_csv(const ScenarioProblem& sp, const Eigen::VectorXd& x, 
     for (const char* f : {"_world_x", "_world_y", "_world_z", "_local_x", "_local_y", "_local_z"})
       os << ",F_" << point_name(fd, i) << f;
   for (int c = 0; c < fd.n_contacts(); ++c) os << ",F_" << fd.contacts()[c].name << "_resultant";
+  for (const auto& name : isb_moment_names()) os << ",isb_" << name;
   os << ",ok\n";
   Eigen::VectorXd s(n + 1);
   for (int i = 0; i <= n; ++i) s[i] = double(i) / n;
@@ -184,6 +214,7 @@ std::string trajectory_csv(const ScenarioProblem& sp, const Eigen::VectorXd& x, 
     }
     for (int c = 0; c < fd.n_contacts(); ++c)
       os << ',' << (sm.ok[i] ? sm.resultants.row(i).segment<3>(3 * c).norm() : NAN);
+    for (int k = 0; k < sm.isb.cols(); ++k) os << ',' << sm.isb(i, k);
     os << ',' << sm.ok[i] << '\n';
   }
   return os.str();

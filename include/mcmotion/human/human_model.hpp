@@ -63,11 +63,17 @@ namespace detail {
 /// (half a hand thickness) medial of the hand axis; the palm's load-bearing patch from the heel of the
 /// hand (20 % of de Leva's hand length, wrist centre to 3rd metacarpale) to the metacarpal heads (95 %),
 /// 0.04 H wide (a hand breadth is about 0.05 H; the corners sit inside the edge). The neck closes the stature: vertex
-/// at H.
+/// at H. Seat contacts, also assumptions: the ischial tuberosities 0.035 H from the midline (about 12 cm apart
+/// for 1.75 m; the seat frame's point, kSeatBelowHip and kSeatBehindHip, is their midpoint), each under a
+/// buttock patch 0.04 H square centred on it; the posterior thigh surface 0.05 H (kSeatBelowHip) from the femur
+/// axis, so that in the sitting posture (thighs horizontal) both patches lie in the seat's plane, with a thigh
+/// patch from 20 % to 60 % of the thigh length (the distal thigh is free of the seat when the feet are on the
+/// floor) and 0.04 H wide, centred on the femur axis.
 constexpr double kAnkleHeight = 0.039, kFootBreadth = 0.055, kShoulderHalfWidth = 0.5 * 0.259 * 0.8,
                  kShoulderBelowSuprasternale = 0.02, kHipHalfWidth = 0.05, kSeatBelowHip = 0.05, kSeatBehindHip = 0.01,
                  kHeelBehindAnkle = 0.2, kToeInFrontOfAnkle = 0.6, kPalmSurface = 0.0086, kPalmHeel = 0.20,
-                 kPalmKnuckles = 0.95, kPalmBreadth = 0.04;
+                 kPalmKnuckles = 0.95, kPalmBreadth = 0.04, kIschialHalfWidth = 0.035, kButtockPatch = 0.04,
+                 kThighSeatProximal = 0.20, kThighSeatDistal = 0.60, kThighSeatBreadth = 0.04;
 
 inline double deg(double d) { return d * M_PI / 180.0; }
 
@@ -198,6 +204,7 @@ inline HumanModel build_model(const Subject& subject, const BuildOptions& option
       lim3({{-45, -45, -60}, {45, 45, 60}, {40, 40, 20}}, s_up), names3("neck", "flexion", "bending", "rotation"));
   b.add_frame("head_top", head, trans(0, 0, neck + L[kHead]));
 
+  int thigh_joint[2] = {0, 0};
   for (int side = 0; side < 2; ++side) {
     const std::string p = side == 0 ? "l_" : "r_";
     const double sy = side == 0 ? 1.0 : -1.0;  // lateral direction
@@ -245,6 +252,7 @@ inline HumanModel build_model(const Subject& subject, const BuildOptions& option
                         table[kThigh], 2, 0),
         lim3({{-30, -30, -45}, {120, 45, 45}, {250, 150, 80}}, s_low),
         names3(p + "hip", "flexion", "abduction", "rotation"));
+    thigh_joint[side] = th;
     const int sh = b.add_joint(
         th, JointModel::revolute(ey), trans(0, 0, -L[kThigh]), p + "knee", p + "shank",
         segment_inertia(M[kShank], L[kShank], Eigen::Vector3d(0, 0, -L[kShank] * table[kShank].com_percent / 100),
@@ -267,6 +275,28 @@ inline HumanModel build_model(const Subject& subject, const BuildOptions& option
     b.add_frame(p + "ankle_center", foot, SE3::Identity());
   }
   b.add_frame("seat", pelvis, trans(-kSeatBehindHip * H, 0, -kSeatBelowHip * H));  // "back" frame at the buttocks, z up
+  // Seat contacts (after every other frame, so that those keep their indices): per side a buttock patch on the
+  // pelvis (z up) and a thigh patch on the posterior thigh (z along the thigh's x axis: up when seated, x
+  // along the thigh towards the knee, y to the left).
+  for (int side = 0; side < 2; ++side) {
+    const std::string p = side == 0 ? "l_" : "r_";
+    const double sy = side == 0 ? 1.0 : -1.0;
+    const Eigen::Vector3d ischium(-kSeatBehindHip * H, sy * kIschialHalfWidth * H, -kSeatBelowHip * H);
+    b.add_frame(p + "buttock", pelvis, SE3(Eigen::Matrix3d::Identity(), ischium));
+    const double half = 0.5 * kButtockPatch * H;
+    for (const auto& [name, x] : {std::pair<const char*, double>{"posterior", -half}, {"anterior", half}})
+      for (const auto& [lat, y] : {std::pair<const char*, double>{"lateral", sy * half}, {"medial", -sy * half}})
+        b.add_frame(p + "buttock_" + name + "_" + lat, pelvis, trans(ischium.x() + x, ischium.y() + y, ischium.z()));
+    Eigen::Matrix3d R;  // columns: the frame's axes in the thigh frame (x = -z_thigh, y = y_thigh, z = x_thigh)
+    R << 0, 0, 1, 0, 1, 0, -1, 0, 0;
+    const double Lt = L[kThigh], mid = 0.5 * (kThighSeatProximal + kThighSeatDistal) * Lt;
+    b.add_frame(p + "thigh_seat", thigh_joint[side], SE3(R, Eigen::Vector3d(-kSeatBelowHip * H, 0, -mid)));
+    const double w = 0.5 * kThighSeatBreadth * H;
+    for (const auto& [name, f] :
+         {std::pair<const char*, double>{"proximal", kThighSeatProximal}, {"distal", kThighSeatDistal}})
+      for (const auto& [lat, y] : {std::pair<const char*, double>{"lateral", sy * w}, {"medial", -sy * w}})
+        b.add_frame(p + "thigh_seat_" + name + "_" + lat, thigh_joint[side], trans(-kSeatBelowHip * H, y, -f * Lt));
+  }
   Model full = b.build();
   // Reference postures (full model).
   Eigen::VectorXd standing = Eigen::VectorXd::Zero(full.nv());
@@ -355,6 +385,31 @@ inline std::vector<ContactPoint> palm_corners(const HumanModel& h, const std::st
   detail::check_side("palm_corners", side);
   return detail::corner_points(h, side + "palm", side + "palm_",
                                {"heel_thumb", "heel_little", "knuckles_thumb", "knuckles_little"}, mu, alpha);
+}
+
+/// \brief The four corners of a buttock's load-bearing patch on a seat (`side` "l_" or "r_": posterior
+/// lateral, posterior medial, anterior lateral, anterior medial; 0.04 H square, centred under the ischial
+/// tuberosity) as contact points in the side's buttock frame (on the pelvis, z up when the pelvis is upright),
+/// with friction coefficient `mu` and weight `alpha` (eq. 10).
+/// \return 4 points, non-collinear: the patch carries a couple as well as a force, as a foot does.
+inline std::vector<ContactPoint> buttock_corners(const HumanModel& h, const std::string& side, double mu,
+                                                 double alpha) {
+  detail::check_side("buttock_corners", side);
+  return detail::corner_points(h, side + "buttock", side + "buttock_",
+                               {"posterior_lateral", "posterior_medial", "anterior_lateral", "anterior_medial"}, mu,
+                               alpha);
+}
+
+/// \brief The four corners of the posterior thigh patch that rests on a seat (proximal lateral, proximal
+/// medial, distal lateral, distal medial; from 20 % to 60 % of the thigh length, 0.04 H wide) as contact points
+/// in the side's thigh-seat frame (on the thigh; z up and x towards the knee when seated with the thigh
+/// horizontal). In the sitting posture these and the buttock corners lie in the seat's plane.
+/// \return 4 points, non-collinear.
+inline std::vector<ContactPoint> thigh_seat_corners(const HumanModel& h, const std::string& side, double mu,
+                                                    double alpha) {
+  detail::check_side("thigh_seat_corners", side);
+  return detail::corner_points(h, side + "thigh_seat", side + "thigh_seat_",
+                               {"proximal_lateral", "proximal_medial", "distal_lateral", "distal_medial"}, mu, alpha);
 }
 
 }  // namespace human

@@ -78,8 +78,17 @@ struct SampledMotion {
   Eigen::VectorXd time, percent;
   Eigen::MatrixXd q, v, a, tau;
   Eigen::MatrixXd world_forces, forces, resultants;
+  /// n × 14: per side the shoulder and elbow moments in the ISB joint coordinate systems, N·m, and how far
+  /// the shoulder's JCS is from its singularity (|e3 × e1|; its adduction axis is ill-defined near 0)
+  /// (isb_moment_names(), human/isb_moments.hpp), contacts included; NaN where the sample failed.
+  Eigen::MatrixXd isb;
   Eigen::VectorXi ok;
 };
+
+/// Names of SampledMotion::isb's columns (the trajectory CSV's "isb_<name>"): per side (l_, r_) the shoulder's
+/// flexion, adduction and internal rotation and the elbow's flexion, varus and pronation moments, then
+/// "shoulder_jcs_sine".
+const std::vector<std::string>& isb_moment_names();
 
 SampledMotion sample_motion(const ScenarioProblem& sp, const Eigen::VectorXd& x, const Eigen::VectorXd& s);
 
