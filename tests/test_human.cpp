@@ -287,8 +287,8 @@ TEST(HumanModel, SittingAtRestTheSeatPatchesAndTheFeetHoldTheBodyWithPushingForc
   std::vector<Contact> contacts;
   for (const char* s : {"l_", "r_"}) {
     const std::string p = s;
-    contacts.push_back(make_contact(m, p + "foot", p + "sole", sole_corners(h, p, 0.8, 1.0),
-                                    d.oMf[m.frame_id(p + "sole")]));
+    contacts.push_back(
+        make_contact(m, p + "foot", p + "sole", sole_corners(h, p, 0.8, 1.0), d.oMf[m.frame_id(p + "sole")]));
     contacts.push_back(make_contact(m, p + "buttock", p + "buttock", buttock_corners(h, p, 0.6, 1.0),
                                     d.oMf[m.frame_id(p + "buttock")]));
     contacts.push_back(make_contact(m, p + "thigh", p + "thigh_seat", thigh_seat_corners(h, p, 0.6, 1.0),

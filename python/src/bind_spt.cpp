@@ -1,7 +1,7 @@
 // The sitting-pivot-transfer study of apps/spt: configurations as dicts or files, one scenario or the
 // study with a progress callback, results and solutions as dicts of NumPy arrays.
-#include <mutex>
 #include <mcmotion/spt/study.hpp>
+#include <mutex>
 
 #include "common.hpp"
 
@@ -248,7 +248,8 @@ void bind_spt(py::module_& m) {
       "in rad, rad/s, rad/s^2, N m; point_forces and point_forces_local (n, n_points, 3) N (environment on "
       "body, world axes / contact frames); resultants (n, n_contacts, 3) N, world; isb_moments (n, 14) N m, "
       "the shoulder and elbow moments in the ISB joint coordinate systems and the shoulder JCS's distance from "
-      "its singularity (columns isb_moment_names; flexion, adduction, internal rotation, pronation positive); ok (n,); and the names of the coordinates, contacts "
+      "its singularity (columns isb_moment_names; flexion, adduction, internal rotation, pronation positive); ok (n,); "
+      "and the names of the coordinates, contacts "
       "and points. Nothing is written unless `output` (a folder) is given; `initial` "
       "starts every scenario from a solution file. progress(scenario, info) is called at every Ipopt iteration "
       "(info: iteration, cost, infeasibility, dual_infeasibility, seconds); returning False stops that solve, "

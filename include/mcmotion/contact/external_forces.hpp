@@ -24,8 +24,8 @@ std::vector<ForceTpl<Scalar>> contact_external_forces(const ModelTpl<Scalar>& mo
                                                       const ForceDistributionTpl<Scalar>& fd,
                                                       const std::vector<Vector3Tpl<Scalar>>& world_forces) {
   if (static_cast<int>(world_forces.size()) != fd.n_points())
-    throw std::invalid_argument("contact_external_forces: " + std::to_string(world_forces.size()) +
-                                " forces for " + std::to_string(fd.n_points()) + " contact points");
+    throw std::invalid_argument("contact_external_forces: " + std::to_string(world_forces.size()) + " forces for " +
+                                std::to_string(fd.n_points()) + " contact points");
   std::vector<ForceTpl<Scalar>> fext(model.nbodies(), ForceTpl<Scalar>::Zero());
   for (int i = 0; i < fd.n_points(); ++i) {
     const int c = fd.point_contact(i);
