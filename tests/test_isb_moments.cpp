@@ -49,8 +49,7 @@ TEST(IsbMoments, ComponentsRecomposeTheMomentAndItsProjectionsAreTheJointTorques
     ASSERT_TRUE(fd.compute(m, d, q, v, a, Eigen::VectorXd::Ones(4), Eigen::Vector2d(-20, -20), out));
     // The distribution's torques Γ = ID − Jᵀ F against rnea with the forces as external wrenches.
     Data d2(m);
-    compute_joint_jacobians(m, d2, q);  // and the placements
-    update_frame_placements(m, d2);
+    compute_joint_jacobians(m, d2, q);  // and the body placements
     const Eigen::VectorXd tau = rnea(m, d2, q, v, a, contact_external_forces(m, d2, fd, out.world_forces));
     ASSERT_EQ(out.tau.size(), m.nv());
     EXPECT_LT((tau - out.tau).cwiseAbs().maxCoeff(), 1e-9 * (1 + out.tau.cwiseAbs().maxCoeff())) << trial;

@@ -165,7 +165,6 @@ SampledMotion sample_motion(const ScenarioProblem& sp, const Eigen::VectorXd& x,
     for (int c = 0; c < nc; ++c) m.resultants.row(i).segment<3>(3 * c) = fd.resultant(v.world_forces, c).transpose();
     // The joints' transmitted wrenches with the contact forces as external forces (rnea's Γ is v.tau).
     mcmotion::forward_kinematics(model, d, v.q);
-    mcmotion::update_frame_placements(model, d);
     mcmotion::rnea(model, d, v.q, v.v, v.a, mcmotion::contact_external_forces(model, d, fd, v.world_forces));
     for (int side = 0; side < 2; ++side) {
       const std::string p = side == 0 ? "l_" : "r_";

@@ -14,8 +14,7 @@
 namespace mcmotion {
 
 /// \brief Per-body external wrenches of a distribution's point forces.
-/// \param data with data.oMi and data.oMf at the configuration of the forces (forward kinematics and
-///        update_frame_placements)
+/// \param data with data.oMi at the configuration of the forces (forward kinematics)
 /// \param world_forces one force per point of `fd` (its point order), world axes, N (e.g.
 ///        ForceDistributionData::world_forces or PointValues::world_forces)
 /// \return nbodies wrenches (entry 0, the world, zero), each in its body frame about the body origin
@@ -30,12 +29,12 @@ std::vector<ForceTpl<Scalar>> contact_external_forces(const ModelTpl<Scalar>& mo
   for (int i = 0; i < fd.n_points(); ++i) {
     const int c = fd.point_contact(i);
     const auto& contact = fd.contacts()[c];
-    const int body = model.frame(contact.frame).body;
-    const SE3Tpl<Scalar>& oMb = data.oMi[body];
-    const Vector3Tpl<Scalar> x = data.oMf[contact.frame].act(contact.points[i - fd.contact_first_point(c)].offset);
-    const Vector3Tpl<Scalar> F = oMb.rotation.transpose() * world_forces[i];
-    fext[body].linear += F;
-    fext[body].angular += oMb.actInv(x).cross(F);
+    const auto& frame = model.frame(contact.frame);
+    // The point in its body's frame does not depend on q; only the force is rotated.
+    const Vector3Tpl<Scalar> r = frame.body_T_frame.act(contact.points[i - fd.contact_first_point(c)].offset);
+    const Vector3Tpl<Scalar> F = data.oMi[frame.body].rotation.transpose() * world_forces[i];
+    fext[frame.body].linear += F;
+    fext[frame.body].angular += r.cross(F);
   }
   return fext;
 }

@@ -99,7 +99,8 @@ std::string point_name(const mcmotion::ForceDistribution& fd, int i);
 const Eigen::Vector3d& point_offset(const mcmotion::ForceDistribution& fd, int i);
 
 /// Trajectory table on `n` + 1 evenly spaced times (sample_motion): time, % of T_f, q, q̇, q̈, every
-/// joint torque, every point force in world and in contact frame, and the norm of each contact's resultant.
+/// joint torque, every point force in world and in contact frame, the norm of each contact's resultant, the
+/// ISB moments ("isb_<name>", isb_moment_names()) and ok.
 std::string trajectory_csv(const ScenarioProblem& sp, const Eigen::VectorXd& x, int n = 200);
 
 /// The solution file: X, its control points (coordinate x control point), β, T_f, knots and names; with `solved`
