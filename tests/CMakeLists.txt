@@ -57,6 +57,8 @@ set_tests_properties(install_and_find_package PROPERTIES TIMEOUT 600)
 if(TARGET mcmotion_spt)
   mcmotion_add_test(test_spt)
   target_link_libraries(test_spt PRIVATE mcmotion_spt)
+  mcmotion_add_test(test_spt_transfer)
+  target_link_libraries(test_spt_transfer PRIVATE mcmotion_spt)
   target_compile_definitions(test_spt PRIVATE MCMOTION_SPT_DIR="${PROJECT_SOURCE_DIR}/apps/spt")
   # Sweep files, cases and the merged summary (the files library alone: no solver).
   mcmotion_add_test(test_sweep)

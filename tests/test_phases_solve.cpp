@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <mcmotion/nlp/certify.hpp>
 #include <mcmotion/nlp/ipopt_solver.hpp>
 #include <mcmotion/nlp/report.hpp>
 #include <sstream>
@@ -177,6 +178,26 @@ TEST(PhasesSolve, ReportNamesThePhaseOfEachRow) {
   }
   for (int k = 0; k < 3; ++k) EXPECT_GT(phases_seen[k], 0) << "phase " << k;
   EXPECT_EQ(rep.grid_points, 3 * (10 * s.pp.problem->phase(0).n_samples() + 1));
+}
+
+// The whole-motion certificate across the switches: at an unloaded end (seat A's release, seat B's
+// unloaded landing) the friction rows are constants of that instant (ConstraintTerm::unload); the
+// certificate measures the rows that hold right next to it, so its excess there is what the motion does
+// (a contact carrying at most the release tolerance is below the unilateral ε), not the jump between that
+// constant and the rows (read as an interpolation error of about 1, as the SPT's whole transfer showed).
+TEST(PhasesSolve, CertificateAtUnloadedEndsBoundsTheRowsThatHold) {
+  Solved& s = solved();
+  const nlp::Certificate c = nlp::certify_constraints(*s.pp.problem, s.result.x);
+  EXPECT_TRUE(c.failures.empty()) << c.summary();
+  EXPECT_LT(c.max_error, 1e-2) << c.summary();
+  const double weight = s.pp.problem->model().total_mass() * s.pp.problem->model().gravity().linear.norm();
+  for (const auto& t : c.terms)
+    if (t.term.find("friction") != std::string::npos) {
+      // The unilateral row F_n >= epsilon (1 N) near an unloaded end, where |F| is within the release
+      // tolerance (2 N) along each held axis: at most epsilon + tolerance short of it, in body-weight units,
+      // plus the interpolation error.
+      EXPECT_LE(t.excess, (1.0 + 2.0) / weight + c.max_error) << c.summary();
+    }
 }
 
 TEST(PhasesSolve, IntervalEvaluationInOnePhaseRefinesThatPhase) {

@@ -40,7 +40,7 @@ def label(sc):
     return sc["name"] + (" healthy" if sc["knee_torque"] is None else " %g Nm" % sc["knee_torque"]) + ("" if sc.get("success") else " (not accepted)")
 
 
-def fig3(results, scenarios):
+def fig3(results, scenarios, out="fig3_arm_torques.png", what="during the lift phase", xlabel="% of T_f"):
     # Panels: rows = elbow, shoulder flexion, shoulder adduction; columns = leading (left), trailing (right).
     # ISB joint moments (anatomical signs); the Euler-coordinate torques for results written before them.
     quantities = [(("isb_", "elbow_flexion", 1.0), ("tau_", "elbow", 1.0), "elbow flexion(+)/extension(-)"),
@@ -72,16 +72,16 @@ def fig3(results, scenarios):
             ax.set_ylabel("moment (N m)")
             ax.grid(alpha=0.3)
     for ax in axes[-1]:
-        ax.set_xlabel("% of T_f")
+        ax.set_xlabel(xlabel)
     axes[0, 0].legend(fontsize=8, ncol=2)
-    fig.suptitle("Arm joint moments during the lift phase (cf. paper Fig. 3)"
+    fig.suptitle("Arm joint moments %s (cf. paper Fig. 3)" % what
                  + (", ISB joint coordinate systems" if isb else ", Euler-coordinate torques"))
     fig.tight_layout()
-    save_atomically(fig, os.path.join(results, "fig3_arm_torques.png"), dpi=120)
+    save_atomically(fig, os.path.join(results, out), dpi=120)
     plt.close(fig)
 
 
-def fig4(results, scenarios):
+def fig4(results, scenarios, out="fig4_peak_hand_forces.png", summary="study_summary"):
     names = [s["name"] for s in scenarios]
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), sharey=True)
     for ax, key, title in ((axes[0], "peak_force_leading_hand", "(a) leading (left) hand"),
@@ -99,9 +99,9 @@ def fig4(results, scenarios):
         ax.set_xticklabels([label(s).replace(" (not accepted)", "").replace(" ", "\n", 1) for s in scenarios], fontsize=8)
         ax.grid(axis="y", alpha=0.3)
     axes[0].set_ylabel("peak resultant hand force (N)")
-    fig.suptitle("Maximal forces under the hands (cf. paper Fig. 4); * hatched: not accepted (see study_summary)")
+    fig.suptitle("Maximal forces under the hands (cf. paper Fig. 4); * hatched: not accepted (see %s)" % summary)
     fig.tight_layout()
-    save_atomically(fig, os.path.join(results, "fig4_peak_hand_forces.png"), dpi=120)
+    save_atomically(fig, os.path.join(results, out), dpi=120)
     plt.close(fig)
 
 

@@ -1,6 +1,7 @@
 // The sitting-pivot-transfer study of apps/spt: configurations as dicts or files, one scenario or the
 // study with a progress callback, results and solutions as dicts of NumPy arrays.
 #include <mcmotion/spt/study.hpp>
+#include <mcmotion/spt/transfer_study.hpp>
 #include <mutex>
 
 #include "common.hpp"
@@ -136,9 +137,35 @@ struct Solution {
 thread_local bool in_study = false;
 
 /// Runs `names` (all when empty) of `cfg`; the Python progress callback and Ctrl-C stop the study.
+/// A whole transfer's result as a dict: its summary (with the phases), x, and its motion phase by phase
+/// (sample_transfer: `per_phase` + 1 points per phase).
+py::dict transfer_dict(const spt::Config& cfg, const spt::Scenario& sc, const spt::EndPostures& ends,
+                       const Eigen::VectorXd& lift_x, const spt::TransferResult& r, int per_phase) {
+  py::dict d = json_to_python(spt::transfer_result_json(r));
+  d["constraint_report"] = r.report;
+  d["x"] = r.x;
+  const auto tp = spt::transfer_problem(cfg, sc, ends, lift_x);
+  if (r.x.size() != tp->problem->n_variables() || !r.x.allFinite()) return d;
+  spt::TransferSamples m;
+  {
+    py::gil_scoped_release release;
+    m = spt::sample_transfer(*tp, r.x, per_phase);
+  }
+  d["time"] = m.time, d["percent"] = m.percent, d["phase"] = m.phase, d["ok"] = m.ok;
+  d["q"] = m.q, d["v"] = m.v, d["a"] = m.a, d["tau"] = m.tau;
+  d["resultants"] = blocks_of_three(m.resultants);
+  d["contact_names"] = m.contacts;
+  d["isb_moments"] = m.isb;
+  d["isb_moment_names"] = spt::isb_moment_names();
+  std::vector<std::string> names;
+  for (int j = 0; j < tp->human.model.nv(); ++j) names.push_back(tp->human.model.coordinate_name(j));
+  d["coordinate_names"] = names;
+  return d;
+}
+
 py::list run(const py::object& config, const std::vector<std::string>& names, const py::object& output,
              const py::object& initial, const py::object& progress, int samples, const std::optional<double>& knee,
-             bool quiet) {
+             bool quiet, bool transfer = false) {
   // A study started from inside a running study's callback (same thread) would wait for itself forever.
   if (in_study)
     throw std::runtime_error(
@@ -198,6 +225,8 @@ py::list run(const py::object& config, const std::vector<std::string>& names, co
     if (sr.x.size() == sp.problem->n_variables() && sr.x.allFinite()) motions[sc.name] = motion_dict(sp, sr.x, s);
   };
   std::vector<spt::ScenarioResult> results;
+  std::vector<spt::TransferResult> transfers;
+  std::optional<spt::EndPostures> ends;
   std::vector<std::string> write_errors;
   {
     struct Flag {
@@ -210,6 +239,17 @@ py::list run(const py::object& config, const std::vector<std::string>& names, co
     static std::mutex one_solve_at_a_time;
     const std::lock_guard<std::mutex> lock(one_solve_at_a_time);
     results = raising_os_error([&] { return spt::run_study(cfg, scenarios, opt, &write_errors); });
+    if (transfer && !error) {  // the whole transfer, seeded by these lift solutions (beside them on disk)
+      spt::RunOptions tr = opt;
+      tr.initial.clear();
+      tr.on_solution = nullptr;
+      if (tr.write_files) tr.output = opt.output + "/transfer";
+      std::vector<std::string> transfer_errors;
+      transfers = raising_os_error([&] { return spt::run_transfer_study(cfg, scenarios, tr, results, &transfer_errors); });
+      write_errors.insert(write_errors.end(), transfer_errors.begin(), transfer_errors.end());
+      const auto human = spt::build_human(cfg);
+      ends = spt::solve_end_postures(human, spt::build_contacts(human, cfg), cfg);
+    }
   }
   if (error) throw std::move(*error);
   py::list out;
@@ -221,6 +261,10 @@ py::list run(const py::object& config, const std::vector<std::string>& names, co
     if (it != motions.end())
       for (const auto& [k, v] : it->second) d[k] = v;
     if (!write_errors.empty()) d["summary_write_errors"] = write_errors;
+    for (const auto& t : transfers)
+      if (t.name == r.name)
+        d["transfer"] = transfer_dict(cfg, scenario_of(cfg, r.name), *ends, r.success ? r.x : Eigen::VectorXd(), t,
+                                      std::max(1, samples / 3));
     out.append(d);
   }
   return out;
@@ -254,29 +298,34 @@ void bind_spt(py::module_& m) {
       "starts every scenario from a solution file. progress(scenario, info) is called at every Ipopt iteration "
       "(info: iteration, cost, infeasibility, dual_infeasibility, seconds); returning False stops that solve, "
       "an exception (Ctrl-C included) stops the study and is raised. knee_torque overrides every passive-knee "
-      "scenario (N m, extension positive).";
+      "scenario (N m, extension positive). With transfer=True each scenario's whole transfer (pre-lift, lift, "
+      "post-lift: the configuration's `phases`) is solved too, seeded by its lift solution, and its dict is under "
+      "\"transfer\": the summary of <Sc>_summary.json of the transfer (phases: name, contacts, start, duration, "
+      "share, each hand's peak force and its time; seat_off_force, seat_on_force, force_jump, balance_residual), "
+      "x, and its motion phase by phase (time, percent, phase, q, v, a, tau, resultants (n, n_contacts, 3) with "
+      "contact_names, isb_moments, ok; a switch appears twice); written under output/transfer.";
   s.def(
       "run",
       [](const py::object& config, const std::optional<std::vector<std::string>>& scenarios, const py::object& output,
          const py::object& initial, const py::object& progress, int samples, const std::optional<double>& knee,
-         bool quiet) {
+         bool quiet, bool transfer) {
         if (scenarios && scenarios->empty()) throw std::invalid_argument("scenarios: empty list");
         return run(config, scenarios.value_or(std::vector<std::string>{}), output, initial, progress, samples, knee,
-                   quiet);
+                   quiet, transfer);
       },
       py::arg("config") = py::none(), py::kw_only(), py::arg("scenarios") = py::none(), py::arg("output") = py::none(),
       py::arg("initial") = py::none(), py::arg("progress") = py::none(), py::arg("samples") = 201,
-      py::arg("knee_torque") = py::none(), py::arg("quiet") = true, run_doc);
+      py::arg("knee_torque") = py::none(), py::arg("quiet") = true, py::arg("transfer") = false, run_doc);
   s.def(
       "run_scenario",
       [](const py::object& config, const std::string& scenario, const py::object& output, const py::object& initial,
-         const py::object& progress, int samples, const std::optional<double>& knee, bool quiet) {
-        const py::list all = run(config, {scenario}, output, initial, progress, samples, knee, quiet);
+         const py::object& progress, int samples, const std::optional<double>& knee, bool quiet, bool transfer) {
+        const py::list all = run(config, {scenario}, output, initial, progress, samples, knee, quiet, transfer);
         return py::object(all[std::size_t{0}]);
       },
       py::arg("config"), py::arg("scenario"), py::kw_only(), py::arg("output") = py::none(),
       py::arg("initial") = py::none(), py::arg("progress") = py::none(), py::arg("samples") = 201,
-      py::arg("knee_torque") = py::none(), py::arg("quiet") = true,
+      py::arg("knee_torque") = py::none(), py::arg("quiet") = true, py::arg("transfer") = false,
       "run(config, scenarios=[scenario], ...)[0]: one scenario's result dict (see run).");
 
   py::class_<Solution>(s, "Solution",

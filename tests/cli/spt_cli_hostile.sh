@@ -59,6 +59,23 @@ cfg knee.json '{"scenarios": [{"name": "Sc2", "knee_torque": 1e300}]}'
 expect_bad "scenarios[0] (Sc2).knee_torque must be finite" -c knee.json
 cfg knee_type.json '{"scenarios": [{"name": "Sc2", "knee_torque": "ten"}]}'
 expect_bad "scenarios[0].knee_torque: must be a number" -c knee_type.json
+# The whole transfer's `phases` section (issue 36): phases out of order, a seat under the floor, durations
+# that cannot hold the motion, a phase with no contacts; exit 2 with the key named, nothing written.
+cfg order.json '{"phases": {"list": [{"name": "lift"}, {"name": "pre_lift"}, {"name": "post_lift"}]}}'
+expect_bad "'order.json': phases.list[0].name: 'lift' out of order: phase 0 is 'pre_lift'" -c order.json --transfer tr
+cfg floor.json '{"contacts": {"final_back": {"position": [-0.2, 0.2, -0.1], "yaw_deg": -35}}}'
+expect_bad "'floor.json': contacts.final_back: the seat's height z = -0.100000 m is not above the floor" -c floor.json
+cfg short_phase.json '{"phases": {"list": [{"name": "pre_lift", "duration": {"min": 0.01, "max": 0.02, "initial": 0.01}}, {"name": "lift"}, {"name": "post_lift"}]}}'
+expect_bad "phases.list[0].duration: need 0.05 s <= min <= max <= 60 s (a phase shorter than 0.05 s cannot hold" -c short_phase.json
+cfg total.json '{"phases": {"total_duration_max": 0.5}}'
+expect_bad "phases.total_duration_max: 0.500000 s cannot hold the phases' shortest durations" -c total.json
+cfg empty_phase.json '{"phases": {"list": [{"name": "pre_lift"}, {"name": "lift", "contacts": []}, {"name": "post_lift"}]}}'
+expect_bad "phases.list[1].contacts: the phase 'lift' has no contacts" -c empty_phase.json
+cfg seat_contact.json '{"phases": {"list": [{"name": "pre_lift"}, {"name": "lift", "contacts": ["right_foot", "initial_seat"]}, {"name": "post_lift"}]}}'
+expect_bad "phases.list[1].contacts: 'initial_seat' is left at seat-off (pre_lift only)" -c seat_contact.json
+cfg phase_key.json '{"phases": {"list": [{"name": "pre_lift", "knee": "fes"}, {"name": "lift"}, {"name": "post_lift"}]}}'
+expect_bad "unknown key 'phases.list[0].knee'" -c phase_key.json
+expect_bad "the lift study's output folder" --transfer out
 expect_bad "spt config: '.' is a folder" -c .
 expect_bad "cannot open" -c no_such_file.json
 expect_bad "command line: spt config: scenarios[1] (Sc2).knee_torque must be finite" --knee-torque nan

@@ -155,3 +155,25 @@ def test_config_round_trip(spt_dir):
     paper = mcmotion.spt.load_config(os.path.join(spt_dir, "spt_paper.json"))
     assert paper == mcmotion.spt.default_config()
     assert [s["name"] for s in paper["scenarios"]] == ["Sc1", "Sc2", "Sc3", "Sc4", "Sc5", "Sc6", "Sc7"]
+
+
+def test_whole_transfer_returns_its_phases(tmp_path):
+    # Three iterations: neither the lift nor the transfer converges, so the transfer starts from the lift's
+    # initial guess; the layout of the result is what is checked (test_spt_transfer solves one to the end).
+    r = mcmotion.spt.run_scenario(quick_config(), "Sc5", output=str(tmp_path), transfer=True)
+    t = r["transfer"]
+    assert t["name"] == "Sc5" and t["iterations"] == 3 and t["success"] is False
+    assert t["seats_from"] == "initial guess"
+    assert [p["name"] for p in t["phases"]] == ["pre_lift", "lift", "post_lift"]
+    assert t["phases"][0]["contacts"][-1] == "initial_seat" and "final_seat" not in t["phases"][1]["contacts"]
+    assert abs(sum(p["duration"] for p in t["phases"]) - t["duration"]) < 1e-12
+    n = t["time"].shape[0]
+    assert n % 3 == 0 and t["q"].shape == (n, 35) and t["resultants"].shape == (n, len(t["contact_names"]), 3)
+    assert list(t["phase"][: n // 3]) == [0] * (n // 3) and np.all(np.diff(t["time"]) >= 0)
+    seat = t["contact_names"].index("initial_seat_l_buttock")
+    assert np.all(t["resultants"][t["phase"] > 0, seat] == 0.0)  # no seat force once it is left
+    assert t["isb_moments"].shape == (n, 14)
+    for f in ("Sc5_summary.json", "Sc5_trajectory.csv", "transfer_summary.json", "model.xml"):
+        assert (tmp_path / "transfer" / f).exists(), f
+    summary = json.loads((tmp_path / "transfer" / "Sc5_summary.json").read_text())
+    assert [p["name"] for p in summary["phases"]] == ["pre_lift", "lift", "post_lift"]

@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include <mcmotion/spt/study.hpp>
+#include <mcmotion/spt/transfer_study.hpp>
 
 #include "sweep_command.hpp"
 
@@ -27,8 +28,10 @@ int study_exit_code(const std::vector<spt::ScenarioResult>& results, const std::
   return all_ok ? 0 : 1;
 }
 
-/// Runs a study and prints its table; the exit code as the command's (2 bad input, 3 outputs).
-int run_and_report(const spt::Config& cfg, const std::vector<spt::Scenario>& scenarios, const spt::RunOptions& run) {
+/// Runs a study and prints its table; the exit code as the command's (2 bad input, 3 outputs). With
+/// `out`, the results are kept there (the whole transfer starts from them).
+int run_and_report(const spt::Config& cfg, const std::vector<spt::Scenario>& scenarios, const spt::RunOptions& run,
+                   std::vector<spt::ScenarioResult>* out = nullptr) {
   std::vector<spt::ScenarioResult> results;
   std::vector<std::string> write_errors;
   const auto t0 = std::chrono::steady_clock::now();
@@ -44,7 +47,34 @@ int run_and_report(const spt::Config& cfg, const std::vector<spt::Scenario>& sce
   const double total = spt::seconds_since(t0);
   spt::print_table(results);
   std::printf("study: %zu scenarios in %.1f s; results in %s/\n", results.size(), total, run.output.c_str());
+  if (out) *out = results;
   return study_exit_code(results, write_errors);
+}
+
+/// The whole transfer after the lift study (seeded by its solutions), into `run.output`; the exit code as
+/// the command's.
+int run_transfer_and_report(const spt::Config& cfg, const std::vector<spt::Scenario>& scenarios,
+                            const spt::RunOptions& run, const std::vector<spt::ScenarioResult>& lift) {
+  std::vector<spt::TransferResult> results;
+  std::vector<std::string> write_errors;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    results = spt::run_transfer_study(cfg, scenarios, run, lift, &write_errors);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "mcmotion-spt: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "mcmotion-spt: %s\n", e.what());
+    return 3;
+  }
+  spt::print_transfer_table(results);
+  std::printf("whole transfer: %zu scenarios in %.1f s; results in %s/\n", results.size(), spt::seconds_since(t0),
+              run.output.c_str());
+  for (const auto& e : write_errors) std::fprintf(stderr, "mcmotion-spt: %s\n", e.c_str());
+  if (!write_errors.empty() ||
+      std::any_of(results.begin(), results.end(), [](const spt::TransferResult& r) { return !r.write_error.empty(); }))
+    return 3;
+  return std::all_of(results.begin(), results.end(), [](const spt::TransferResult& r) { return r.success; }) ? 0 : 1;
 }
 
 /// The study side of `sweep`: the full configuration check and one case's study.
@@ -80,6 +110,7 @@ int main(int argc, char** argv) {
     std::optional<std::string> evaluation, interval_polynomial, hessian;
     std::optional<double> torque_margin;
     bool no_warm_start = false;
+    std::string transfer;
   } opt;
   spt::RunOptions run;
   CLI::App app{"mcmotion-spt: optimal sitting pivot transfers with FES-held knees (the paper's seven scenarios)"};
@@ -108,6 +139,9 @@ int main(int argc, char** argv) {
   app.add_option("--progress-every", run.progress_every, "print a progress line every N Ipopt iterations")
       ->capture_default_str();
   app.add_flag("--no-warm-start", opt.no_warm_start, "start every scenario from the initial guess");
+  app.add_option("--transfer", opt.transfer,
+                 "also solve the whole transfer (pre-lift, lift, post-lift; the `phases` section) into this folder, "
+                 "each scenario seeded by its lift solution");
   app.add_flag("-q,--quiet", run.quiet, "no progress lines");
   spt::sweep::Command sweep;
   spt::sweep::add_commands(app, sweep);
@@ -150,6 +184,15 @@ int main(int argc, char** argv) {
         throw std::invalid_argument("unknown scenario '" + spt::Config::printable(n) + "'");
     try {
       spt::check_run(cfg, scenarios, run);
+      if (!opt.transfer.empty()) {
+        spt::RunOptions tr = run;
+        tr.output = opt.transfer;
+        tr.initial.clear();
+        spt::check_run(cfg, scenarios, tr);
+        if (std::filesystem::weakly_canonical(tr.output) == std::filesystem::weakly_canonical(run.output))
+          throw std::invalid_argument("--transfer '" + spt::Config::printable(tr.output) +
+                                      "' is the lift study's output folder: give the whole transfer its own");
+      }
     } catch (const std::invalid_argument& e) {  // the file passed: a command-line value is the cause
       throw std::invalid_argument("command line: " + std::string(e.what()));
     }
@@ -157,5 +200,13 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "mcmotion-spt: %s\n", e.what());
     return 2;
   }
-  return run_and_report(cfg, scenarios, run);
+  if (opt.transfer.empty()) return run_and_report(cfg, scenarios, run);
+  std::vector<spt::ScenarioResult> lift;
+  const int lift_rc = run_and_report(cfg, scenarios, run, &lift);
+  if (lift_rc == 2) return lift_rc;
+  spt::RunOptions tr = run;
+  tr.output = opt.transfer;
+  tr.initial.clear();
+  const int transfer_rc = run_transfer_and_report(cfg, scenarios, tr, lift);
+  return std::max(lift_rc, transfer_rc);  // 3 outputs, 2 bad input, 1 not accepted, 0 all accepted
 }

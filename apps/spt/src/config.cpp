@@ -78,6 +78,38 @@ void read(const json& e, const std::string& where, Placement& p) {
   if (e.contains("yaw_deg")) read(e.at("yaw_deg"), where + ".yaw_deg", p.yaw_deg);
 }
 
+void read(const json& j, const std::string& where, std::vector<PhaseConfig>& phases) {
+  if (!j.is_array()) bad_value(where, "must be an array of phases");
+  const std::vector<PhaseConfig> defaults = TransferConfig::default_phases();
+  std::vector<PhaseConfig> out;
+  for (std::size_t k = 0; k < j.size(); ++k) {
+    const std::string at = where + "[" + std::to_string(k) + "]";
+    const json& e = j[k];
+    if (!e.is_object()) bad_value(at, "must be an object");
+    reject_unknown(e, {"name", "contacts", "duration", "control_points", "beta_control_points", "knees"}, at);
+    if (!e.contains("name")) bad_value(at, "has no name");
+    std::string name;
+    read(e.at("name"), at + ".name", name);
+    const auto same = std::find_if(defaults.begin(), defaults.end(), [&](const PhaseConfig& d) { return d.name == name; });
+    PhaseConfig ph = same != defaults.end() ? *same : (k < defaults.size() ? defaults[k] : defaults.back());
+    ph.name = name;
+    if (e.contains("contacts")) read(e.at("contacts"), at + ".contacts", ph.contacts);
+    if (e.contains("duration")) {
+      const json& d = e.at("duration");
+      reject_unknown(d, {"min", "max", "initial"}, at + ".duration");
+      if (d.contains("min")) read(d.at("min"), at + ".duration.min", ph.duration_min);
+      if (d.contains("max")) read(d.at("max"), at + ".duration.max", ph.duration_max);
+      if (d.contains("initial")) read(d.at("initial"), at + ".duration.initial", ph.duration_initial);
+    }
+    if (e.contains("control_points")) read(e.at("control_points"), at + ".control_points", ph.control_points);
+    if (e.contains("beta_control_points"))
+      read(e.at("beta_control_points"), at + ".beta_control_points", ph.beta_control_points);
+    if (e.contains("knees")) read(e.at("knees"), at + ".knees", ph.knees);
+    out.push_back(ph);
+  }
+  phases = out;
+}
+
 void read(const json& j, const std::string& where, mcmotion::nlp::IntervalPolynomial& value) {
   std::string name;
   read(j, where, name);
@@ -103,6 +135,18 @@ void read(const json& j, const std::string& where, mcmotion::nlp::SolverOptions&
 
 json write(const Placement& p) {
   return {{"position", {p.position.x(), p.position.y(), p.position.z()}}, {"yaw_deg", p.yaw_deg}};
+}
+
+json write(const std::vector<PhaseConfig>& phases) {
+  json out = json::array();
+  for (const auto& ph : phases)
+    out.push_back({{"name", ph.name},
+                   {"contacts", ph.contacts},
+                   {"duration", {{"min", ph.duration_min}, {"max", ph.duration_max}, {"initial", ph.duration_initial}}},
+                   {"control_points", ph.control_points},
+                   {"beta_control_points", ph.beta_control_points},
+                   {"knees", ph.knees}});
+  return out;
 }
 
 json write(const mcmotion::nlp::IntervalPolynomial& v) {

@@ -163,18 +163,26 @@ SampledMotion sample_motion(const ScenarioProblem& sp, const Eigen::VectorXd& x,
       m.forces.row(i).segment<3>(3 * j) = v.forces[j].transpose();
     }
     for (int c = 0; c < nc; ++c) m.resultants.row(i).segment<3>(3 * c) = fd.resultant(v.world_forces, c).transpose();
-    // The joints' transmitted wrenches with the contact forces as external forces (rnea's Γ is v.tau).
-    mcmotion::forward_kinematics(model, d, v.q);
-    mcmotion::rnea(model, d, v.q, v.v, v.a, mcmotion::contact_external_forces(model, d, fd, v.world_forces));
-    for (int side = 0; side < 2; ++side) {
-      const std::string p = side == 0 ? "l_" : "r_";
-      const mcmotion::human::JcsMoment sh = mcmotion::human::shoulder_moment_isb(sp.human, d, p);
-      m.isb.row(i).segment<3>(7 * side) = sh.anatomical.transpose();
-      m.isb.row(i).segment<3>(7 * side + 3) = mcmotion::human::elbow_moment_isb(sp.human, d, p).anatomical.transpose();
-      m.isb(i, 7 * side + 6) = sh.sin_e1_e3;
-    }
+    m.isb.row(i) = isb_moments_at(sp.human, d, fd, v);
   }
   return m;
+}
+
+Eigen::RowVectorXd isb_moments_at(const mcmotion::human::HumanModel& h, mcmotion::Data& d,
+                                  const mcmotion::ForceDistribution& fd, const mcmotion::nlp::PointValues& v) {
+  // The joints' transmitted wrenches with the contact forces as external forces (rnea's Γ is v.tau).
+  const mcmotion::Model& model = h.model;
+  mcmotion::forward_kinematics(model, d, v.q);
+  mcmotion::rnea(model, d, v.q, v.v, v.a, mcmotion::contact_external_forces(model, d, fd, v.world_forces));
+  Eigen::RowVectorXd out(isb_moment_names().size());
+  for (int side = 0; side < 2; ++side) {
+    const std::string p = side == 0 ? "l_" : "r_";
+    const mcmotion::human::JcsMoment sh = mcmotion::human::shoulder_moment_isb(h, d, p);
+    out.segment<3>(7 * side) = sh.anatomical.transpose();
+    out.segment<3>(7 * side + 3) = mcmotion::human::elbow_moment_isb(h, d, p).anatomical.transpose();
+    out[7 * side + 6] = sh.sin_e1_e3;
+  }
+  return out;
 }
 
 std::string point_name(const mcmotion::ForceDistribution& fd, int i) {

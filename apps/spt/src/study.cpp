@@ -188,16 +188,20 @@ void print_table(const std::vector<ScenarioResult>& rs) {
                 100 * r.peak_trailing / bw, cost_torque(r), cost_jerk(r), cost_duration(r), r.max_violation,
                 r.whole_motion_excess, r.iterations, r.solve_time, r.status.c_str());
   }
+  std::vector<std::pair<std::string, mcmotion::nlp::SolveProfile>> profiles;
+  for (const auto& r : rs) profiles.emplace_back(r.name, r.profile);
+  print_profiles(profiles);
+}
+
+void print_profiles(const std::vector<std::pair<std::string, mcmotion::nlp::SolveProfile>>& profiles) {
   // Where the time went (nlp::SolveProfile): our evaluations vs Ipopt's own work, and the problem's size.
   std::printf("\n%-5s %6s %8s %8s %8s %8s %8s %8s %8s %8s %5s %6s %6s %9s %8s\n", "scen", "iter", "solve s", "f s",
               "grad s", "g s", "jac s", "hess s", "ipopt s", "KKT s", "n", "m_eq", "m_ineq", "jac nnz", "hess nnz");
-  for (const auto& r : rs) {
-    const auto& p = r.profile;
-    std::printf("%-5s %6d %8.1f %8.2f %8.2f %8.2f %8.2f %8.1f %8.1f %8.1f %5d %6d %6d %9lld %8lld\n", r.name.c_str(),
+  for (const auto& [name, p] : profiles)
+    std::printf("%-5s %6d %8.1f %8.2f %8.2f %8.2f %8.2f %8.1f %8.1f %8.1f %5d %6d %6d %9lld %8lld\n", name.c_str(),
                 p.iterations, p.total_seconds, p.f.seconds, p.gradient.seconds, p.constraints.seconds,
                 p.jacobian.seconds, p.hessian.seconds, p.solver_seconds(), p.search_direction_seconds, p.variables,
                 p.equality_rows, p.inequality_rows, p.jacobian_nonzeros, p.hessian_nonzeros);
-  }
 }
 
 void check_config(const Config& c) {

@@ -88,6 +88,12 @@ inline Certificate certify_constraints(const Phase& p, const Eigen::VectorXd& x,
     if (o.optimization_bounds) p.terms()[t]->bounds(lo[t], hi[t]);
     else p.terms()[t]->check_bounds(lo[t], hi[t]);
   }
+  // At an end where a contact is unloaded (a release, an unloaded touch-down) its friction rows are
+  // constants there (ConstraintTerm::unload): a condition of that instant, not a row that holds over the
+  // motion. The check points on such an end move off it by 1e-9 so that they measure the rows that do hold
+  // (their limit at the end); a phase without unloaded ends is evaluated exactly as before.
+  const bool off_ends = !p.unloaded().empty();
+  const auto at = [off_ends](double s) { return off_ends ? std::clamp(s, 1e-9, 1.0 - 1e-9) : s; };
   for (int span : p.knots().spans()) {
     const double a = p.knots()[span], w = (p.knots()[span + 1] - a) / o.pieces_per_span;
     for (int k = 0; k < o.pieces_per_span; ++k, ++out.pieces) {
@@ -95,7 +101,7 @@ inline Certificate certify_constraints(const Phase& p, const Eigen::VectorXd& x,
       // The pipeline at s = c + r τ for each τ; false (and the failure recorded) where it fails.
       const auto evaluate = [&](const auto& taus, std::vector<PointValues>& values) {
         for (const double tau : taus) {
-          values.push_back(p.evaluate_at(x, c + r * tau));
+          values.push_back(p.evaluate_at(x, at(c + r * tau)));
           if (!values.back().ok) {
             out.failures.push_back("s = " + std::to_string(c + r * tau) + ": " + values.back().message);
             return false;

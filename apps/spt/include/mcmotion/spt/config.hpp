@@ -38,6 +38,48 @@ struct Scenario {
   std::optional<double> knee_torque;
 };
 
+/// One phase of the whole transfer (the `phases` section, docs/spt.md "The whole transfer").
+struct PhaseConfig {
+  std::string name;  ///< "pre_lift", "lift" or "post_lift", in this order
+  /// Its contacts: of "right_foot", "left_foot", "right_hand", "left_hand", "initial_seat", "final_seat".
+  /// A contact the next phase lacks is released at zero load where they meet; one it adds touches down.
+  std::vector<std::string> contacts;
+  double duration_min = 0.2, duration_max = 3.0, duration_initial = 0.6;  ///< s
+  int control_points = 10;       ///< of its B-spline (degree spline.degree)
+  int beta_control_points = 3;   ///< β_c(s) per contact (1: constant, as in the paper's lift)
+  std::string knees = "fes";     ///< "fes": the scenario's knee torque; "passive": zero knee torque
+};
+
+/// The whole transfer: its phases and their switches.
+struct TransferConfig {
+  std::vector<PhaseConfig> phases = default_phases();
+  /// N: a released (or landing) seat point's force within ±this along each world axis at the switch
+  /// (nlp::Junction::release_tolerance; an exact zero does not exist under eqs. 8–13, docs/nlp.md "Phases")
+  double release_tolerance = 2.0;
+  /// "buttocks": each buttock's four corners on the seat; "buttocks_and_thighs": also each posterior thigh's
+  std::string seat_patches = "buttocks";
+  std::string continuity = "C2";  ///< "C2" (q̈, hence forces, continuous) or "C1" across the switches
+  double total_duration_max = 10.0;  ///< s, bound on the sum of the durations
+
+  static std::vector<PhaseConfig> default_phases() {
+    const std::vector<std::string> limbs = {"right_foot", "left_foot", "right_hand", "left_hand"};
+    auto with = [&](const char* seat) {
+      std::vector<std::string> v = limbs;
+      v.push_back(seat);
+      return v;
+    };
+    PhaseConfig pre{"pre_lift", with("initial_seat"), 0.2, 3.0, 0.6, 10, 3, "fes"};
+    PhaseConfig lift{"lift", limbs, 0.3, 6.0, 0.7, 11, 1, "fes"};
+    PhaseConfig post{"post_lift", with("final_seat"), 0.2, 3.0, 0.6, 10, 3, "fes"};
+    return {pre, lift, post};
+  }
+  static const std::vector<std::string>& contact_names() {
+    static const std::vector<std::string> n = {"right_foot", "left_foot",    "right_hand",
+                                               "left_hand",  "initial_seat", "final_seat"};
+    return n;
+  }
+};
+
 struct Config {
   // Subject
   double mass = 75.0, height = 1.75;
@@ -67,8 +109,8 @@ struct Config {
   /// motion and Sc2/Sc3 are locally infeasible (docs/spt.md).
   std::string hand_grip = "handle";
   // Contacts: friction coefficients and α (eq. 10 weights) per point.
-  double mu_feet = 0.8, mu_hands = 1.0;
-  double alpha_feet = 1.0, alpha_hands = 1.0;
+  double mu_feet = 0.8, mu_hands = 1.0, mu_seat = 0.5;
+  double alpha_feet = 1.0, alpha_hands = 1.0, alpha_seat = 1.0;
   // Initial guess
   double beta_initial = 1.0, duration_initial = 1.5;
   double lift_height = 0.05;       ///< m, rise of the back frame at mid-motion in the initial guess
@@ -106,6 +148,8 @@ struct Config {
   std::string evaluation = "grid";
   /// the placement band over pieces bounds the hands' and feet's drift between the exact rows everywhere
   std::vector<std::string> interval_terms = {"torque_limit", "contact_placement_band"};
+  /// The whole transfer (pre-lift, lift, post-lift): run by `mcmotion-spt --transfer` (scripts/main.sh).
+  TransferConfig transfer;
   std::vector<Scenario> scenarios = {{"Sc1", std::nullopt}, {"Sc2", 0.0},  {"Sc3", 10.0}, {"Sc4", 20.0},
                                      {"Sc5", 30.0},         {"Sc6", 40.0}, {"Sc7", 50.0}};
 
@@ -173,10 +217,17 @@ struct Config {
     need(seat_depth >= 0 && seat_depth <= kMaxSeatDepth && back_shift_guess >= 0 && back_shift_guess <= seat_depth,
          "contacts: need 0 <= back_shift_guess <= seat_depth <= 2 m");
     need(seat_tilt_deg >= 0 && seat_tilt_deg < 90, "contacts.seat_tilt_deg must be in [0, 90)");
-    need(mu_feet > 0 && mu_hands > 0 && mu_feet <= kMaxFriction && mu_hands <= kMaxFriction,
+    need(mu_feet > 0 && mu_hands > 0 && mu_seat > 0 && mu_feet <= kMaxFriction && mu_hands <= kMaxFriction &&
+             mu_seat <= kMaxFriction,
          "friction coefficients must be in (0, 100]");
-    need(alpha_feet > 0 && alpha_hands > 0 && finite(alpha_feet) && finite(alpha_hands),
+    need(alpha_feet > 0 && alpha_hands > 0 && alpha_seat > 0 && finite(alpha_feet) && finite(alpha_hands) &&
+             finite(alpha_seat),
          "alpha must be positive and finite");
+    for (const auto& [key, pl] : {std::pair<const char*, const Placement*>{"initial_back", &initial_back},
+                                  {"final_back", &final_back}})
+      need(pl->position.z() > 0.0, std::string("contacts.") + key + ": the seat's height z = " +
+                                       std::to_string(pl->position.z()) + " m is not above the floor (z = 0)");
+    validate_transfer();
     need(hand_points == "corners" || hand_points == "centre",
          "contacts.hand_points must be \"corners\" or \"centre\", not \"" + hand_points + "\"");
     need(hand_grip == "palm" || hand_grip == "handle",
@@ -260,6 +311,64 @@ struct Config {
     }
   }
 
+  /// The `phases` section (TransferConfig): the three phases by name and in order, their contacts (known,
+  /// once each, a seat only in its own phases, none empty), durations that can hold a motion, sizes.
+  void validate_transfer() const {
+    auto need = [](bool ok, const std::string& what) {
+      if (!ok) throw std::invalid_argument("spt config: phases." + what);
+    };
+    const auto& t = transfer;
+    static const char* order[3] = {"pre_lift", "lift", "post_lift"};
+    need(t.phases.size() == 3, "list: the whole transfer has 3 phases (pre_lift, lift, post_lift), not " +
+                                   std::to_string(t.phases.size()));
+    double min_sum = 0.0;
+    for (std::size_t k = 0; k < t.phases.size(); ++k) {
+      const PhaseConfig& ph = t.phases[k];
+      const std::string where = "list[" + std::to_string(k) + "]";
+      need(ph.name == order[k], where + ".name: '" + printable(ph.name) + "' out of order: phase " +
+                                    std::to_string(k) + " is '" + order[k] +
+                                    "' (the transfer is pre_lift, lift, post_lift)");
+      need(!ph.contacts.empty(), where + ".contacts: the phase '" + ph.name + "' has no contacts");
+      std::set<std::string> seen;
+      for (const auto& n : ph.contacts) {
+        const auto& known = TransferConfig::contact_names();
+        need(std::find(known.begin(), known.end(), n) != known.end(),
+             where + ".contacts: no contact called '" + printable(n) +
+                 "' (right_foot, left_foot, right_hand, left_hand, initial_seat, final_seat)");
+        need(seen.insert(n).second, where + ".contacts: '" + n + "' is listed twice");
+      }
+      const bool has_initial = seen.count("initial_seat"), has_final = seen.count("final_seat");
+      need(!(k == 0 && !has_initial), where + ".contacts: the pre-lift starts seated: it needs 'initial_seat'");
+      need(!(k == 2 && !has_final), where + ".contacts: the post-lift ends seated: it needs 'final_seat'");
+      need(!(k > 0 && has_initial), where + ".contacts: 'initial_seat' is left at seat-off (pre_lift only)");
+      need(!(k < 2 && has_final), where + ".contacts: 'final_seat' is reached at seat-on (post_lift only)");
+      need(std::isfinite(ph.duration_min) && std::isfinite(ph.duration_max) && ph.duration_min >= 0.05 &&
+               ph.duration_max >= ph.duration_min && ph.duration_max <= 60.0,
+           where + ".duration: need 0.05 s <= min <= max <= 60 s (a phase shorter than 0.05 s cannot hold a "
+                   "motion of the body), not [" +
+               std::to_string(ph.duration_min) + ", " + std::to_string(ph.duration_max) + "]");
+      need(std::isfinite(ph.duration_initial) && ph.duration_initial >= ph.duration_min &&
+               ph.duration_initial <= ph.duration_max,
+           where + ".duration.initial must lie within [min, max]");
+      need(ph.control_points >= problem.degree + 5 && ph.control_points <= kMaxControlPoints,
+           where + ".control_points must be in spline.degree + 5 .. 200");
+      need(ph.beta_control_points >= 1 && ph.beta_control_points <= 20, where + ".beta_control_points must be in 1..20");
+      need(ph.knees == "fes" || ph.knees == "passive",
+           where + ".knees must be \"fes\" or \"passive\", not \"" + printable(ph.knees) + "\"");
+      min_sum += ph.duration_min;
+    }
+    need(std::isfinite(t.release_tolerance) && t.release_tolerance >= 0.0 && t.release_tolerance <= 1000.0,
+         "release_tolerance must be in [0, 1000] N");
+    need(t.seat_patches == "buttocks" || t.seat_patches == "buttocks_and_thighs",
+         "seat_patches must be \"buttocks\" or \"buttocks_and_thighs\", not \"" + printable(t.seat_patches) + "\"");
+    need(t.continuity == "C1" || t.continuity == "C2",
+         "continuity must be \"C1\" or \"C2\", not \"" + printable(t.continuity) + "\"");
+    need(std::isfinite(t.total_duration_max) && t.total_duration_max >= min_sum && t.total_duration_max <= 180.0,
+         "total_duration_max: " + std::to_string(t.total_duration_max) +
+             " s cannot hold the phases' shortest durations (their sum: " + std::to_string(min_sum) +
+             " s) or exceeds 180 s");
+  }
+
   /// The study's constraint terms (MotionProblem term names): what interval_terms and the term_* maps name.
   static const std::vector<std::string>& constraint_terms() {
     static const std::vector<std::string> t = {"torque_limit", "contact_placement_band", "friction",
@@ -320,9 +429,12 @@ void visit_keys(C& c, F&& f) {
   f("contacts", "seat_depth", c.seat_depth), f("contacts", "back_shift_guess", c.back_shift_guess);
   f("contacts", "seat_tilt_deg", c.seat_tilt_deg), f("contacts", "hand_points", c.hand_points),
       f("contacts", "hand_grip", c.hand_grip);
-  f("friction", "feet", c.mu_feet), f("friction", "hands", c.mu_hands),
+  f("friction", "feet", c.mu_feet), f("friction", "hands", c.mu_hands), f("friction", "seat", c.mu_seat),
       f("friction", "unilateral_epsilon", p.unilateral_epsilon);
-  f("alpha", "feet", c.alpha_feet), f("alpha", "hands", c.alpha_hands);
+  f("alpha", "feet", c.alpha_feet), f("alpha", "hands", c.alpha_hands), f("alpha", "seat", c.alpha_seat);
+  f("phases", "list", c.transfer.phases), f("phases", "release_tolerance", c.transfer.release_tolerance);
+  f("phases", "seat_patches", c.transfer.seat_patches), f("phases", "continuity", c.transfer.continuity);
+  f("phases", "total_duration_max", c.transfer.total_duration_max);
   f("beta", "optimize", p.optimize_beta), f("beta", "min", p.beta_min), f("beta", "max", p.beta_max);
   f("beta", "initial", c.beta_initial), f("beta", "control_points", p.beta_control_points);
   f("cost", "a", p.torque_weight), f("cost", "b", p.jerk_weight), f("cost", "c", p.duration_weight);
@@ -376,6 +488,10 @@ void read(const json& j, const std::string& where, std::vector<std::string>& val
 /// A name -> value object is merged into the defaults: a file that sets one term keeps the others.
 void read(const json& j, const std::string& where, std::map<std::string, double>& value);
 void read(const json& e, const std::string& where, Placement& p);
+/// phases.list: an array of {"name", "contacts", "duration": {"min", "max", "initial"}, "control_points",
+/// "beta_control_points", "knees"}; absent keys of a phase keep the default phase of that name (or of
+/// that position).
+void read(const json& j, const std::string& where, std::vector<PhaseConfig>& phases);
 void read(const json& j, const std::string& where, mcmotion::nlp::IntervalPolynomial& value);
 void read(const json& j, const std::string& where, mcmotion::nlp::HessianMode& value);
 /// solver.ipopt_options: JSON strings, integers and reals into the solver's typed option maps (checked
@@ -388,6 +504,7 @@ json write(const T& value) {
   return json(value);
 }
 json write(const Placement& p);
+json write(const std::vector<PhaseConfig>& phases);
 json write(const mcmotion::nlp::IntervalPolynomial& v);
 json write(const mcmotion::nlp::HessianMode& v);
 json write(const mcmotion::nlp::SolverOptions& so);

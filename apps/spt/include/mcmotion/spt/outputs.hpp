@@ -92,6 +92,12 @@ const std::vector<std::string>& isb_moment_names();
 
 SampledMotion sample_motion(const ScenarioProblem& sp, const Eigen::VectorXd& x, const Eigen::VectorXd& s);
 
+/// One row of SampledMotion::isb (isb_moment_names()) for an evaluated sample `v` (v.ok) of a phase whose
+/// contacts are `fd`'s: the joints' transmitted wrenches by rnea with the contact forces as external forces.
+/// \param d work data of h.model (overwritten)
+Eigen::RowVectorXd isb_moments_at(const mcmotion::human::HumanModel& h, mcmotion::Data& d,
+                                  const mcmotion::ForceDistribution& fd, const mcmotion::nlp::PointValues& v);
+
 /// Name of force-distribution point i: "<contact>_p<k>" (k: its index in the contact).
 std::string point_name(const mcmotion::ForceDistribution& fd, int i);
 

@@ -86,6 +86,10 @@ ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const RunOpti
 
 void print_table(const std::vector<ScenarioResult>& rs);
 
+/// Where each solve's time went (nlp::SolveProfile), one line per (name, profile): our evaluations per
+/// callback, Ipopt's own work and its KKT factorizations, the problem's size.
+void print_profiles(const std::vector<std::pair<std::string, mcmotion::nlp::SolveProfile>>& profiles);
+
 /// \brief Every check a configuration needs before anything runs or is written: its own ranges
 /// (Config::validate), the subject's model (an effort_override of an unknown coordinate) and the Ipopt
 /// options (names, types, ranges). Throws std::invalid_argument naming the key.
