@@ -9,6 +9,8 @@ set(mcmotion_sanitizer_tests test_spatial test_joints test_kinematics test_dynam
 # derivative checks took 487 s for one humanoid Hessian test at -O0 (2.3 s in Release).
 set(mcmotion_sanitizer_optimized test_nlp test_hessian)
 
+# The whole transfer solved end to end: about 7 min alone on 2 cores, 25 min beside a study and a build.
+set(mcmotion_long_tests test_spt_transfer)
 # One executable per translation unit keeps the Jet instantiations spread out (2-core machine).
 function(mcmotion_add_test name)
   add_executable(${name} ${name}.cpp)
@@ -20,6 +22,8 @@ function(mcmotion_add_test name)
   endif()
   if(name IN_LIST mcmotion_sanitizer_tests)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS sanitize)
+  elseif(name IN_LIST mcmotion_long_tests)  # beyond CTest's default 1500 s when sharing the machine
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 3000)
   else()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
   endif()

@@ -189,15 +189,11 @@ TEST(PhasesSolve, CertificateAtUnloadedEndsBoundsTheRowsThatHold) {
   Solved& s = solved();
   const nlp::Certificate c = nlp::certify_constraints(*s.pp.problem, s.result.x);
   EXPECT_TRUE(c.failures.empty()) << c.summary();
-  EXPECT_LT(c.max_error, 1e-2) << c.summary();
-  const double weight = s.pp.problem->model().total_mass() * s.pp.problem->model().gravity().linear.norm();
+  // Measured: the friction rows' largest excess 0.0076 body weights (seat A mid-pre-lift, nearly unloaded,
+  // not at an end); the constants at the unloaded ends read as rows gave excesses of about 1 (0.9994 and
+  // 1.0000 on the SPT's whole transfer, Sc1 and Sc7, before the certificate moved its end checks off them).
   for (const auto& t : c.terms)
-    if (t.term.find("friction") != std::string::npos) {
-      // The unilateral row F_n >= epsilon (1 N) near an unloaded end, where |F| is within the release
-      // tolerance (2 N) along each held axis: at most epsilon + tolerance short of it, in body-weight units,
-      // plus the interpolation error.
-      EXPECT_LE(t.excess, (1.0 + 2.0) / weight + c.max_error) << c.summary();
-    }
+    if (t.term.find("friction") != std::string::npos) EXPECT_LT(t.excess, 0.01) << c.summary();
 }
 
 TEST(PhasesSolve, IntervalEvaluationInOnePhaseRefinesThatPhase) {

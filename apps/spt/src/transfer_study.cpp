@@ -314,8 +314,9 @@ TransferResult run_transfer(const Config& cfg, const Scenario& sc, const RunOpti
       r.warm_start_from = neighbour_name;
       const mcmotion::nlp::SolveResult warm =
           mcmotion::nlp::carry_multipliers(neighbour->result, neighbour->row_keys, p.row_keys());
-      Eigen::VectorXd x0 = neighbour->result.x;
-      bound_start(p, x0, "the neighbouring transfer");
+      Eigen::VectorXd lo, hi;  // a neighbour's durations may lie outside this one's bounds: clipped in
+      p.variable_bounds(lo, hi);
+      const Eigen::VectorXd x0 = neighbour->result.x.cwiseMax(lo).cwiseMin(hi);
       res = attempt(x0, cfg.warm_start_multipliers ? &warm : nullptr);
       if (!r.success) {
         if (!opt.quiet) std::printf("  %s: %s; again from the lift seed\n", tag.c_str(), r.status.c_str());
