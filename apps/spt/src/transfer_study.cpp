@@ -437,7 +437,6 @@ std::vector<TransferResult> run_transfer_study(const Config& cfg, const std::vec
     return *a.knee_torque > *b.knee_torque;
   });
   std::map<std::string, TransferResult> by_name;
-  std::map<std::string, Solved> solved;
   for (const auto& sc : order) {
     if (!opt.quiet) std::printf("%s, whole transfer\n", sc.name.c_str()), std::fflush(stdout);
     TransferResult r;
@@ -447,20 +446,11 @@ std::vector<TransferResult> run_transfer_study(const Config& cfg, const std::vec
       Eigen::VectorXd lift_x;
       for (const auto& l : lift)
         if (l.name == sc.name && l.success) lift_x = l.x;
-      // The nearest accepted knee torque (healthy with healthy), as the lift study continues.
-      const Solved* neighbour = nullptr;
-      std::string from;
-      double best = 1e300;
-      for (const auto& other : scenarios) {
-        const auto it = solved.find(other.name);
-        if (!cfg.warm_start || it == solved.end()) continue;
-        const double dist = (sc.knee_torque && other.knee_torque) ? std::abs(*sc.knee_torque - *other.knee_torque)
-                            : (!sc.knee_torque && !other.knee_torque ? 0.0 : 1e6);
-        if (dist < best) best = dist, neighbour = &it->second, from = other.name;
-      }
-      Solved mine;
-      r = run_transfer(cfg, sc, opt, ends, lift_x, neighbour, from, &mine);
-      if (r.success) solved[sc.name] = mine;
+      // Each scenario from its own lift solution: the neighbouring transfer (nearest knee torque, with its
+      // multipliers, as the lift study continues) was no better a start, since its seats and fixed seated
+      // postures are another lift's (measured: Sc7 from Sc1 69 iterations against 73 from its seed; Sc6
+      // from Sc7 started at cost 162 against 90 from its seed). run_transfer still takes a neighbour.
+      r = run_transfer(cfg, sc, opt, ends, lift_x);
     }
     if (!opt.quiet)
       std::printf("  -> %s, %d iterations, %.1f s, seat-off %.2f N, seat-on %.2f N\n", r.status.c_str(), r.iterations,
