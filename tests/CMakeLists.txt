@@ -138,6 +138,13 @@ if(TARGET mcmotion-spt)
   if(NOT EXISTS ${_py3})
     set(_py3 ${Python3_EXECUTABLE})
   endif()
+  # The whole transfer's files and figures as scripts/main.sh makes them (2 iterations: the layout, not
+  # the optimum; test_spt_transfer solves one): exit 1 (not accepted), the summaries and the four PNGs.
+  set(_transfer_out ${CMAKE_CURRENT_BINARY_DIR}/spt_transfer_outputs)
+  add_test(NAME spt_transfer_figures
+    COMMAND bash -c "rm -rf \"$1\" && \"$0\" -q -s Sc5 --max-iterations 2 -o \"$1\" --transfer \"$1/transfer\"; rc=$?; [ $rc -eq 1 ] && \"$2\" \"$3\" \"$1/transfer\" \"$1\" && for f in transfer_summary.json transfer_summary.csv Sc5_summary.json Sc5_trajectory.csv Sc5_solution.json Sc5_motion.xml model.xml transfer_forces.png fig3_transfer_arm_moments.png fig4_transfer_peak_hand_forces.png transfer_vs_lift_peaks.png; do [ -s \"$1/transfer/$f\" ] || { echo missing $f; exit 1; }; done"
+            $<TARGET_FILE:mcmotion-spt> ${_transfer_out} ${_py3} ${PROJECT_SOURCE_DIR}/apps/spt/plot_transfer.py)
+  set_tests_properties(spt_transfer_figures PROPERTIES TIMEOUT 600)
   add_test(NAME spt_viewer_page COMMAND ${_py3} ${PROJECT_SOURCE_DIR}/apps/spt/make_viewer.py ${_spt_out})
   set_tests_properties(spt_viewer_page PROPERTIES FIXTURES_REQUIRED spt_outputs FIXTURES_SETUP spt_viewer TIMEOUT 300)
   add_test(NAME spt_viewer_rejects_bad_input
