@@ -35,7 +35,6 @@ Eigen::MatrixXd blended_path(const mcmotion::Model& m, const std::vector<mcmotio
 
 SeatPlacements seats_from_lift(const ScenarioProblem& lift, const Eigen::VectorXd& x) {
   const mcmotion::nlp::MotionProblem& p = *lift.problem;
-  const auto traj = p.trajectory(x);
   const mcmotion::Model& m = lift.human.model;
   return {seat_frame_at(m, p.evaluate_at(x, 0.0).q), seat_frame_at(m, p.evaluate_at(x, 1.0).q), "lift solution"};
 }
