@@ -77,6 +77,10 @@ class ModelTpl {
   bool has_body(const std::string& n) const { return body_index_.count(n) > 0; }
   bool has_joint(const std::string& n) const { return joint_index_.count(n) > 0; }
   bool has_frame(const std::string& n) const { return frame_index_.count(n) > 0; }
+  /// Whether `n` names a coordinate (or a 1-dof joint, whose coordinate carries its name).
+  bool has_coordinate(const std::string& n) const {
+    return coordinate_index_.count(n) > 0 || (joint_index_.count(n) > 0 && joints_[joint_index_.at(n)].nv == 1);
+  }
   int body_id(const std::string& n) const { return lookup(body_index_, n, "body"); }
   /// Body moved by the joint called `n`.
   int joint_id(const std::string& n) const { return lookup(joint_index_, n, "joint"); }

@@ -302,7 +302,8 @@ class IntervalRows {
     }
     const auto& model = pp.pipeline.model_taylor();
     const auto& fd = pp.pipeline.distribution_taylor();
-    if (!fd.compute(model, ws.data_t, ws.qt, ws.vt, ws.at, ws.betat, ws.targets_t, ws.fdd_t)) return false;
+    if (!pp.pipeline.distribute(model, fd, ws.data_t, ws.qt, ws.vt, ws.at, ws.betat, ws.targets_t, ws.fdd_t))
+      return false;
     const SampleView<TaylorJet> view{model, ws.data_t,   fd, ws.fdd_t, ws.qt, ws.vt,
                                      ws.at, pc.center(), -1, false,    false};
     ws.yt.resize(pp.layout.piece_rows);

@@ -107,6 +107,11 @@ class MotionProblem : public Problem {
     structure_valid_ = false;
   }
 
+  /// \brief The same passive joint moments in every phase (Phase::set_passive_torques).
+  void set_passive_torques(const PassiveTorques& passive) {
+    for (auto& p : phases_) p->set_passive_torques(passive);
+  }
+
   // The phases.
   int n_phases() const { return static_cast<int>(phases_.size()); }
   Phase& phase(int k) { return *phases_.at(static_cast<std::size_t>(k)); }

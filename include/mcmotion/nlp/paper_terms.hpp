@@ -49,9 +49,9 @@ inline void add_paper_terms(Phase& p, const PaperTerms& s) {
   check_paper_terms(s);
   const Model& model = p.model();
   const ForceDistribution& fd = p.distribution();
-  // Cost coordinates: those the force distribution does not fix (the floating base and the constant-torque
-  // joints are not actuated).
-  const auto& fixed = fd.row_coordinates();
+  // Cost coordinates: those the force distribution does not fix and the phase does not hold (the floating
+  // base, the constant-torque and the held joints are not actuated).
+  const std::vector<int> fixed = p.unactuated_coordinates();
   std::vector<int> actuated_coordinates;
   for (int k = 0; k < model.nv(); ++k)
     if (std::find(fixed.begin(), fixed.end(), k) == fixed.end()) actuated_coordinates.push_back(k);
@@ -66,7 +66,9 @@ inline void add_paper_terms(Phase& p, const PaperTerms& s) {
   p.add_constraint(std::make_shared<FrictionConstraint>(
                        fd, s.unilateral_epsilon, s.friction_scale > 0.0 ? s.friction_scale : std::max(weight, 1e-12)),
                    s.evaluation);
-  const std::vector<int> limited = fd.torque_limited_coordinates(model);
+  std::vector<int> limited;
+  for (int k : fd.torque_limited_coordinates(model))
+    if (std::find(fixed.begin(), fixed.end(), k) == fixed.end()) limited.push_back(k);
   if (!limited.empty())
     p.add_constraint(std::make_shared<TorqueLimitConstraint>(model, limited, s.torque_limit_margin), s.evaluation);
 }

@@ -23,6 +23,7 @@
 #include "mcmotion/nlp/interval_rows.hpp"
 #include "mcmotion/nlp/problem.hpp"
 #include "mcmotion/nlp/sample_hessian.hpp"
+#include "mcmotion/nlp/terms.hpp"
 #include "mcmotion/trajectory/trajectory.hpp"
 
 namespace mcmotion {
@@ -102,6 +103,50 @@ class Phase : public Problem {
       if (terms_.constraints[t]->unload(contact, at_end)) changed_at_ends_.insert(t);
     layout_valid_ = false;
   }
+  /// \brief Passive joint moments τ_p(q, q̇) in this phase (multibody/passive_torques.hpp, on this phase's
+  /// model): the force distribution and the terms then see D − τ_p, so Γ is the actuators' (muscles', FES')
+  /// share, and a constant-torque joint's total moment is its target plus τ_p. Call before solving.
+  void set_passive_torques(PassiveTorques passive) {
+    pipeline_.set_passive(std::move(passive));
+    cached_x_.resize(0);
+  }
+  const PassiveTorques& passive_torques() const { return pipeline_.passive(); }
+  /// \brief Holds the actuator torque Γ_k of each named coordinate at its target (± tolerance, N·m) at every
+  /// sample, by a constraint term (HeldTorqueConstraint): for a passive or stimulated joint whose row the
+  /// contacts cannot carry in the closed form (contact/constant_torque_rank.hpp), the NLP then moves the
+  /// limb as the underactuated mechanism it is. The coordinates must be actuated here (not a base or
+  /// constant-torque row of the distribution, not held already). Call before adding the paper's terms (they
+  /// leave held coordinates out of the torque cost and limits). \param targets size = names.size()
+  void hold_torques(const std::vector<std::string>& names, const Eigen::VectorXd& targets, double tolerance = 0.0) {
+    if (targets.size() != static_cast<Eigen::Index>(names.size()))
+      throw std::invalid_argument("motion problem: " + std::to_string(targets.size()) + " held torques for " +
+                                  std::to_string(names.size()) + " coordinates");
+    if (!(tolerance >= 0.0) || !std::isfinite(tolerance))
+      throw std::invalid_argument("motion problem: held-torque tolerance must be >= 0 and finite");
+    std::vector<int> coords;
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      const int k = model().idx_v(names[i]);
+      const auto unact = unactuated_coordinates();
+      if (std::find(unact.begin(), unact.end(), k) != unact.end() ||
+          std::find(coords.begin(), coords.end(), k) != coords.end())
+        throw std::invalid_argument("motion problem: cannot hold the torque of '" + names[i] +
+                                    "': it is a base or constant-torque row, or held already");
+      if (!std::isfinite(targets[static_cast<Eigen::Index>(i)]))
+        throw std::invalid_argument("motion problem: held torque of '" + names[i] + "' is not finite");
+      coords.push_back(k);
+    }
+    held_.insert(held_.end(), coords.begin(), coords.end());
+    add_constraint(std::make_shared<HeldTorqueConstraint>(model(), coords, targets, tolerance));
+  }
+  /// Coordinates whose actuator torque is not free: the distribution's base and constant-torque rows, then
+  /// the held ones (hold_torques).
+  std::vector<int> unactuated_coordinates() const {
+    std::vector<int> out = distribution().row_coordinates();
+    out.insert(out.end(), held_.begin(), held_.end());
+    return out;
+  }
+  /// The coordinates held by trajectory constraints (hold_torques).
+  const std::vector<int>& held_coordinates() const { return held_; }
   /// The contacts unloaded at an end of the phase: (name, at_end).
   const std::vector<std::pair<std::string, bool>>& unloaded() const { return unloaded_; }
   /// \brief Switches every term called `name` to grid or interval evaluation. Throws if there is none.
@@ -504,6 +549,7 @@ class Phase : public Problem {
   std::vector<NamedValue> cost_terms_;
   std::vector<std::unique_ptr<Workspace>> workspaces_;
   std::vector<std::pair<std::string, bool>> unloaded_;  ///< (contact, at_end)
+  std::vector<int> held_;  ///< coordinates held by HeldTorqueConstraint (hold_torques)
   int revision_ = 0;                                     ///< counts the rebuilds of the row or Hessian layout
   std::set<int> changed_at_ends_;                        ///< terms that changed their rows for an unload
 };

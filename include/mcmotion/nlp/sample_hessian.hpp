@@ -246,6 +246,7 @@ class SampleHessian {
         }
       }
     }
+    p.passive().subtract_curvature(ws.q, mu, hw.R);  // D − τ_p: the passive moments' curvature (q-q block)
   }
 
   /// Hx = Cᵀ H_z C plus the second-order terms of T (file comment).

@@ -17,6 +17,7 @@
 
 #include "mcmotion/algorithm/kinematics_derivatives.hpp"
 #include "mcmotion/algorithm/rnea_derivatives.hpp"
+#include "mcmotion/multibody/passive_torques.hpp"
 #include "mcmotion/nlp/point.hpp"
 #include "mcmotion/nlp/term_set.hpp"
 
@@ -86,6 +87,22 @@ class SamplePipeline {
   const ForceDistributionTpl<TaylorJet>& distribution_taylor() const { return distribution_t_; }
   const std::vector<Contact>& contacts() const { return contacts_; }
   const Eigen::VectorXd& targets() const { return targets_; }
+  /// The passive joint moments τ_p(q, q̇) (multibody/passive_torques.hpp): the distribution and the terms
+  /// see D − τ_p, so Γ is what the actuators supply (for a constant-torque joint: its target).
+  const PassiveTorques& passive() const { return passive_; }
+  void set_passive(PassiveTorques passive) { passive_ = std::move(passive); }
+
+  /// \brief D = rnea(q, q̇, q̈) − τ_p(q, q̇) into data.tau, with data.oMi and data.J of q (one pass), then
+  /// the forces and Γ (ForceDistribution::solve). Any scalar of the pipeline.
+  template <typename S>
+  bool distribute(const ModelTpl<S>& model, const ForceDistributionTpl<S>& fd, DataTpl<S>& data,
+                  const Eigen::Matrix<S, Eigen::Dynamic, 1>& q, const Eigen::Matrix<S, Eigen::Dynamic, 1>& v,
+                  const Eigen::Matrix<S, Eigen::Dynamic, 1>& a, const Eigen::Matrix<S, Eigen::Dynamic, 1>& beta, const Eigen::Matrix<S, Eigen::Dynamic, 1>& targets,
+                  ForceDistributionDataTpl<S>& out) const {
+    rnea_and_jacobians(model, data, q, v, a);
+    passive_.subtract<S>(q, v, data.tau);
+    return fd.solve(model, data, data.tau, beta, targets, out);
+  }
 
   /// \brief The rows of `r.terms` at a point: values into ws.y (with `with_cost`, the integrand sum as
   /// the last row and the weighted integrands in ws.integrand); with derivatives, ws.dX = ∂y/∂(r.vars).
@@ -101,7 +118,7 @@ class SamplePipeline {
       return (r.sample >= 0 ? "sample " + std::to_string(r.sample) : std::string("point")) +
              " (s = " + std::to_string(pt.s) + "): ";
     };
-    if (!distribution_.compute(model_, ws.data, ws.q, ws.v, ws.a, bt, targets_, ws.fdd))
+    if (!distribute(model_, distribution_, ws.data, ws.q, ws.v, ws.a, bt, targets_, ws.fdd))
       throw EvaluationError(where() + ws.fdd.message);
     ws.y.resize(nrows);
     {
@@ -123,7 +140,8 @@ class SamplePipeline {
     spline_state(pt, m, pv.q, pv.v, pv.a);
     Data data(model_);
     ForceDistributionData fdd(distribution_);
-    pv.ok = distribution_.compute(model_, data, pv.q, pv.v, pv.a, X.beta_of(m.beta, pt.beta_weights), targets_, fdd);
+    pv.ok = distribute(model_, distribution_, data, pv.q, pv.v, pv.a, X.beta_of(m.beta, pt.beta_weights), targets_,
+                       fdd);
     pv.message = fdd.message;
     pv.tau = fdd.tau;
     pv.forces = fdd.forces;
@@ -152,6 +170,7 @@ class SamplePipeline {
                      Workspace& ws, const Where& where) const {
     const int nv = model_.nv(), nc = distribution_.n_contacts();
     compute_rnea_derivatives(model_, ws.data, ws.q, ws.v, ws.a, ws.rd);
+    passive_.subtract_derivatives(ws.q, ws.rd.dtau_dq, ws.rd.dtau_dv);  // of D − τ_p
     const int nz = 3 * nv + nc;
     ws.dy.resize(nrows, nz);
     ws.yj.resize(nrows);
@@ -233,6 +252,7 @@ class SamplePipeline {
   std::vector<Contact> contacts_;
   std::vector<std::string> constant_;
   Eigen::VectorXd targets_;
+  PassiveTorques passive_;
   ForceDistribution distribution_;
   ForceDistributionTpl<Jet> distribution_j_;
   ForceDistributionTpl<TaylorJet> distribution_t_;

@@ -197,22 +197,39 @@ class FrictionConstraint : public ConstraintTermT<FrictionConstraint> {
   bool any_unloaded_ = false;
 };
 
+/// \brief Rows Γ_k of the given coordinates: the part the torque-limit and held-torque terms share.
+template <class Derived>
+class JointTorqueRows : public ConstraintTermT<Derived> {
+ public:
+  JointTorqueRows(const Model& model, std::vector<int> coordinates) : coords_(std::move(coordinates)) {
+    for (int k : coords_) labels_.push_back(model.coordinate_name(k));
+  }
+  int dim() const override { return static_cast<int>(coords_.size()); }
+  std::string row_label(int row) const override { return labels_[row]; }
+  template <typename S, typename Out>
+  void compute(const SampleView<S>& v, Out& out) const {
+    for (std::size_t r = 0; r < coords_.size(); ++r) out[r] = v.forces.tau[coords_[r]];
+  }
+
+ protected:
+  std::vector<int> coords_;
+  std::vector<std::string> labels_;
+};
+
 /// \brief |Γ_k| ≤ (1 − margin) · effort limit for the given coordinates. A margin keeps the torque within
 /// its true limit between the samples too (the report checks the true limit).
-class TorqueLimitConstraint : public ConstraintTermT<TorqueLimitConstraint> {
+class TorqueLimitConstraint : public JointTorqueRows<TorqueLimitConstraint> {
  public:
   TorqueLimitConstraint(const Model& model, std::vector<int> coordinates, double margin = 0.0)
-      : coords_(std::move(coordinates)) {
+      : JointTorqueRows(model, std::move(coordinates)) {
     if (!(margin >= 0.0 && margin < 1.0))
       throw std::invalid_argument("torque limit constraint: margin must be in [0, 1)");
     for (int k : coords_) {
       limit_.push_back((1.0 - margin) * model.effort_limit()[k]);
       true_limit_.push_back(model.effort_limit()[k]);
-      labels_.push_back(model.coordinate_name(k));
     }
   }
   std::string name() const override { return "torque_limit"; }
-  int dim() const override { return static_cast<int>(coords_.size()); }
   void bounds(Eigen::VectorXd& lo, Eigen::VectorXd& hi) const override {
     hi = Eigen::Map<const Eigen::VectorXd>(limit_.data(), dim());
     lo = -hi;
@@ -221,16 +238,34 @@ class TorqueLimitConstraint : public ConstraintTermT<TorqueLimitConstraint> {
     hi = Eigen::Map<const Eigen::VectorXd>(true_limit_.data(), dim());
     lo = -hi;
   }
-  std::string row_label(int row) const override { return labels_[row]; }
-  template <typename S, typename Out>
-  void compute(const SampleView<S>& v, Out& out) const {
-    for (std::size_t r = 0; r < coords_.size(); ++r) out[r] = v.forces.tau[coords_[r]];
-  }
 
  private:
-  std::vector<int> coords_;
   std::vector<double> limit_, true_limit_;
-  std::vector<std::string> labels_;
+};
+
+/// \brief Γ_k = target_k (± tolerance) for the given coordinates at every sample: the actuator torque of a
+/// passive or stimulated joint that the force distribution does not hold (Phase::hold_torques). Meant to
+/// hold at every instant, so the fine-grid report checks it everywhere and interval evaluation may impose
+/// it over pieces.
+class HeldTorqueConstraint : public JointTorqueRows<HeldTorqueConstraint> {
+ public:
+  /// \param targets N·m, size coordinates.size(); \param tolerance N·m, >= 0
+  HeldTorqueConstraint(const Model& model, std::vector<int> coordinates, const Eigen::VectorXd& targets,
+                       double tolerance)
+      : JointTorqueRows(model, std::move(coordinates)), targets_(targets), tolerance_(tolerance) {
+    if (targets_.size() != static_cast<Eigen::Index>(coords_.size()))
+      throw std::invalid_argument("held torque constraint: one target per coordinate");
+  }
+  std::string name() const override { return "held_torque"; }
+  void bounds(Eigen::VectorXd& lo, Eigen::VectorXd& hi) const override {
+    lo = targets_.array() - tolerance_;
+    hi = targets_.array() + tolerance_;
+  }
+  bool check_everywhere() const override { return true; }
+
+ private:
+  Eigen::VectorXd targets_;
+  double tolerance_;
 };
 
 /// \brief A frame on a target placement at the first sample, the last sample, or every sample.
