@@ -32,6 +32,9 @@ nlp::MotionProblem humanoid_problem(int threads, Eigen::VectorXd& x, int beta_co
   std::vector<std::string> names;
   for (const auto& c : p.contacts()) names.push_back(c.name);
   p.add_integrand(std::make_shared<nlp::ContactForceSquaredIntegrand>(p.distribution(), names, 1e-4));
+  p.add_integrand(std::make_shared<nlp::ContactResultantSquaredIntegrand>(p.distribution(),
+                                                                          std::vector<std::string>{"l_hand", "r_hand"},
+                                                                          0.3, 700.0));
   x = seated::perturbed_sitting(h, p);
   if (beta_control_points > 1)
     for (int c = 0; c < p.distribution().n_contacts(); ++c)

@@ -73,6 +73,34 @@ TEST(PassiveProblem, JacobianAndGradientMatchCentralDifferences) {
   Eigen::VectorXd x;
   nlp::MotionProblem p = problem_with(&passive, x);
   test::check_derivatives(p, x, 2e-6);
+  // With the hands' resultant-force integrand as well (the peak-force study's objective, in BW²).
+  p.add_integrand(std::make_shared<nlp::ContactResultantSquaredIntegrand>(
+      p.distribution(), std::vector<std::string>{"l_hand", "r_hand"}, 2.0, 700.0));
+  test::check_derivatives(p, x, 2e-6);
+}
+
+TEST(PassiveProblem, HandResultantIntegrandIsTheSquaredResultantInBodyWeights) {
+  Eigen::VectorXd x;
+  nlp::MotionProblem p = problem_with(nullptr, x);
+  const nlp::ContactResultantSquaredIntegrand term(p.distribution(), {"l_hand", "r_hand"}, 1.0, 700.0);
+  const nlp::PointValues v = p.evaluate_at(x, 0.4);
+  ASSERT_TRUE(v.ok);
+  double expected = 0.0;
+  for (const char* hand : {"l_hand", "r_hand"})
+    for (int c = 0; c < p.distribution().n_contacts(); ++c)
+      if (p.distribution().contacts()[c].name == hand)
+        expected += (p.distribution().resultant(v.world_forces, c) / 700.0).squaredNorm();
+  const human::HumanModel& h = humanoid();
+  Data d(h.model);
+  ForceDistributionData out(p.distribution());
+  ASSERT_TRUE(p.distribution().compute(h.model, d, v.q, v.v, v.a, p.phase(0).beta_at(x, 0.4),
+                                       Eigen::Vector2d(-10.0, -10.0), out));
+  const nlp::SampleView<double> view{h.model, d, p.distribution(), out, v.q, v.v, v.a, 0.4, -1, false, false};
+  EXPECT_NEAR(term.calc(view), expected, 1e-12 * expected);
+  EXPECT_GT(expected, 0.01);
+  EXPECT_THROW(nlp::ContactResultantSquaredIntegrand(p.distribution(), {"l_handd"}, 1.0, 700.0),
+               std::invalid_argument);
+  EXPECT_THROW(nlp::ContactResultantSquaredIntegrand(p.distribution(), {"l_hand"}, 1.0, 0.0), std::invalid_argument);
 }
 
 TEST(PassiveProblem, ExactHessianMatchesDifferencesOfTheExactGradient) {

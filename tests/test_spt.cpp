@@ -256,6 +256,43 @@ TEST(SptConfig, RejectsBadInput) {
   EXPECT_EQ(spt::config_to_json(d), spt::config_to_json(c));
 }
 
+TEST(SptConfig, InjuryLevelsReadBackAndSplitTheirRowsByOmegasRank) {
+  const spt::Config c = spt::load_config(MCMOTION_SPT_DIR "/injury_levels.json");
+  EXPECT_EQ(c.injury.passive_moments, (std::vector<std::string>{"hips", "knees", "ankles"}));
+  EXPECT_EQ(c.injury.uncarried, "hold");
+  ASSERT_EQ(c.scenarios.size(), 18u);
+  EXPECT_EQ(c.scenarios[17].passive, (std::vector<std::string>{"ankles", "hips"}));
+  EXPECT_EQ(spt::config_to_json(spt::config_from_json(spt::config_to_json(c))), spt::config_to_json(c));
+  EXPECT_NO_THROW(spt::check_config(c));
+  const mcmotion::human::HumanModel h = spt::build_human(c);
+  const auto contacts = spt::build_contacts(h, c);
+  // Knees and ankles (KA*): 8 rows, all carried. Knees, ankles and hips (KAH*): 14 rows, two held.
+  const spt::ConstantTorqueSet ka = spt::constant_torque_set(h.model, c.scenarios[9], 9);
+  EXPECT_EQ(ka.names.size(), 8u);
+  EXPECT_EQ(ka.targets[0], -30.0);
+  EXPECT_EQ(ka.targets[7], 0.0);
+  const spt::ConstantTorqueSplit a = spt::split_constant_torque(h.model, contacts, ka, {h.sitting}, c, "KA30");
+  EXPECT_TRUE(a.held.names.empty());
+  const spt::ConstantTorqueSet kah = spt::constant_torque_set(h.model, c.scenarios[15], 15);
+  const spt::ConstantTorqueSplit b = spt::split_constant_torque(h.model, contacts, kah, {h.sitting}, c, "KAH30");
+  EXPECT_EQ(b.held.names, (std::vector<std::string>{"l_hip_rotation", "r_hip_rotation"}));
+  EXPECT_EQ(b.carried.names.size(), 12u);
+  EXPECT_EQ(b.held.targets.size(), 2);
+  // The passive moments: every hip, knee and ankle coordinate with a published moment (not the ankles'
+  // axial rotation).
+  EXPECT_EQ(spt::study_passive_torques(h.model, c).size(), 2 * (3 + 1 + 2));
+  // "refuse" turns the held rows into an error naming them and the scenario.
+  spt::Config r = c;
+  r.injury.uncarried = "refuse";
+  try {
+    spt::check_config(r);
+    ADD_FAILURE() << "a passive set the contacts cannot carry was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("scenarios[12] (KAH0).passive"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'l_hip_rotation', 'r_hip_rotation'"), std::string::npos) << e.what();
+  }
+}
+
 TEST(SptConfig, PaperFileMatchesTheDefaults) {
   const spt::Config file = spt::load_config(MCMOTION_SPT_DIR "/spt_paper.json");
   EXPECT_EQ(spt::config_to_json(file), spt::config_to_json(spt::Config{}));

@@ -75,6 +75,26 @@ cfg seat_contact.json '{"phases": {"list": [{"name": "pre_lift"}, {"name": "lift
 expect_bad "phases.list[1].contacts: 'initial_seat' is left at seat-off (pre_lift only)" -c seat_contact.json
 cfg phase_key.json '{"phases": {"list": [{"name": "pre_lift", "knee": "fes"}, {"name": "lift"}, {"name": "post_lift"}]}}'
 expect_bad "unknown key 'phases.list[0].knee'" -c phase_key.json
+# Injury levels and objectives (issue 34): unknown joints, a refused passive set the contacts cannot carry,
+# objective weights out of range; exit 2 with the key named, nothing written.
+cfg joint.json '{"scenarios": [{"name": "X", "knee_torque": 10, "passive": ["ankels"]}]}'
+expect_bad "'joint.json': scenarios[0].passive: no joint group or coordinate called 'ankels'" -c joint.json
+cfg base_joint.json '{"scenarios": [{"name": "X", "passive": ["pelvis_tz"]}]}'
+expect_bad "scenarios[0].passive: 'pelvis_tz' is a floating-base coordinate" -c base_joint.json
+cfg twice.json '{"scenarios": [{"name": "X", "knee_torque": 10, "passive": ["knees"]}]}'
+expect_bad "scenarios[0].passive: 'l_knee' is named twice" -c twice.json
+cfg moments.json '{"injury": {"passive_moments": ["l_ankle_rotation"]}}'
+expect_bad "injury.passive_moments[0]: no published passive moment for 'l_ankle_rotation'" -c moments.json
+cfg refuse.json '{"injury": {"uncarried": "refuse"}, "scenarios": [{"name": "X", "knee_torque": 10, "passive": ["ankles", "hips"]}]}'
+expect_bad "scenarios[0] (X).passive: the contacts cannot carry the constant-torque rows of 'l_hip_rotation', 'r_hip_rotation'" -c refuse.json
+cfg uncarried.json '{"injury": {"uncarried": "ignore"}}'
+expect_bad "injury.uncarried must be \"hold\" or \"refuse\"" -c uncarried.json
+cfg damping.json '{"injury": {"damping": -0.1}}'
+expect_bad "injury.damping must be in [0, 100]" -c damping.json
+cfg hand_force.json '{"cost": {"hand_force": -1}}'
+expect_bad "cost.hand_force must be >= 0 and finite" -c hand_force.json
+cfg hand_force_nan.json '{"cost": {"hand_force": NaN}}'
+expect_bad "'hand_force_nan.json': not valid JSON" -c hand_force_nan.json
 expect_bad "the lift study's output folder" --transfer out
 expect_bad "spt config: '.' is a folder" -c .
 expect_bad "cannot open" -c no_such_file.json

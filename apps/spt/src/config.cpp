@@ -184,16 +184,18 @@ Config config_from_json(const nlohmann::json& j) {
   if (j.contains("scenarios")) {
     c.scenarios.clear();
     const auto& list = j.at("scenarios");
-    if (!list.is_array()) detail::bad_value("scenarios", "must be an array of {\"name\", \"knee_torque\"}");
+    if (!list.is_array())
+      detail::bad_value("scenarios", "must be an array of {\"name\", \"knee_torque\", \"passive\"}");
     for (std::size_t i = 0; i < list.size(); ++i) {
       const std::string where = "scenarios[" + std::to_string(i) + "]";
       const auto& e = list[i];
-      detail::reject_unknown(e, {"name", "knee_torque"}, where);
+      detail::reject_unknown(e, {"name", "knee_torque", "passive"}, where);
       Scenario s;
       if (!e.contains("name")) detail::bad_value(where, "has no name");
       detail::read(e.at("name"), where + ".name", s.name);
       if (e.contains("knee_torque") && !e.at("knee_torque").is_null())
         detail::read(e.at("knee_torque"), where + ".knee_torque", s.knee_torque.emplace());
+      if (e.contains("passive")) detail::read(e.at("passive"), where + ".passive", s.passive);
       c.scenarios.push_back(s);
     }
   }
@@ -264,9 +266,12 @@ nlohmann::json config_to_json(const Config& c) {
   detail::visit_keys(
       c, [&](const char* section, const char* key, const auto& field) { j[section][key] = detail::write(field); });
   nlohmann::json sc = nlohmann::json::array();
-  for (const auto& s : c.scenarios)
-    sc.push_back(
-        {{"name", s.name}, {"knee_torque", s.knee_torque ? nlohmann::json(*s.knee_torque) : nlohmann::json(nullptr)}});
+  for (const auto& s : c.scenarios) {
+    nlohmann::json e = {{"name", s.name},
+                        {"knee_torque", s.knee_torque ? nlohmann::json(*s.knee_torque) : nlohmann::json(nullptr)}};
+    if (!s.passive.empty()) e["passive"] = s.passive;  // the paper's scenarios are written as before
+    sc.push_back(e);
+  }
   j["scenarios"] = sc;
   return j;
 }

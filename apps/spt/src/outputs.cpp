@@ -48,6 +48,8 @@ nlohmann::json cost_terms_json(const ScenarioResult& r) {
 nlohmann::json result_json(const ScenarioResult& r) {
   return {{"name", r.name},
           {"knee_torque", optional_json(r.knee_torque)},
+          {"passive", r.passive},
+          {"constant_torque", r.constant_torque},
           {"status", r.status},
           {"success", r.success},
           {"iterations", r.iterations},

@@ -105,6 +105,22 @@ EndPostures solve_end_postures(const mcmotion::human::HumanModel& h, const std::
                            std::to_string(c.seat_depth) + " m behind the configured seat point (" + last + ")");
 }
 
+void add_study_terms(mcmotion::nlp::Phase& phase, const mcmotion::nlp::PaperTerms& terms, const Config& c) {
+  mcmotion::nlp::add_paper_terms(phase, terms);
+  if (c.hand_force_weight > 0.0) {
+    const mcmotion::Model& m = phase.model();
+    const double bw = mcmotion::scalar_value(m.total_mass()) * m.gravity().linear.norm();
+    phase.add_integrand(std::make_shared<mcmotion::nlp::ContactResultantSquaredIntegrand>(
+        phase.distribution(), std::vector<std::string>{"right_hand", "left_hand"}, c.hand_force_weight, bw));
+  }
+}
+
+std::size_t scenario_index(const Config& c, const Scenario& sc) {
+  for (std::size_t i = 0; i < c.scenarios.size(); ++i)
+    if (c.scenarios[i].name == sc.name) return i;
+  return 0;
+}
+
 std::unique_ptr<ScenarioProblem> build_scenario(const Config& c, const Scenario& sc, const EndPostures* ends) {
   auto out = std::make_unique<ScenarioProblem>();
   out->human = build_human(c);
@@ -121,14 +137,19 @@ std::unique_ptr<ScenarioProblem> build_scenario(const Config& c, const Scenario&
     bc[j].start = {std::nullopt, true, c.rest_acceleration};
     bc[j].end = {std::nullopt, true, c.rest_acceleration};
   }
-  std::vector<std::string> passive;
-  Eigen::VectorXd targets(0);
-  if (sc.knee_torque) {
-    passive = {"l_knee", "r_knee"};
-    targets = Eigen::Vector2d::Constant(-*sc.knee_torque);  // extension positive -> flexion-positive coordinate
-  }
-  out->problem = std::make_unique<mcmotion::nlp::MotionProblem>(m, out->contacts, passive, targets, c.problem, bc);
-  mcmotion::nlp::add_paper_terms(*out->problem, c.problem);
+  // The constant-torque rows (knees at their FES torque, the scenario's passive joints at zero), split by
+  // Ω's rank along the initial guess's reference path (the end postures and their blends).
+  const ConstantTorqueSet set = constant_torque_set(m, sc, scenario_index(c, sc));
+  std::vector<Eigen::VectorXd> path;
+  if (out->ends.start.size() == m.nv() && out->ends.end.size() == m.nv())
+    for (double w : {0.0, 0.25, 0.5, 0.75, 1.0}) path.push_back((1 - w) * out->ends.start + w * out->ends.end);
+  else  // a problem built for its size only (no end postures): the model's sitting posture
+    path.push_back(out->human.sitting);
+  out->split = split_constant_torque(m, out->contacts, set, path, c, "scenario '" + sc.name + "'");
+  out->problem = std::make_unique<mcmotion::nlp::MotionProblem>(m, out->contacts, out->split.carried.names,
+                                                                out->split.carried.targets, c.problem, bc);
+  apply_injury(out->problem->phase(0), out->split, study_passive_torques(m, c), c);
+  add_study_terms(out->problem->phase(0), c.problem, c);
   using FP = mcmotion::nlp::FramePlacementConstraint;
   for (const auto& [name, where, when] :
        {std::tuple<const char*, Placement, FP::When>{"initial_back", c.initial_back, FP::When::Start},

@@ -42,8 +42,10 @@ StartPoint choose_start(const Config& cfg, const Scenario& sc, const RunOptions&
     for (const auto& other : all) {
       const auto it = solved.find(other.name);
       if (it == solved.end() || it->second.result.x.size() != p.n_variables()) continue;
-      const double d = (sc.knee_torque && other.knee_torque) ? std::abs(*sc.knee_torque - *other.knee_torque)
-                                                             : (!sc.knee_torque && !other.knee_torque ? 0.0 : 1e6);
+      // the nearest knee torque of the same injury level (other passive joints: another mechanism)
+      const double d = ((sc.knee_torque && other.knee_torque) ? std::abs(*sc.knee_torque - *other.knee_torque)
+                                                              : (!sc.knee_torque && !other.knee_torque ? 0.0 : 1e6)) +
+                       (sc.passive == other.passive ? 0.0 : 1e3);
       if (d < best) best = d, start.x = it->second.result.x, source = &it->second, start.from = other.name;
     }
   }
@@ -150,10 +152,12 @@ ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const RunOpti
   ScenarioResult r;
   r.name = sc.name;
   r.knee_torque = sc.knee_torque;
+  r.passive = sc.passive;
   const auto t0 = std::chrono::steady_clock::now();
   try {
     auto sp = build_scenario(cfg, sc, ends);
     r.back_shift = sp->ends.back_shift;
+    r.constant_torque = split_json(sp->split);
     const StartPoint start = choose_start(cfg, sc, opt, *sp, solved, all, files);
     const mcmotion::nlp::SolveResult sr = solve_with_retries(cfg, sc, opt, *sp, start, r);
     r.solve_time = seconds_since(t0);
@@ -219,6 +223,12 @@ void check_config(const Config& c) {
     static_cast<void>(build_human(c));
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("spt config: subject: ") + e.what());
+  }
+  try {
+    const mcmotion::human::HumanModel h = build_human(c);
+    check_injury(h, build_contacts(h, c), c);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("spt config: ") + e.what());
   }
   try {
     mcmotion::nlp::check_solver_options(c.solver);

@@ -131,18 +131,16 @@ std::unique_ptr<TransferProblem> build_transfer(const Config& c, const Scenario&
     s.placement_at_ends = false;  // the fixed postures and the junctions hold the contacts at the ends
     return s;
   };
-  auto knees = [&](const PhaseConfig& ph, std::vector<std::string>& passive, Eigen::VectorXd& targets) {
-    passive.clear();
-    targets.resize(0);
-    if (!sc.knee_torque) return;
-    passive = {"l_knee", "r_knee"};
-    targets = Eigen::Vector2d::Constant(ph.knees == "passive" ? 0.0 : -*sc.knee_torque);
-  };
-  std::vector<std::string> passive;
-  Eigen::VectorXd targets;
+  std::vector<Eigen::VectorXd> path;  // Ω's rank is checked along the blend of the fixed end postures
+  for (double w : {0.0, 0.25, 0.5, 0.75, 1.0}) path.push_back((1 - w) * out->start + w * out->end);
+  const PassiveTorques passive_moments = study_passive_torques(m, c);
   for (int k = 0; k < K; ++k) {
     const PhaseConfig& ph = phases[k];
-    knees(ph, passive, targets);
+    out->splits.push_back(split_constant_torque(m, out->contacts[k],
+                                                constant_torque_set(m, sc, scenario_index(c, sc), ph.knees), path, c,
+                                                "scenario '" + sc.name + "', phase " + ph.name));
+    const std::vector<std::string>& passive = out->splits.back().carried.names;
+    const Eigen::VectorXd& targets = out->splits.back().carried.targets;
     const nlp::PaperProblemSettings s = settings(ph);
     nlp::Phase* phase = nullptr;
     if (k == 0) {
@@ -162,7 +160,8 @@ std::unique_ptr<TransferProblem> build_transfer(const Config& c, const Scenario&
       j.release_tolerance = c.transfer.release_tolerance;
       phase = &out->problem->add_phase(j, m, out->contacts[k], passive, targets, s, boundary(k));
     }
-    nlp::add_paper_terms(*phase, s);
+    apply_injury(*phase, out->splits.back(), passive_moments, c);
+    add_study_terms(*phase, s, c);
     if (c.evaluation == "interval")
       for (const auto& name : c.interval_terms) phase->set_evaluation(name, nlp::Evaluation::Interval);
   }

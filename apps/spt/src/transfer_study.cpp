@@ -209,6 +209,8 @@ nlohmann::json transfer_result_json(const TransferResult& r) {
   for (const auto& [n, v] : r.cost_terms) costs[n] = v;
   return {{"name", r.name},
           {"knee_torque", optional_json(r.knee_torque)},
+          {"passive", r.passive},
+          {"constant_torque", r.constant_torque},
           {"status", r.status},
           {"success", r.success},
           {"duration", r.duration},
@@ -306,10 +308,12 @@ TransferResult run_transfer(const Config& cfg, const Scenario& sc, const RunOpti
   TransferResult r;
   r.name = sc.name;
   r.knee_torque = sc.knee_torque;
+  r.passive = sc.passive;
   const auto t0 = std::chrono::steady_clock::now();
   try {
     std::unique_ptr<ScenarioProblem> lift;
     auto tp = transfer_problem(cfg, sc, ends, lift_x, &lift);
+    for (const auto& split : tp->splits) r.constant_torque.push_back(split_json(split));
     const bool seeded = lift_x.size() == lift->problem->n_variables();
     r.seats_from = tp->seats.from;
     mcmotion::nlp::MotionProblem& p = *tp->problem;

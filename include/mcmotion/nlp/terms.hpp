@@ -59,6 +59,43 @@ class ContactForceSquaredIntegrand : public IntegrandTermT<ContactForceSquaredIn
   double weight_;
 };
 
+/// \brief Σ_c |R_c / scale|² over the given contacts' resultants R_c = Σ_{i ∈ c} F_i (world axes): the
+/// load each limb carries (e.g. a hand's, in body weights with scale = m g), whatever its point layout.
+class ContactResultantSquaredIntegrand : public IntegrandTermT<ContactResultantSquaredIntegrand> {
+ public:
+  /// \param scale N, > 0 (the body weight to count in body weights)
+  ContactResultantSquaredIntegrand(const ForceDistribution& fd, const std::vector<std::string>& contact_names,
+                                   double weight, double scale)
+      : weight_(weight), scale_(scale) {
+    if (!(scale > 0.0) || !std::isfinite(scale))
+      throw std::invalid_argument("contact resultant integrand: scale must be positive and finite");
+    for (const auto& n : contact_names) {
+      int found = -1;
+      for (int c = 0; c < fd.n_contacts(); ++c)
+        if (fd.contacts()[c].name == n) found = c;
+      if (found < 0) throw std::invalid_argument("contact resultant integrand: unknown contact '" + n + "'");
+      const int i0 = fd.contact_first_point(found);
+      ranges_.push_back({i0, i0 + static_cast<int>(fd.contacts()[found].points.size())});
+    }
+  }
+  std::string name() const override { return "contact_resultant_squared"; }
+  double weight() const override { return weight_; }
+  template <typename S>
+  S compute(const SampleView<S>& v) const {
+    S t(0);
+    for (const auto& [i0, i1] : ranges_) {
+      Vector3Tpl<S> r = Vector3Tpl<S>::Zero();
+      for (int i = i0; i < i1; ++i) r += v.forces.world_forces[i];
+      t += r.squaredNorm();
+    }
+    return t / (scale_ * scale_);
+  }
+
+ private:
+  std::vector<std::pair<int, int>> ranges_;  ///< [first, last) point of each contact
+  double weight_, scale_;
+};
+
 /// \brief Every contact frame on its environment frame (equalities). A spline with a few control points
 /// cannot keep a closed chain exactly closed at every sample (more equations than unknowns), so the rows
 /// are imposed at the middle Gauss node of every knot span (`every_node` = false) or at every node, and at

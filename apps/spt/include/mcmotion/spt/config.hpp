@@ -36,6 +36,23 @@ struct Scenario {
   /// knees actuated like every other joint. The model's knee coordinate is flexion-positive, so the
   /// prescribed Γ_knee is −knee_torque.
   std::optional<double> knee_torque;
+  /// Joints without voluntary control besides the knees, at zero actuator torque: groups "ankles",
+  /// "hips", "trunk", "knees" (then passive at 0 even without knee_torque) or coordinate names
+  /// (docs/injury.md). Empty: the paper's scenarios.
+  std::vector<std::string> passive;
+};
+
+/// The injury settings shared by the scenarios (the `injury` section, docs/injury.md).
+struct InjuryConfig {
+  /// Joint groups or coordinates with the published passive moments (human/passive_moments.hpp:
+  /// Anderson & Pandy 1999 with Falisse et al. 2019's values), whether actuated, stimulated or passive.
+  std::vector<std::string> passive_moments;
+  double damping = 0.1;  ///< N·m·s/rad, of every passive moment (Falisse et al. 2019)
+  /// Constant-torque rows the contacts cannot carry in the closed form (contact/constant_torque_rank.hpp):
+  /// "hold" makes them trajectory constraints Γ_k = 0 (the limb moves as the underactuated mechanism it
+  /// is), "refuse" rejects the scenario naming the joints.
+  std::string uncarried = "hold";
+  double held_tolerance = 0.0;  ///< N·m, |Γ_k − target| allowed at the samples for the held rows
 };
 
 /// One phase of the whole transfer (the `phases` section, docs/spt.md "The whole transfer").
@@ -150,8 +167,13 @@ struct Config {
   std::vector<std::string> interval_terms = {"torque_limit", "contact_placement_band"};
   /// The whole transfer (pre-lift, lift, post-lift): run by `mcmotion-spt --transfer` (scripts/main.sh).
   TransferConfig transfer;
-  std::vector<Scenario> scenarios = {{"Sc1", std::nullopt}, {"Sc2", 0.0},  {"Sc3", 10.0}, {"Sc4", 20.0},
-                                     {"Sc5", 30.0},         {"Sc6", 40.0}, {"Sc7", 50.0}};
+  InjuryConfig injury;
+  /// Weight of ∫ Σ_hands |F_hand / BW|² dt (the hands' resultant forces in body weights; BW²·s): beside
+  /// eq. 14, 0 by default.
+  double hand_force_weight = 0.0;
+  std::vector<Scenario> scenarios = {{"Sc1", std::nullopt, {}}, {"Sc2", 0.0, {}},  {"Sc3", 10.0, {}},
+                                     {"Sc4", 20.0, {}},         {"Sc5", 30.0, {}}, {"Sc6", 40.0, {}},
+                                     {"Sc7", 50.0, {}}};
 
   static mcmotion::nlp::PaperProblemSettings study_problem() {
     mcmotion::nlp::PaperProblemSettings s;
@@ -228,6 +250,16 @@ struct Config {
       need(pl->position.z() > 0.0, std::string("contacts.") + key + ": the seat's height z = " +
                                        std::to_string(pl->position.z()) + " m is not above the floor (z = 0)");
     validate_transfer();
+    need(std::isfinite(injury.damping) && injury.damping >= 0.0 && injury.damping <= 100.0,
+         "injury.damping must be in [0, 100] N.m.s/rad");
+    need(injury.uncarried == "hold" || injury.uncarried == "refuse",
+         "injury.uncarried must be \"hold\" or \"refuse\", not \"" + printable(injury.uncarried) + "\"");
+    need(std::isfinite(injury.held_tolerance) && injury.held_tolerance >= 0.0 && injury.held_tolerance <= 1000.0,
+         "injury.held_tolerance must be in [0, 1000] N.m");
+    need(std::isfinite(hand_force_weight) && hand_force_weight >= 0.0,
+         "cost.hand_force must be >= 0 and finite, not " + std::to_string(hand_force_weight));
+    for (const auto& n : injury.passive_moments)
+      need(safe_key(n), "injury.passive_moments: '" + printable(n) + "' is not a joint group or coordinate name");
     need(hand_points == "corners" || hand_points == "centre",
          "contacts.hand_points must be \"corners\" or \"centre\", not \"" + hand_points + "\"");
     need(hand_grip == "palm" || hand_grip == "handle",
@@ -308,6 +340,9 @@ struct Config {
       need(names.insert(sc.name).second, where + ".name '" + sc.name + "' is used twice");
       need(!sc.knee_torque || (std::isfinite(*sc.knee_torque) && std::abs(*sc.knee_torque) <= kMaxKneeTorque),
            where + " (" + sc.name + ").knee_torque must be finite and within ±1000 N·m");
+      for (const auto& n : sc.passive)
+        need(safe_key(n), where + " (" + sc.name + ").passive: '" + printable(n) +
+                              "' is not a joint group or coordinate name");
     }
   }
 
@@ -438,6 +473,9 @@ void visit_keys(C& c, F&& f) {
   f("beta", "optimize", p.optimize_beta), f("beta", "min", p.beta_min), f("beta", "max", p.beta_max);
   f("beta", "initial", c.beta_initial), f("beta", "control_points", p.beta_control_points);
   f("cost", "a", p.torque_weight), f("cost", "b", p.jerk_weight), f("cost", "c", p.duration_weight);
+  f("cost", "hand_force", c.hand_force_weight);
+  f("injury", "passive_moments", c.injury.passive_moments), f("injury", "damping", c.injury.damping);
+  f("injury", "uncarried", c.injury.uncarried), f("injury", "held_tolerance", c.injury.held_tolerance);
   f("spline", "degree", p.degree), f("spline", "control_points", p.n_ctrl),
       f("spline", "nodes_per_span", p.nodes_per_span);
   f("duration", "min", p.duration_min), f("duration", "max", p.duration_max),

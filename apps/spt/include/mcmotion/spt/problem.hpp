@@ -13,6 +13,7 @@
 #include <mcmotion/trajectory/fit.hpp>
 
 #include <mcmotion/spt/config.hpp>
+#include <mcmotion/spt/injury.hpp>
 
 namespace mcmotion::spt {
 
@@ -56,11 +57,18 @@ struct ScenarioProblem {
   mcmotion::human::HumanModel human;
   std::vector<mcmotion::Contact> contacts;
   EndPostures ends;
+  ConstantTorqueSplit split;  ///< the constant-torque rows: carried by the distribution, held by the NLP
   std::unique_ptr<mcmotion::nlp::MotionProblem> problem;
   ScenarioProblem() = default;
   ScenarioProblem(const ScenarioProblem&) = delete;
   ScenarioProblem& operator=(const ScenarioProblem&) = delete;
 };
+
+/// The paper's terms `terms` (nlp::add_paper_terms) and, with cost.hand_force > 0, ∫ Σ_hands |F_hand / BW|² dt.
+void add_study_terms(mcmotion::nlp::Phase& phase, const mcmotion::nlp::PaperTerms& terms, const Config& c);
+
+/// Position of `sc` in c.scenarios (by name; 0 if absent), for messages that name the scenario's keys.
+std::size_t scenario_index(const Config& c, const Scenario& sc);
 
 /// Builds the scenario's problem. `ends` may be passed in (they do not depend on the knee torque).
 std::unique_ptr<ScenarioProblem> build_scenario(const Config& c, const Scenario& sc, const EndPostures* ends = nullptr);

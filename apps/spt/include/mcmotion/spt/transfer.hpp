@@ -47,6 +47,7 @@ struct TransferProblem {
   std::vector<std::string> phase_names;
   SeatPlacements seats;
   Eigen::VectorXd start, end;  ///< the fixed seated upright postures at rest (first and last phase)
+  std::vector<ConstantTorqueSplit> splits;  ///< per phase: the constant-torque rows carried and held
   std::unique_ptr<mcmotion::nlp::MotionProblem> problem;
   TransferProblem() = default;
   TransferProblem(const TransferProblem&) = delete;

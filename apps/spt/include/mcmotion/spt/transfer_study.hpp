@@ -23,6 +23,8 @@ struct PhaseOutcome {
 struct TransferResult {
   std::string name;
   std::optional<double> knee_torque;
+  std::vector<std::string> passive;  ///< Scenario::passive
+  nlohmann::json constant_torque = nlohmann::json::array();  ///< per phase: split_json
   std::string status = "not run";
   std::string write_error;
   bool success = false;
