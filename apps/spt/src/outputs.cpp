@@ -213,6 +213,9 @@ std::string trajectory_csv(const ScenarioProblem& sp, const Eigen::VectorXd& x, 
       os << ",F_" << point_name(fd, i) << f;
   for (int c = 0; c < fd.n_contacts(); ++c) os << ",F_" << fd.contacts()[c].name << "_resultant";
   for (const auto& name : isb_moment_names()) os << ",isb_" << name;
+  // With passive moments: τ_p of each coordinate that has one (the joint's total moment is tau_ + this).
+  const mcmotion::PassiveTorques& passive = sp.problem->phase(0).passive_torques();
+  for (int e = 0; e < passive.size(); ++e) os << ",tau_passive_" << m.coordinate_name(passive.coordinate(e));
   os << ",ok\n";
   Eigen::VectorXd s(n + 1);
   for (int i = 0; i <= n; ++i) s[i] = double(i) / n;
@@ -228,6 +231,10 @@ std::string trajectory_csv(const ScenarioProblem& sp, const Eigen::VectorXd& x, 
     for (int c = 0; c < fd.n_contacts(); ++c)
       os << ',' << (sm.ok[i] ? sm.resultants.row(i).segment<3>(3 * c).norm() : NAN);
     for (int k = 0; k < sm.isb.cols(); ++k) os << ',' << sm.isb(i, k);
+    for (int e = 0; e < passive.size(); ++e) {
+      const int k = passive.coordinate(e);
+      os << ',' << passive.moment<double>(e, sm.q(i, k), sm.v(i, k));
+    }
     os << ',' << sm.ok[i] << '\n';
   }
   return os.str();
