@@ -110,6 +110,11 @@ TEST(PassiveProblem, ExactHessianMatchesDifferencesOfTheExactGradient) {
   std::srand(17);
   const Eigen::VectorXd lambda = Eigen::VectorXd::Random(p.n_constraints());
   EXPECT_LT(test::hessian_error(p, x, 0.8, lambda), 2e-5);
+  // With a held row as well (its Γ is read like the torque-limit rows).
+  nlp::MotionProblem held = problem_with(&passive, x);
+  held.phase(0).hold_torques({"l_hip_rotation"}, Eigen::VectorXd::Constant(1, 0.3));
+  std::srand(19);
+  EXPECT_LT(test::hessian_error(held, x, 0.8, Eigen::VectorXd::Random(held.n_constraints())), 2e-5);
   // Without the passive part of the curvature the same check fails: the test can see it.
   nlp::MotionProblem q = problem_with(nullptr, x);
   Eigen::VectorXd h1, h2;
@@ -191,3 +196,4 @@ TEST(PassiveProblem, HeldTorquesAreRowsOfTheProblemAndLeaveTheCostAndLimits) {
   EXPECT_THROW(p.phase(0).hold_torques({"l_elbow"}, Eigen::VectorXd::Zero(2)), std::invalid_argument);
   EXPECT_THROW(p.phase(0).hold_torques({"l_elbow"}, Eigen::VectorXd::Zero(1), -1.0), std::invalid_argument);
 }
+
