@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "support/planar_phases.hpp"
+#include "ipopt_checker.hpp"
 #include "planar_phases_start.hpp"
 
 using namespace mcmotion;
@@ -42,25 +43,6 @@ Solved& solved() {
   return s;
 }
 
-std::string derivative_check_log(nlp::Problem& p, const Eigen::VectorXd& x, const std::string& order, double tol) {
-  nlp::SolverOptions o = exact();
-  const std::string log = testing::TempDir() + "/mcmotion_phases_check_" + order + ".txt";
-  o.string_options["derivative_test"] = order;
-  o.numeric_options["derivative_test_tol"] = tol;
-  // At x itself: Ipopt's default moves the test point at random by up to 10 per variable
-  // (point_perturbation_radius), where this motion's configurations make the force distribution badly
-  // conditioned and forward differences of β-independent forces read 0.3-0.7 (round-off of 1e-8 steps).
-  o.numeric_options["point_perturbation_radius"] = 0.0;
-  o.string_options["output_file"] = log;
-  o.integer_options["file_print_level"] = 5;
-  o.max_iterations = 0;
-  nlp::solve(p, x, o);
-  std::ifstream in(log);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::remove(log.c_str());
-  return ss.str();
-}
 
 }  // namespace
 
@@ -140,7 +122,7 @@ TEST(PhasesSolve, IpoptDerivativeCheckerFindsNoErrorAtFirstAndSecondOrder) {
       const Eigen::VectorXd x = test::moved_start(pp, st, [](int i, double xi) {
         return 0.01 * std::sin(1.0 + 7.3 * i) * std::max(1.0, std::abs(xi));
       });
-      const std::string log = derivative_check_log(*pp.problem, x, order, tol);
+      const std::string log = test::derivative_check_log(*pp.problem, x, order, tol);
       EXPECT_NE(log.find("No errors detected by derivative checker"), std::string::npos)
           << phases << " phases, " << order << ":\n"
           << log.substr(0, 3000);

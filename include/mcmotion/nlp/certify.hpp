@@ -167,7 +167,7 @@ inline Certificate certify_constraints(const MotionProblem& p, const Eigen::Vect
   Certificate out;
   for (int k = 0; k < p.n_phases(); ++k) {
     const std::string prefix = "phase " + std::to_string(k) + " | ";
-    const Certificate c = certify_constraints(p.phase(k), p.phase_variables(x, k), o);
+    const Certificate c = certify_constraints(p.phase(k), p.phase_point(x, k), o);
     out.pieces += c.pieces;
     out.max_error = std::max(out.max_error, c.max_error);
     for (auto t : c.terms) {

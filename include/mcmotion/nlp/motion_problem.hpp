@@ -7,8 +7,12 @@
 /// the sum of the phases' costs. Events at a junction (release at zero load, touch-down on the placement)
 /// are rows of the phases (events.hpp) added here.
 ///
+/// Static parameters θ (parameters.hpp) follow every phase's variables: X = [X_0, …, X_{K−1}, θ]. Their
+/// Jacobian entries (the couplings' constants) follow the junction rows' entries; their cost joins the
+/// phases' ("parameter | name"), and its curvature is on the Hessian's diagonal.
+///
 /// One phase is exactly today's single-phase problem: the one-phase constructor builds it, and every
-/// value, structure and key is the phase's own, to the bit. With several phases, row keys, messages and
+/// value, structure and key is the phase's own, to the bit (without parameters). With several phases, row keys, messages and
 /// cost parts are prefixed "phase k | " (k from 0) and junction rows are keyed "junction k | …".
 
 #include <algorithm>
@@ -75,6 +79,7 @@ class MotionProblem : public Problem {
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(where + e.what());
     }
+    next->set_parameter_count(n_parameters());
     check_events(junction, prev, *next, k);
     check_end_conditions(prev, bc, k);
     Phase& earlier = *phases_.back();
@@ -107,6 +112,74 @@ class MotionProblem : public Problem {
     structure_valid_ = false;
   }
 
+  // Static parameters (parameters.hpp).
+  /// \brief Adds a static parameter shared by every phase (and by those added later); its column follows
+  /// every phase's and the earlier parameters' (parameter_column). Throws std::invalid_argument
+  /// for a bad parameter (check_parameter) or a name already used.
+  /// \return its index
+  int add_parameter(const Parameter& p) {
+    check_parameter(p);
+    if (parameter_index(p.name) >= 0)
+      throw std::invalid_argument("motion problem: parameter '" + p.name + "' is already defined");
+    parameters_.push_back(p);
+    for (auto& ph : phases_) ph->set_parameter_count(n_parameters());
+    parameter_costs_.clear();
+    structure_valid_ = false;
+    return n_parameters() - 1;
+  }
+  int n_parameters() const { return static_cast<int>(parameters_.size()); }
+  const std::vector<Parameter>& parameters() const { return parameters_; }
+  /// \return the index of the parameter called `name`, -1 if none
+  int parameter_index(const std::string& name) const {
+    for (int p = 0; p < n_parameters(); ++p)
+      if (parameters_[p].name == name) return p;
+    return -1;
+  }
+  /// \return the column of parameter p in X
+  int parameter_column(int p) const { return col0_.back() + p; }
+  /// \return θ at x (size n_parameters())
+  VectorX parameter_values(const VectorX& x) const {
+    check_size(x);
+    return x.tail(n_parameters());
+  }
+  /// \return the initial values of the parameters (Parameter::initial)
+  VectorX initial_parameters() const {
+    VectorX t(n_parameters());
+    for (int p = 0; p < n_parameters(); ++p) t[p] = parameters_[p].initial;
+    return t;
+  }
+  /// \brief Row `row` of phase k's terms called `term` gets + coefficient · θ of parameter `parameter`
+  /// (parameters.hpp). Throws std::invalid_argument naming what is unknown.
+  void couple_parameter(int k, const std::string& term, int row, const std::string& parameter, double coefficient) {
+    const int p = parameter_index(parameter);
+    if (p < 0) throw std::invalid_argument("motion problem: no parameter called '" + parameter + "'");
+    if (k < 0 || k >= n_phases()) throw std::invalid_argument("motion problem: no phase " + std::to_string(k));
+    try {
+      phase(k).couple_parameter(term, row, p, coefficient);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(prefix(k) + e.what());
+    }
+    structure_valid_ = false;
+  }
+  /// \brief The same, for the row whose label (ConstraintTerm::row_label) is `label`.
+  void couple_parameter(int k, const std::string& term, const std::string& label, const std::string& parameter,
+                        double coefficient) {
+    if (k < 0 || k >= n_phases()) throw std::invalid_argument("motion problem: no phase " + std::to_string(k));
+    const int row = phase(k).term_row(term, label);
+    if (row < 0)
+      throw std::invalid_argument(prefix(k) + "term '" + term + "' has no row labelled '" + label + "'");
+    couple_parameter(k, term, row, parameter, coefficient);
+  }
+  /// \brief Phase k's evaluation point at x: its variables, followed by θ when the problem has parameters
+  /// (Phase::point_size; what Phase::evaluate_at and the phase's reports take).
+  VectorX phase_point(const VectorX& x, int k) const {
+    check_size(x);
+    if (parameters_.empty()) return phase_variables(x, k);
+    VectorX out(phase(k).point_size());
+    out << x.segment(phase_column(k), phase(k).n_variables()), x.tail(n_parameters());
+    return out;
+  }
+
   /// \brief The same passive joint moments in every phase (Phase::set_passive_torques).
   void set_passive_torques(const PassiveTorques& passive) {
     for (auto& p : phases_) p->set_passive_torques(passive);
@@ -124,7 +197,7 @@ class MotionProblem : public Problem {
     check_size(x);
     return x.segment(phase_column(k), phase(k).n_variables());
   }
-  /// \brief X from every phase's variables, in order.
+  /// \brief X from every phase's variables, in order, then the parameters' initial values.
   VectorX join(const std::vector<VectorX>& phase_x) const {
     if (static_cast<int>(phase_x.size()) != n_phases())
       throw std::invalid_argument("motion problem: join: " + std::to_string(phase_x.size()) + " vectors for " +
@@ -137,6 +210,7 @@ class MotionProblem : public Problem {
                                     std::to_string(phase_x[k].size()));
       x.segment(phase_column(k), phase_x[k].size()) = phase_x[k];
     }
+    x.tail(n_parameters()) = initial_parameters();
     return x;
   }
   /// \brief Row range [first, first + count) of phase k's rows.
@@ -155,7 +229,7 @@ class MotionProblem : public Problem {
   /// \brief Every term of the phase at time t of the whole motion (at a junction: the later phase).
   PointValues evaluate_at_time(const VectorX& x, double t) const {
     const TimeMap::Location l = time_map(x).locate(t);
-    return phase(l.phase).evaluate_at(phase_variables(x, l.phase), l.s);
+    return phase(l.phase).evaluate_at(phase_point(x, l.phase), l.s);
   }
   /// \brief A warm start `start` (its x, and its multipliers when they have this problem's sizes) with
   /// phase k's block replaced by a solution `single` of `single_problem`, a one-phase problem built like
@@ -198,7 +272,7 @@ class MotionProblem : public Problem {
   }
 
   // Problem (problem.hpp).
-  int n_variables() const override { return col0_.back(); }
+  int n_variables() const override { return col0_.back() + n_parameters(); }
   int n_constraints() override {
     sync();
     return n_rows_;
@@ -212,6 +286,10 @@ class MotionProblem : public Problem {
       phase(k).variable_bounds(l, h);
       lo.segment(phase_column(k), l.size()) = l;
       hi.segment(phase_column(k), h.size()) = h;
+    }
+    for (int p = 0; p < n_parameters(); ++p) {
+      lo[parameter_column(p)] = parameters_[p].lower;
+      hi[parameter_column(p)] = parameters_[p].upper;
     }
   }
   void constraint_bounds(VectorX& lo, VectorX& hi) override {
@@ -228,6 +306,13 @@ class MotionProblem : public Problem {
       const double fk = phase(k).cost(xk);
       f = k == 0 ? fk : f + fk;
     });
+    parameter_costs_.clear();
+    for (int p = 0; p < n_parameters(); ++p) {
+      const Parameter& par = parameters_[p];
+      if (par.weight == 0.0 && par.regularization == 0.0) continue;
+      parameter_costs_.push_back({"parameter | " + par.name, par.cost(x[parameter_column(p)])});
+      f += parameter_costs_.back().second;
+    }
     return f;
   }
   void cost_gradient(const VectorX& x, VectorX& grad) override {
@@ -239,6 +324,7 @@ class MotionProblem : public Problem {
       phase(k).cost_gradient(xk, gk);
       grad.segment(phase_column(k), gk.size()) = gk;
     });
+    for (int p = 0; p < n_parameters(); ++p) grad[parameter_column(p)] = parameters_[p].cost_slope(x[parameter_column(p)]);
   }
   void constraints(const VectorX& x, VectorX& g) override {
     if (single()) return phases_[0]->constraints(x, g);
@@ -277,6 +363,7 @@ class MotionProblem : public Problem {
     });
     for (const auto& row : junction_rows_)
       for (const auto& entry : row.gradient(x)) values[e++] = entry.second;
+    for (double a : parameter_jac_values_) values[e++] = a;
   }
   void hessian_structure(std::vector<int>& rows, std::vector<int>& cols) override {
     if (single()) return phases_[0]->hessian_structure(rows, cols);
@@ -306,11 +393,12 @@ class MotionProblem : public Problem {
       const auto h = junction_rows_[r].hessian(x);
       for (std::size_t e = 0; e < h.size(); ++e) values[junction_hess_map_[r][e]] += l * std::get<2>(h[e]);
     }
+    for (const auto& [p, e] : parameter_hess_map_) values[e] += sigma * 2.0 * parameters_[p].regularization;
   }
   std::string exact_hessian_unavailable(const VectorX& x) override {
     if (single()) return phases_[0]->exact_hessian_unavailable(x);
     for (int k = 0; k < n_phases(); ++k) {
-      const std::string why = phase(k).exact_hessian_unavailable(phase_variables(x, k));
+      const std::string why = phase(k).exact_hessian_unavailable(phase_point(x, k));
       if (!why.empty()) return "phase " + std::to_string(k) + ": " + why;
     }
     return {};
@@ -320,7 +408,7 @@ class MotionProblem : public Problem {
     sync();
     std::vector<std::string> keys;
     for (int k = 0; k < n_phases(); ++k)
-      for (const auto& key : phase(k).row_keys()) keys.push_back(prefix(k) + key);
+      for (const auto& key : phase(k).row_keys()) keys.push_back(key_prefix(k) + key);
     for (const auto& row : junction_rows_) keys.push_back(row.key);
     return keys;
   }
@@ -329,7 +417,9 @@ class MotionProblem : public Problem {
     if (single()) return phases_[0]->cost_parts();
     std::vector<NamedValue> out;
     for (int k = 0; k < n_phases(); ++k)
-      for (const auto& [name, value] : phase(k).cost_parts()) out.push_back({prefix(k) + name, value});
+      for (const auto& [name, value] : phase(k).cost_parts())
+        out.push_back({key_prefix(k) + name, value});
+    out.insert(out.end(), parameter_costs_.begin(), parameter_costs_.end());
     return out;
   }
   /// \brief Rows of each constraint term summed over the phases; "linear"; "junction position",
@@ -434,7 +524,7 @@ class MotionProblem : public Problem {
   }
 
  private:
-  bool single() const { return phases_.size() == 1 && !has_total_bounds_; }
+  bool single() const { return phases_.size() == 1 && !has_total_bounds_ && parameters_.empty(); }
   const Phase& only(const char* what) const {
     if (phases_.size() != 1)
       throw std::logic_error(std::string("motion problem: ") + what + " is per phase in a problem of " +
@@ -443,6 +533,9 @@ class MotionProblem : public Problem {
   }
   Phase& only(const char* what) { return const_cast<Phase&>(static_cast<const MotionProblem*>(this)->only(what)); }
   std::string prefix(int k) const { return "phase " + std::to_string(k) + " | "; }
+  /// The prefix of phase k's row keys and cost parts: none in a one-phase problem (with parameters or total
+  /// bounds, its keys stay the phase's, so multipliers carry over from a problem without them).
+  std::string key_prefix(int k) const { return n_phases() == 1 ? std::string() : prefix(k); }
   static std::string group_of(const std::string& key) {
     // "junction k | position | …" -> "junction position"; "total duration" as is
     const auto a = key.find(" | ");
@@ -455,12 +548,12 @@ class MotionProblem : public Problem {
       throw std::invalid_argument("motion problem: X has " + std::to_string(x.size()) + " entries, not " +
                                   std::to_string(n_variables()));
   }
-  /// Runs f(k, phase k's variables) for every phase in order; an EvaluationError is rethrown naming the phase.
+  /// Runs f(k, phase k's point) for every phase in order; an EvaluationError is rethrown naming the phase.
   template <typename F>
   void for_each_phase(const VectorX& x, F&& f) {
     for (int k = 0; k < n_phases(); ++k) {
       try {
-        f(k, phase_variables(x, k));
+        f(k, phase_point(x, k));
       } catch (const EvaluationError& e) {
         throw EvaluationError(prefix(k) + e.what());
       }
@@ -628,6 +721,13 @@ class MotionProblem : public Problem {
       hi.push_back(r.key == "total duration" ? total_bounds_.second : 0.0);
       ++rows;
     }
+    parameter_jac_values_.clear();  // the couplings' constants, after the junction rows' entries
+    for (int k = 0; k < n_phases(); ++k)
+      for (const ParameterEntry& e : phase(k).parameter_entries()) {
+        jac_rows_.push_back(row0_[k] + e.row);
+        jac_cols_.push_back(parameter_column(e.parameter));
+        parameter_jac_values_.push_back(e.coefficient);
+      }
     n_rows_ = rows;
     lower_ = Eigen::Map<VectorX>(lo.data(), rows);
     upper_ = Eigen::Map<VectorX>(hi.data(), rows);
@@ -653,6 +753,8 @@ class MotionProblem : public Problem {
       jh.push_back(r.hessian(probe));
       for (const auto& e : jh.back()) keys.push_back(std::get<0>(e) * n + std::get<1>(e));
     }
+    for (int p = 0; p < n_parameters(); ++p)
+      if (parameters_[p].regularization != 0.0) keys.push_back(parameter_column(p) * (n + 1LL));
     std::sort(keys.begin(), keys.end());
     keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
     hess_rows_.clear();
@@ -671,6 +773,9 @@ class MotionProblem : public Problem {
     junction_hess_map_.assign(junction_rows_.size(), {});
     for (std::size_t r = 0; r < jh.size(); ++r)
       for (const auto& e : jh[r]) junction_hess_map_[r].push_back(index(std::get<0>(e) * n + std::get<1>(e)));
+    parameter_hess_map_.clear();
+    for (int p = 0; p < n_parameters(); ++p)
+      if (parameters_[p].regularization != 0.0) parameter_hess_map_.push_back({p, index(parameter_column(p) * (n + 1LL))});
     hessian_valid_ = true;
   }
 
@@ -686,6 +791,11 @@ class MotionProblem : public Problem {
   int n_rows_ = 0, junction_row0_ = 0;
   VectorX lower_, upper_;
   std::vector<std::vector<int>> phase_hess_map_, junction_hess_map_;
+  // Static parameters
+  std::vector<Parameter> parameters_;
+  std::vector<double> parameter_jac_values_;             ///< the couplings' constants (sync)
+  std::vector<std::pair<int, int>> parameter_hess_map_;  ///< (parameter, Hessian entry) of the regularized ones
+  std::vector<NamedValue> parameter_costs_;              ///< at the last cost evaluation
 };
 
 }  // namespace nlp

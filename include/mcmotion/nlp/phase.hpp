@@ -21,6 +21,7 @@
 
 #include "mcmotion/nlp/hessian_layout.hpp"
 #include "mcmotion/nlp/interval_rows.hpp"
+#include "mcmotion/nlp/parameters.hpp"
 #include "mcmotion/nlp/problem.hpp"
 #include "mcmotion/nlp/sample_hessian.hpp"
 #include "mcmotion/nlp/terms.hpp"
@@ -124,9 +125,9 @@ class Phase : public Problem {
     if (!(tolerance >= 0.0) || !std::isfinite(tolerance))
       throw std::invalid_argument("motion problem: held-torque tolerance must be >= 0 and finite");
     std::vector<int> coords;
+    const std::vector<int> unact = unactuated_coordinates();
     for (std::size_t i = 0; i < names.size(); ++i) {
       const int k = model().idx_v(names[i]);
-      const auto unact = unactuated_coordinates();
       if (std::find(unact.begin(), unact.end(), k) != unact.end() ||
           std::find(coords.begin(), coords.end(), k) != coords.end())
         throw std::invalid_argument("motion problem: cannot hold the torque of '" + names[i] +
@@ -149,6 +150,53 @@ class Phase : public Problem {
   const std::vector<int>& held_coordinates() const { return held_; }
   /// The contacts unloaded at an end of the phase: (name, at_end).
   const std::vector<std::pair<std::string, bool>>& unloaded() const { return unloaded_; }
+  // Static parameters (parameters.hpp). Their columns belong to the owner (MotionProblem, after every
+  // phase's): an evaluation point of a phase with coupled rows is [X_k, θ] (point_size()).
+  /// \brief The number of static parameters of the owner (set by MotionProblem::add_parameter).
+  void set_parameter_count(int n) {
+    if (n < n_parameters_) throw std::invalid_argument("motion problem: parameters cannot be removed");
+    n_parameters_ = n;
+    cached_x_.resize(0);
+  }
+  int n_parameters() const { return n_parameters_; }
+  /// \brief Row `row` of every constraint term called `term` gets + coefficient · θ_parameter at every
+  /// sample and on every piece where the term has rows, and in evaluate_at. Throws std::invalid_argument for
+  /// an unknown term, a row out of range, a parameter out of range or a coefficient that is zero or not
+  /// finite. Call MotionProblem::couple_parameter (it names the parameter); the phase only keeps the rows.
+  void couple_parameter(const std::string& term, int row, int parameter, double coefficient) {
+    if (parameter < 0 || parameter >= n_parameters_)
+      throw std::invalid_argument("motion problem: parameter index " + std::to_string(parameter) + " out of range");
+    if (!std::isfinite(coefficient) || coefficient == 0.0)
+      throw std::invalid_argument("motion problem: coupling of term '" + term + "' to a parameter: coefficient " +
+                                  std::to_string(coefficient) + " must be finite and nonzero");
+    bool found = false;
+    for (int t = 0; t < terms_.size(); ++t) {
+      if (terms_.constraints[t]->name() != term) continue;
+      if (row < 0 || row >= terms_.constraints[t]->dim())
+        throw std::invalid_argument("motion problem: term '" + term + "' has no row " + std::to_string(row));
+      couplings_.push_back({t, row, parameter, coefficient});
+      found = true;
+    }
+    if (!found) throw std::invalid_argument("motion problem: no constraint term called '" + term + "' to couple");
+    layout_valid_ = false;
+  }
+  /// \brief The row of term `term` whose row_label is `label`, -1 if none.
+  int term_row(const std::string& term, const std::string& label) const {
+    for (const auto& t : terms_.constraints)
+      if (t->name() == term)
+        for (int r = 0; r < t->dim(); ++r)
+          if (t->row_label(r) == label) return r;
+    return -1;
+  }
+  const std::vector<ParameterCoupling>& parameter_couplings() const { return couplings_; }
+  /// \brief Every coupled row of the layout (sample and piece rows) with its parameter and coefficient.
+  const std::vector<ParameterEntry>& parameter_entries() {
+    build_layout();
+    return parameter_entries_;
+  }
+  /// \brief Size of an evaluation point: n_variables() + n_parameters().
+  int point_size() const { return X_.size() + n_parameters_; }
+
   /// \brief Switches every term called `name` to grid or interval evaluation. Throws if there is none.
   void set_evaluation(const std::string& name, Evaluation evaluation) {
     terms_.set_evaluation(name, evaluation);
@@ -253,8 +301,9 @@ class Phase : public Problem {
   /// fails, std::invalid_argument if a term, integrand or trajectory cost has no second derivatives.
   void lagrangian_hessian(const VectorX& x, double sigma, const VectorX& lambda, VectorX& values) override {
     const HessianLayout& hl = hessian_layout();
-    if (x.size() != X_.size() || lambda.size() != layout_.n_rows)
-      throw std::invalid_argument("motion problem: lagrangian_hessian: x or lambda has the wrong size");
+    check_point(x);
+    if (lambda.size() != layout_.n_rows)
+      throw std::invalid_argument("motion problem: lagrangian_hessian: lambda has the wrong size");
     const Motion m = X_.unpack(x);
     const int ns = n_samples();
     std::vector<Eigen::MatrixXd> local(ns);
@@ -307,7 +356,15 @@ class Phase : public Problem {
   }
   /// \brief Every term at normalized time s in double (fine-grid checks, outputs); ok = false with the
   /// reason if the force distribution fails there.
-  PointValues evaluate_at(const VectorX& x, double s) const { return pipeline_.values(s, X_.unpack(x), terms_, X_); }
+  /// x: the phase's variables, followed by θ when the phase has coupled rows (point_size()).
+  PointValues evaluate_at(const VectorX& x, double s) const {
+    check_point(x);
+    PointValues pv = pipeline_.values(s, X_.unpack(x), terms_, X_);
+    if (pv.ok)
+      for (const auto& c : couplings_)
+        if (pv.terms[c.term].size()) pv.terms[c.term][c.row] += c.coefficient * x[X_.size() + c.parameter];
+    return pv;
+  }
 
   // Rows over pieces (interval_rows.hpp).
   const std::vector<IntervalPiece>& pieces() const { return interval_.pieces(); }
@@ -321,7 +378,9 @@ class Phase : public Problem {
   /// \brief Truncation of the interval rows on every piece, at `points` evenly spread times.
   std::vector<PieceTruncation> interval_truncation(const VectorX& x, int points = 9) {
     build_layout();
-    return interval_.truncation(parts(), X_.unpack(x), points, [&](double s) { return evaluate_at(x, s); });
+    check_point(x);  // the pieces' polynomials leave the parameters' constants out: so do the values here
+    return interval_.truncation(parts(), X_.unpack(x), points,
+                                [&](double s) { return pipeline_.values(s, X_.unpack(x), terms_, X_); });
   }
   /// \brief Whether every interval term's truncation on a piece is within that term's tolerance.
   bool within(const PieceTruncation& tr, const TermValue& tolerance) const {
@@ -415,6 +474,15 @@ class Phase : public Problem {
     hessian_.compute(pipeline_, r, m, terms_, X_, W, sigma * pt.w, w.sample, w.hessian, out);
   }
 
+  /// Throws std::invalid_argument unless x has n_variables() entries (a phase without coupled rows) or
+  /// point_size() (its variables, then θ).
+  void check_point(const VectorX& x) const {
+    if (x.size() == point_size() || (couplings_.empty() && x.size() == X_.size())) return;
+    throw std::invalid_argument("motion problem: X has " + std::to_string(x.size()) + " entries, not " +
+                                std::to_string(point_size()) + " (the phase's " + std::to_string(X_.size()) +
+                                " variables, then its owner's " + std::to_string(n_parameters_) + " parameters)");
+  }
+
   static MotionProblemSettings checked(const MotionProblemSettings& s) {
     if (s.threads < 1) throw std::invalid_argument("motion problem: threads must be >= 1");
     return s;
@@ -432,6 +500,11 @@ class Phase : public Problem {
     layout_ = RowLayout::build(terms_, grid_, interval_.pieces(), interval_.spans(), X_, velocity_rows_,
                                settings_.interval_equality_tolerance);
     interval_.prepare(layout_, X_);
+    parameter_entries_.clear();
+    for (int i = 0; i < layout_.n_point_rows; ++i)
+      for (const auto& c : couplings_)
+        if (c.term == layout_.rows[i].term && c.row == layout_.rows[i].row)
+          parameter_entries_.push_back({i, c.parameter, c.coefficient});
     hessian_valid_ = false;
     g_.setZero(layout_.n_rows);
     jac_.setZero(static_cast<Eigen::Index>(layout_.jac_rows.size()));
@@ -443,7 +516,7 @@ class Phase : public Problem {
   /// Values (and derivatives) of every sample and piece at X; cached for the last X.
   void evaluate(const VectorX& x, bool derivatives) {
     build_layout();
-    if (x.size() != X_.size()) throw std::invalid_argument("motion problem: X has the wrong size");
+    check_point(x);
     const bool same = cached_x_.size() == x.size() && cached_x_ == x;
     if (same && (cached_derivatives_ || !derivatives)) {
       if (!cached_ok_) throw EvaluationError(cached_error_);
@@ -508,6 +581,7 @@ class Phase : public Problem {
         for (std::size_t e = 0; e < layout_.linear_entries.size(); ++e)
           jac_[layout_.linear_nnz0 + static_cast<int>(e)] = layout_.linear_entries[e];
     }
+    for (const auto& e : parameter_entries_) g_[e.row] += e.coefficient * x[X_.size() + e.parameter];
     cached_ok_ = true;
   }
 
@@ -550,6 +624,9 @@ class Phase : public Problem {
   std::vector<std::unique_ptr<Workspace>> workspaces_;
   std::vector<std::pair<std::string, bool>> unloaded_;  ///< (contact, at_end)
   std::vector<int> held_;  ///< coordinates held by HeldTorqueConstraint (hold_torques)
+  int n_parameters_ = 0;   ///< the owner's static parameters (their values follow X_k in a point)
+  std::vector<ParameterCoupling> couplings_;
+  std::vector<ParameterEntry> parameter_entries_;  ///< coupled rows of the layout (build_layout)
   int revision_ = 0;                                     ///< counts the rebuilds of the row or Hessian layout
   std::set<int> changed_at_ends_;                        ///< terms that changed their rows for an unload
 };

@@ -101,7 +101,7 @@ inline ConstraintReport check_constraints(const MotionProblem& p, const Eigen::V
     const std::string prefix = "phase " + std::to_string(k) + " | ";
     std::function<void(double, const PointValues&)> phase_visit;
     if (visit) phase_visit = [&](double s, const PointValues& v) { visit(tm.time(k, s) / tm.duration(), v); };
-    const ConstraintReport r = check_constraints(p.phase(k), p.phase_variables(x, k), factor, active_tolerance, phase_visit);
+    const ConstraintReport r = check_constraints(p.phase(k), p.phase_point(x, k), factor, active_tolerance, phase_visit);
     out.grid_points += r.grid_points;
     for (auto e : r.worst) {
       e.term = prefix + e.term;

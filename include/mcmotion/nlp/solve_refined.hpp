@@ -39,7 +39,7 @@ SolveResult solve_refined(MotionProblem& problem, const Eigen::VectorXd& x0, con
       for (const auto& t : problem.phase(k).terms()) names.push_back(t->name());
     refine.check_term_names(names);
   }
-  const auto phase_x = [&](const Eigen::VectorXd& x, int k) { return problem.phase_variables(x, k); };
+  const auto phase_x = [&](const Eigen::VectorXd& x, int k) { return problem.phase_point(x, k); };
   SolveResult carried;
   if (problem.has_interval_terms() && refine.focus_margin >= 0.0) {
     // The warm start's multipliers belong to the rows before the focus: carry them by row key.

@@ -59,41 +59,94 @@ class ContactForceSquaredIntegrand : public IntegrandTermT<ContactForceSquaredIn
   double weight_;
 };
 
-/// \brief Σ_c |R_c / scale|² over the given contacts' resultants R_c = Σ_{i ∈ c} F_i (world axes): the
-/// load each limb carries (e.g. a hand's, in body weights with scale = m g), whatever its point layout.
+/// \brief The world resultants R_c = Σ_{i ∈ c} F_i of named contacts, divided by a scale (e.g. the body
+/// weight): the load each limb carries, whatever its point layout. Shared by the resultant integrand and
+/// the resultant constraint.
+class ContactResultants {
+ public:
+  /// \param scale N, > 0. Throws std::invalid_argument for an unknown contact or a bad scale (`what` names
+  /// the term in the message).
+  ContactResultants(const ForceDistribution& fd, const std::vector<std::string>& contact_names, double scale,
+                    const std::string& what)
+      : names_(contact_names), scale_(scale) {
+    if (!(scale > 0.0) || !std::isfinite(scale)) throw std::invalid_argument(what + ": scale must be positive and finite");
+    if (contact_names.empty()) throw std::invalid_argument(what + ": no contacts");
+    for (const auto& n : contact_names) {
+      int found = -1;
+      for (int c = 0; c < fd.n_contacts(); ++c)
+        if (fd.contacts()[c].name == n) found = c;
+      if (found < 0) throw std::invalid_argument(what + ": unknown contact '" + n + "'");
+      const int i0 = fd.contact_first_point(found);
+      ranges_.push_back({i0, i0 + static_cast<int>(fd.contacts()[found].points.size())});
+    }
+  }
+  int size() const { return static_cast<int>(ranges_.size()); }
+  const std::string& name(int c) const { return names_[static_cast<std::size_t>(c)]; }
+  /// \return |R_c / scale|² of contact c (its index among the names)
+  template <typename S>
+  S squared(const SampleView<S>& v, int c) const {
+    Vector3Tpl<S> r = Vector3Tpl<S>::Zero();
+    for (int i = ranges_[c].first; i < ranges_[c].second; ++i) r += v.forces.world_forces[i];
+    return r.squaredNorm() / (scale_ * scale_);
+  }
+
+ private:
+  std::vector<std::string> names_;
+  std::vector<std::pair<int, int>> ranges_;  ///< [first, last) point of each contact
+  double scale_;
+};
+
+/// \brief Σ_c |R_c / scale|² over the given contacts' resultants (ContactResultants).
 class ContactResultantSquaredIntegrand : public IntegrandTermT<ContactResultantSquaredIntegrand> {
  public:
   /// \param scale N, > 0 (the body weight to count in body weights)
   ContactResultantSquaredIntegrand(const ForceDistribution& fd, const std::vector<std::string>& contact_names,
                                    double weight, double scale)
-      : weight_(weight), scale_(scale) {
-    if (!(scale > 0.0) || !std::isfinite(scale))
-      throw std::invalid_argument("contact resultant integrand: scale must be positive and finite");
-    for (const auto& n : contact_names) {
-      int found = -1;
-      for (int c = 0; c < fd.n_contacts(); ++c)
-        if (fd.contacts()[c].name == n) found = c;
-      if (found < 0) throw std::invalid_argument("contact resultant integrand: unknown contact '" + n + "'");
-      const int i0 = fd.contact_first_point(found);
-      ranges_.push_back({i0, i0 + static_cast<int>(fd.contacts()[found].points.size())});
-    }
-  }
+      : resultants_(fd, contact_names, scale, "contact resultant integrand"), weight_(weight) {}
   std::string name() const override { return "contact_resultant_squared"; }
   double weight() const override { return weight_; }
   template <typename S>
   S compute(const SampleView<S>& v) const {
     S t(0);
-    for (const auto& [i0, i1] : ranges_) {
-      Vector3Tpl<S> r = Vector3Tpl<S>::Zero();
-      for (int i = i0; i < i1; ++i) r += v.forces.world_forces[i];
-      t += r.squaredNorm();
-    }
-    return t / (scale_ * scale_);
+    for (int c = 0; c < resultants_.size(); ++c) t += resultants_.squared(v, c);
+    return t;
   }
 
  private:
-  std::vector<std::pair<int, int>> ranges_;  ///< [first, last) point of each contact
-  double weight_, scale_;
+  ContactResultants resultants_;
+  double weight_;
+};
+
+/// \brief One row per named contact, |R_c / scale|² <= upper at every sample and between them (checked
+/// everywhere, so also over pieces): a cap on a limb's load. With upper = 0 and each row coupled to a
+/// parameter z with coefficient −1 (parameters.hpp) it is the epigraph |R_c / scale|² <= z of the peak load,
+/// and minimizing z minimizes the largest load of the named contacts over the whole motion. Squared, the
+/// rows stay smooth where a load vanishes.
+class ContactResultantConstraint : public ConstraintTermT<ContactResultantConstraint> {
+ public:
+  /// \param scale N, > 0; \param upper (load / scale)², not NaN
+  ContactResultantConstraint(const ForceDistribution& fd, const std::vector<std::string>& contact_names, double scale,
+                             double upper = 0.0, std::string name = "contact_resultant")
+      : resultants_(fd, contact_names, scale, "contact resultant constraint"), upper_(upper), name_(std::move(name)) {
+    if (std::isnan(upper)) throw std::invalid_argument("contact resultant constraint: upper bound is NaN");
+  }
+  std::string name() const override { return name_; }
+  int dim() const override { return resultants_.size(); }
+  void bounds(Eigen::VectorXd& lo, Eigen::VectorXd& hi) const override {
+    lo.setConstant(dim(), -std::numeric_limits<double>::infinity());
+    hi.setConstant(dim(), upper_);
+  }
+  std::string row_label(int row) const override { return resultants_.name(row); }
+  bool check_everywhere() const override { return true; }
+  template <typename S, typename Out>
+  void compute(const SampleView<S>& v, Out& out) const {
+    for (int c = 0; c < resultants_.size(); ++c) out[c] = resultants_.squared(v, c);
+  }
+
+ private:
+  ContactResultants resultants_;
+  double upper_;
+  std::string name_;
 };
 
 /// \brief Every contact frame on its environment frame (equalities). A spline with a few control points
