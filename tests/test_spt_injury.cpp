@@ -48,3 +48,65 @@ TEST(SptInjury, TheLiftAndEveryPhaseOfTheTransferHoldTheRowsTheirContactsCannotC
   EXPECT_LT(err.gradient, 1e-4);
   EXPECT_LT(err.outside, 1e-6);
 }
+
+TEST(SptInjury, ThePeakObjectiveAndThePlacementsAreParametersOfTheLiftAndThePeakOneOfTheTransfer) {
+  spt::Config c = spt::load_config(MCMOTION_SPT_DIR "/environment_placements.json");
+  ASSERT_EQ(c.environment.size(), 5u);
+  ASSERT_GT(c.peak_hand_force_weight, 0.0);
+  // The configuration round-trips through JSON.
+  const spt::Config again = spt::config_from_json(spt::config_to_json(c));
+  EXPECT_EQ(spt::config_to_json(again).dump(), spt::config_to_json(c).dump());
+  const mcmotion::human::HumanModel h = spt::build_human(c);
+  const spt::EndPostures ends = spt::solve_end_postures(h, spt::build_contacts(h, c), c);
+  const auto lift = spt::build_scenario(c, c.scenarios[0], &ends);
+  mcmotion::nlp::MotionProblem& p = *lift->problem;
+  ASSERT_EQ(p.n_parameters(), 6);  // the five placements (alphabetical), then z
+  EXPECT_EQ(p.parameters().back().name, spt::kPeakParameter);
+  EXPECT_EQ(p.rows_per_group().at(spt::kPeakTerm), 2 * p.phase(0).n_samples());
+  // The start: z above the guess's peak; every placement at its configured value.
+  const Eigen::VectorXd x = spt::initial_guess(*lift, c);
+  const Eigen::VectorXd theta = p.parameter_values(x);
+  EXPECT_EQ(theta.head(5), Eigen::VectorXd::Zero(5));
+  EXPECT_GT(theta[5], 0.01);
+  Eigen::VectorXd g0, g1, lo, hi;
+  p.constraints(x, g0);
+  p.constraint_bounds(lo, hi);
+  const std::vector<std::string> keys = p.row_keys();
+  for (int r = 0; r < p.n_constraints(); ++r)
+    if (keys[r].find(spt::kPeakTerm) != std::string::npos) EXPECT_LE(g0[r], hi[r]) << keys[r];
+  // Each placement moves exactly its rows by the offset: handles_y the right hand's y by +θ (the handle
+  // moved by −θ) and the left's by −θ; final_seat_z the final back frame's z by −θ.
+  Eigen::VectorXd y = x;
+  const int hy = p.parameter_index("handles_y"), sz = p.parameter_index("final_seat_z");
+  y[p.parameter_column(hy)] = 0.03;
+  y[p.parameter_column(sz)] = -0.02;
+  p.constraints(y, g1);
+  int moved = 0;
+  for (int r = 0; r < p.n_constraints(); ++r) {
+    const std::string& k = keys[r];
+    double expected = 0.0;
+    if (k.find("contact_placement") != std::string::npos && k.find("right_hand row 1") != std::string::npos)
+      expected = 0.03;
+    if (k.find("contact_placement") != std::string::npos && k.find("left_hand row 1") != std::string::npos)
+      expected = -0.03;
+    if (k.find("final_back") != std::string::npos && k.substr(k.size() - 2) == " z") expected = 0.02;
+    if (expected != 0.0) ++moved;
+    EXPECT_NEAR(g1[r] - g0[r], expected, 1e-15) << k;
+  }
+  EXPECT_GT(moved, 2 * p.phase(0).n_samples() / 3);
+  // The whole transfer refuses the placements (its end postures are fixed) and takes the epigraph in every
+  // phase, one column.
+  EXPECT_THROW(spt::transfer_problem(c, c.scenarios[0], ends, Eigen::VectorXd()), std::invalid_argument);
+  c.environment.clear();
+  std::unique_ptr<spt::ScenarioProblem> l;
+  const auto tp = spt::transfer_problem(c, c.scenarios[0], ends, Eigen::VectorXd(), &l);
+  mcmotion::nlp::MotionProblem& t = *tp->problem;
+  ASSERT_EQ(t.n_parameters(), 1);
+  const mcmotion::nlp::SolveResult start = spt::transfer_guess(*tp, c, *l, nullptr);
+  const Eigen::MatrixXd J = mcmotion::test::dense_jacobian(t, start.x);
+  for (int k = 0; k < t.n_phases(); ++k) {
+    const auto [r0, n] = t.phase_rows(k);
+    EXPECT_EQ(J.block(r0, t.parameter_column(0), n, 1).sum(), -2.0 * t.phase(k).n_samples()) << "phase " << k;
+  }
+  EXPECT_GT(spt::parameters_json(t, start.x).at("peak_hand_force_bound_N").get<double>(), 50.0);
+}

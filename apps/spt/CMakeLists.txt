@@ -8,7 +8,7 @@ include(GNUInstallDirs)
 add_library(mcmotion_spt_files STATIC
   src/config.cpp src/files.cpp src/solution_file.cpp src/sweep.cpp src/sweep_summary.cpp src/sweep_run.cpp)
 # The study: scenario problems, solves, measurements, outputs and the scene for MuJoCo and the viewer.
-add_library(mcmotion_spt STATIC src/problem.cpp src/injury.cpp src/outputs.cpp src/scene.cpp src/study.cpp src/transfer.cpp
+add_library(mcmotion_spt STATIC src/problem.cpp src/injury.cpp src/objectives.cpp src/outputs.cpp src/scene.cpp src/study.cpp src/transfer.cpp
   src/transfer_study.cpp)
 add_library(mcmotion::spt_files ALIAS mcmotion_spt_files)
 add_library(mcmotion::spt ALIAS mcmotion_spt)

@@ -95,6 +95,22 @@ cfg hand_force.json '{"cost": {"hand_force": -1}}'
 expect_bad "cost.hand_force must be >= 0 and finite" -c hand_force.json
 cfg hand_force_nan.json '{"cost": {"hand_force": NaN}}'
 expect_bad "'hand_force_nan.json': not valid JSON" -c hand_force_nan.json
+cfg peak.json '{"cost": {"peak_hand_force": -2}}'
+expect_bad "cost.peak_hand_force must be >= 0 and finite" -c peak.json
+cfg env_name.json '{"environment": {"parameters": {"handle_z": {"lower": -0.1, "upper": 0.1}}}}'
+expect_bad "'env_name.json': environment.parameters: no parameter called 'handle_z' (handles_x" -c env_name.json
+cfg env_empty.json '{"environment": {"parameters": {"handles_z": {"lower": 0.1, "upper": -0.1}}}}'
+expect_bad "environment.parameters.handles_z: empty bounds [0.100000, -0.100000]" -c env_empty.json
+cfg env_zero.json '{"environment": {"parameters": {"final_seat_z": {"lower": 0.05, "upper": 0.2}}}}'
+expect_bad "environment.parameters.final_seat_z: bounds [0.050000, 0.200000] m must hold 0" -c env_zero.json
+cfg env_missing.json '{"environment": {"parameters": {"handles_x": {"lower": -0.1}}}}'
+expect_bad "environment.parameters.handles_x: needs \"lower\" and \"upper\"" -c env_missing.json
+cfg env_key.json '{"environment": {"parameters": {"handles_x": {"lower": -0.1, "upper": 0.1, "weight": 3}}}}'
+expect_bad "unknown key 'environment.parameters.handles_x.weight'" -c env_key.json
+cfg env_reg.json '{"environment": {"parameters": {"handles_x": {"lower": -0.1, "upper": 0.1, "regularization": -1}}}}'
+expect_bad "environment.parameters.handles_x.regularization must be >= 0" -c env_reg.json
+cfg env_transfer.json '{"environment": {"parameters": {"handles_x": {"lower": -0.1, "upper": 0.1}}}}'
+expect_bad "--transfer with environment.parameters in 'env_transfer.json'" -c env_transfer.json --transfer whole
 expect_bad "the lift study's output folder" --transfer out
 expect_bad "spt config: '.' is a folder" -c .
 expect_bad "cannot open" -c no_such_file.json

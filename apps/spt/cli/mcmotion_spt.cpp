@@ -189,6 +189,11 @@ int main(int argc, char** argv) {
         tr.output = opt.transfer;
         tr.initial.clear();
         spt::check_run(cfg, scenarios, tr);
+        if (!cfg.environment.empty())
+          throw std::invalid_argument("--transfer with environment.parameters in '" +
+                                      spt::Config::printable(opt.config) +
+                                      "': the whole transfer starts and ends in fixed seated postures on the "
+                                      "configured seats and handles; the placements are unknowns of the lift study only");
         if (std::filesystem::weakly_canonical(tr.output) == std::filesystem::weakly_canonical(run.output))
           throw std::invalid_argument("--transfer '" + spt::Config::printable(tr.output) +
                                       "' is the lift study's output folder: give the whole transfer its own");

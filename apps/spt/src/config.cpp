@@ -78,6 +78,21 @@ void read(const json& e, const std::string& where, Placement& p) {
   if (e.contains("yaw_deg")) read(e.at("yaw_deg"), where + ".yaw_deg", p.yaw_deg);
 }
 
+void read(const json& j, const std::string& where, std::map<std::string, EnvironmentParameter>& value) {
+  if (!j.is_object()) bad_value(where, "must be an object (name: {\"lower\", \"upper\", \"regularization\"})");
+  value.clear();
+  for (const auto& [k, v] : j.items()) {
+    const std::string at = where + "." + Config::printable(k);
+    reject_unknown(v, {"lower", "upper", "regularization"}, at);
+    if (!v.contains("lower") || !v.contains("upper")) bad_value(at, "needs \"lower\" and \"upper\" (m)");
+    EnvironmentParameter e;
+    read(v.at("lower"), at + ".lower", e.lower);
+    read(v.at("upper"), at + ".upper", e.upper);
+    if (v.contains("regularization")) read(v.at("regularization"), at + ".regularization", e.regularization);
+    value[k] = e;
+  }
+}
+
 void read(const json& j, const std::string& where, std::vector<PhaseConfig>& phases) {
   if (!j.is_array()) bad_value(where, "must be an array of phases");
   const std::vector<PhaseConfig> defaults = TransferConfig::default_phases();
@@ -135,6 +150,12 @@ void read(const json& j, const std::string& where, mcmotion::nlp::SolverOptions&
 
 json write(const Placement& p) {
   return {{"position", {p.position.x(), p.position.y(), p.position.z()}}, {"yaw_deg", p.yaw_deg}};
+}
+
+json write(const std::map<std::string, EnvironmentParameter>& value) {
+  json j = json::object();
+  for (const auto& [k, e] : value) j[k] = {{"lower", e.lower}, {"upper", e.upper}, {"regularization", e.regularization}};
+  return j;
 }
 
 json write(const std::vector<PhaseConfig>& phases) {

@@ -6,6 +6,17 @@
 #include <set>
 
 namespace mcmotion::spt {
+namespace {
+Eigen::VectorXd to_vector(const std::vector<double>& v) {
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+}  // namespace
+
+std::vector<Eigen::VectorXd> blended_postures(const Eigen::VectorXd& from, const Eigen::VectorXd& to) {
+  std::vector<Eigen::VectorXd> path;
+  for (double w : {0.0, 0.25, 0.5, 0.75, 1.0}) path.push_back((1 - w) * from + w * to);
+  return path;
+}
 
 std::vector<std::string> joint_coordinates(const mcmotion::Model& model, const std::string& name,
                                            const std::string& where) {
@@ -47,7 +58,7 @@ ConstantTorqueSet constant_torque_set(const mcmotion::Model& model, const Scenar
     }
   ConstantTorqueSet s;
   s.names = names;
-  s.targets = Eigen::Map<const Eigen::VectorXd>(targets.data(), static_cast<Eigen::Index>(targets.size()));
+  s.targets = to_vector(targets);
   return s;
 }
 
@@ -67,8 +78,8 @@ ConstantTorqueSplit split_constant_torque(const mcmotion::Model& model, const st
     (ok ? out.carried.names : out.held.names).push_back(set.names[i]);
     (ok ? carried : held).push_back(set.targets[static_cast<Eigen::Index>(i)]);
   }
-  out.carried.targets = Eigen::Map<const Eigen::VectorXd>(carried.data(), static_cast<Eigen::Index>(carried.size()));
-  out.held.targets = Eigen::Map<const Eigen::VectorXd>(held.data(), static_cast<Eigen::Index>(held.size()));
+  out.carried.targets = to_vector(carried);
+  out.held.targets = to_vector(held);
   return out;
 }
 

@@ -50,6 +50,7 @@ nlohmann::json result_json(const ScenarioResult& r) {
           {"knee_torque", optional_json(r.knee_torque)},
           {"passive", r.passive},
           {"constant_torque", r.constant_torque},
+          {"parameters", r.parameters},
           {"status", r.status},
           {"success", r.success},
           {"iterations", r.iterations},
@@ -280,6 +281,15 @@ Eigen::VectorXd solution_x(const SolutionFile& f, const mcmotion::nlp::MotionPro
     x.head(n_ctrl) = Eigen::Map<const Eigen::VectorXd>(v.data(), n_ctrl);
     for (int c = 0; c < nc; ++c) x.segment(p.beta_index(c), nbc).setConstant(v[n_ctrl + c]);
     x[p.duration_index()] = v.back();
+    x.tail(p.n_parameters()) = p.initial_parameters();
+    start_peak_bound(p, x);
+    return x;
+  }
+  if (p.n_parameters() && static_cast<int>(v.size()) == p.n_variables() - p.n_parameters()) {
+    // a solution of the problem without parameters (e.g. the paper's): the parameters at their initial values
+    Eigen::VectorXd x(p.n_variables());
+    x << Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())), p.initial_parameters();
+    start_peak_bound(p, x);
     return x;
   }
   if (static_cast<int>(v.size()) != p.n_variables())

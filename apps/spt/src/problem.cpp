@@ -140,11 +140,10 @@ std::unique_ptr<ScenarioProblem> build_scenario(const Config& c, const Scenario&
   // The constant-torque rows (knees at their FES torque, the scenario's passive joints at zero), split by
   // Ω's rank along the initial guess's reference path (the end postures and their blends).
   const ConstantTorqueSet set = constant_torque_set(m, sc, scenario_index(c, sc));
-  std::vector<Eigen::VectorXd> path;
-  if (out->ends.start.size() == m.nv() && out->ends.end.size() == m.nv())
-    for (double w : {0.0, 0.25, 0.5, 0.75, 1.0}) path.push_back((1 - w) * out->ends.start + w * out->ends.end);
-  else  // a problem built for its size only (no end postures): the model's sitting posture
-    path.push_back(out->human.sitting);
+  const bool have_ends = out->ends.start.size() == m.nv() && out->ends.end.size() == m.nv();
+  // (a problem built for its size only, without end postures: the model's sitting posture)
+  const std::vector<Eigen::VectorXd> path = have_ends ? blended_postures(out->ends.start, out->ends.end)
+                                                      : std::vector<Eigen::VectorXd>{out->human.sitting};
   out->split = split_constant_torque(m, out->contacts, set, path, c, "scenario '" + sc.name + "'");
   out->problem = std::make_unique<mcmotion::nlp::MotionProblem>(m, out->contacts, out->split.carried.names,
                                                                 out->split.carried.targets, c.problem, bc);
@@ -162,6 +161,8 @@ std::unique_ptr<ScenarioProblem> build_scenario(const Config& c, const Scenario&
     term->set_bounds(lo, hi);
     out->problem->add_constraint(term);
   }
+  add_environment_parameters(*out->problem, c);
+  add_peak_hand_force(*out->problem, c);
   if (c.evaluation == "interval")
     for (const auto& name : c.interval_terms) out->problem->set_evaluation(name, mcmotion::nlp::Evaluation::Interval);
   return out;
@@ -197,6 +198,8 @@ Eigen::VectorXd initial_guess(const ScenarioProblem& sp, const Config& c) {
   for (int k = 0; k < p.distribution().n_contacts() && c.problem.optimize_beta; ++k)
     for (int i = 0; i < p.n_beta_control_points(); ++i) x[p.beta_index(k, i)] = c.beta_initial;
   x[p.duration_index()] = c.duration_initial;
+  x.tail(p.n_parameters()) = p.initial_parameters();
+  start_peak_bound(p, x);
   return x;
 }
 

@@ -164,6 +164,7 @@ ScenarioResult run_scenario(const Config& cfg, const Scenario& sc, const RunOpti
     if (r.success)
       solved[sc.name] = Solved{sr, sp->problem->row_keys()};  // only accepted solutions seed the neighbours
     r.x = sr.x;
+    r.parameters = parameters_json(*sp->problem, sr.x);
     if (opt.on_solution) opt.on_solution(sc, *sp, sr, r);
     if (opt.write_files) {
       try {
@@ -219,13 +220,13 @@ void print_profiles(const std::vector<std::pair<std::string, mcmotion::nlp::Solv
 
 void check_config(const Config& c) {
   c.validate();
+  mcmotion::human::HumanModel h;
   try {
-    static_cast<void>(build_human(c));
+    h = build_human(c);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("spt config: subject: ") + e.what());
   }
   try {
-    const mcmotion::human::HumanModel h = build_human(c);
     check_injury(h, build_contacts(h, c), c);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("spt config: ") + e.what());

@@ -131,8 +131,8 @@ std::unique_ptr<TransferProblem> build_transfer(const Config& c, const Scenario&
     s.placement_at_ends = false;  // the fixed postures and the junctions hold the contacts at the ends
     return s;
   };
-  std::vector<Eigen::VectorXd> path;  // Ω's rank is checked along the blend of the fixed end postures
-  for (double w : {0.0, 0.25, 0.5, 0.75, 1.0}) path.push_back((1 - w) * out->start + w * out->end);
+  // Ω's rank is checked along the blend of the fixed end postures
+  const std::vector<Eigen::VectorXd> path = blended_postures(out->start, out->end);
   const PassiveTorques passive_moments = study_passive_torques(m, c);
   for (int k = 0; k < K; ++k) {
     const PhaseConfig& ph = phases[k];
@@ -168,6 +168,11 @@ std::unique_ptr<TransferProblem> build_transfer(const Config& c, const Scenario&
   double min_sum = 0.0;
   for (const auto& ph : phases) min_sum += ph.duration_min;
   out->problem->set_total_duration_bounds(min_sum, c.transfer.total_duration_max);
+  if (!c.environment.empty())
+    throw std::invalid_argument("environment.parameters: the whole transfer starts and ends at rest in fixed "
+                                "seated postures on the configured seats and handles; the placements are "
+                                "unknowns of the lift study only");
+  add_peak_hand_force(*out->problem, c);
   return out;
 }
 
@@ -201,6 +206,7 @@ mcmotion::nlp::SolveResult transfer_guess(TransferProblem& tp, const Config& c, 
   }
   nlp::SolveResult start;
   start.x = mp.join(xs);
+  start_peak_bound(mp, start.x);
   return start;
 }
 

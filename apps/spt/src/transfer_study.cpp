@@ -68,7 +68,7 @@ TransferSamples sample_transfer(const TransferProblem& tp, const Eigen::VectorXd
   int row = 0;
   for (int k = 0; k < K; ++k) {
     const mcmotion::nlp::Phase& ph = p.phase(k);
-    const Eigen::VectorXd xk = p.phase_variables(x, k);
+    const Eigen::VectorXd xk = p.phase_point(x, k);  // with the parameters (the epigraph's rows)
     const auto& fd = ph.distribution();
     for (int i = 0; i <= per_phase; ++i, ++row) {
       const double s = double(i) / per_phase;
@@ -211,6 +211,7 @@ nlohmann::json transfer_result_json(const TransferResult& r) {
           {"knee_torque", optional_json(r.knee_torque)},
           {"passive", r.passive},
           {"constant_torque", r.constant_torque},
+          {"parameters", r.parameters},
           {"status", r.status},
           {"success", r.success},
           {"duration", r.duration},
@@ -333,6 +334,7 @@ TransferResult run_transfer(const Config& cfg, const Scenario& sc, const RunOpti
       r.cost_terms = res.cost_terms;
       r.profile.add(res.profile);
       r.x = res.x;
+      r.parameters = parameters_json(p, res.x);
       measure_transfer(*tp, sc, res.x, r);
       r.success = res.success && r.max_violation <= cfg.acceptable_violation &&
                   r.whole_motion_excess <= cfg.acceptable_violation;

@@ -55,6 +55,14 @@ struct InjuryConfig {
   double held_tolerance = 0.0;  ///< N·m, |Γ_k − target| allowed at the samples for the held rows
 };
 
+/// One placement of the environment left to the optimizer (the `environment.parameters` section,
+/// docs/injury.md): an offset θ in m from the configured placement, within [lower, upper] (which holds 0:
+/// the initial guess sits on the configured placements), with the cost regularization · θ² (per m²).
+struct EnvironmentParameter {
+  double lower = 0.0, upper = 0.0;
+  double regularization = 0.0;
+};
+
 /// One phase of the whole transfer (the `phases` section, docs/spt.md "The whole transfer").
 struct PhaseConfig {
   std::string name;  ///< "pre_lift", "lift" or "post_lift", in this order
@@ -171,6 +179,18 @@ struct Config {
   /// Weight of ∫ Σ_hands |F_hand / BW|² dt (the hands' resultant forces in body weights; BW²·s): beside
   /// eq. 14, 0 by default.
   double hand_force_weight = 0.0;
+  /// Weight w of the peak-hand-force epigraph: a parameter z >= |F_hand(t) / BW|² for both hands at every
+  /// sample (the rows checked everywhere), with the cost w z beside eq. 14 (0: off, the default).
+  double peak_hand_force_weight = 0.0;
+  /// The placements the optimizer chooses in the lift study (spt/objectives.hpp): "handles_x", "handles_z"
+  /// (both handles forward, up), "handles_y" (the handles apart, symmetrically), "final_seat_y",
+  /// "final_seat_z" (the target seat sideways, up). Empty: the placements are fixed (the paper).
+  std::map<std::string, EnvironmentParameter> environment;
+  /// The names `environment` accepts.
+  static const std::vector<std::string>& environment_parameter_names() {
+    static const std::vector<std::string> n = {"handles_x", "handles_y", "handles_z", "final_seat_y", "final_seat_z"};
+    return n;
+  }
   std::vector<Scenario> scenarios = {{"Sc1", std::nullopt, {}}, {"Sc2", 0.0, {}},  {"Sc3", 10.0, {}},
                                      {"Sc4", 20.0, {}},         {"Sc5", 30.0, {}}, {"Sc6", 40.0, {}},
                                      {"Sc7", 50.0, {}}};
@@ -258,6 +278,9 @@ struct Config {
          "injury.held_tolerance must be in [0, 1000] N.m");
     need(std::isfinite(hand_force_weight) && hand_force_weight >= 0.0,
          "cost.hand_force must be >= 0 and finite, not " + std::to_string(hand_force_weight));
+    need(std::isfinite(peak_hand_force_weight) && peak_hand_force_weight >= 0.0,
+         "cost.peak_hand_force must be >= 0 and finite, not " + std::to_string(peak_hand_force_weight));
+    validate_environment();
     for (const auto& n : injury.passive_moments)
       need(safe_key(n), "injury.passive_moments: '" + printable(n) + "' is not a joint group or coordinate name");
     need(hand_points == "corners" || hand_points == "centre",
@@ -343,6 +366,28 @@ struct Config {
       for (const auto& n : sc.passive)
         need(safe_key(n), where + " (" + sc.name + ").passive: '" + printable(n) +
                               "' is not a joint group or coordinate name");
+    }
+  }
+
+  /// The `environment.parameters` section: known names, bounds [lower, upper] within ±1 m that hold 0,
+  /// regularization >= 0 and finite.
+  void validate_environment() const {
+    const auto& names = environment_parameter_names();
+    std::string known;
+    for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+    for (const auto& [name, e] : environment) {
+      const std::string where = "spt config: environment.parameters." + printable(name);
+      if (std::find(names.begin(), names.end(), name) == names.end())
+        throw std::invalid_argument("spt config: environment.parameters: no parameter called '" + printable(name) +
+                                    "' (" + known + ")");
+      if (!(e.lower <= e.upper) || std::isnan(e.lower) || std::isnan(e.upper))
+        throw std::invalid_argument(where + ": empty bounds [" + std::to_string(e.lower) + ", " +
+                                    std::to_string(e.upper) + "]: need lower <= upper");
+      if (!(e.lower <= 0.0 && e.upper >= 0.0 && e.lower >= -1.0 && e.upper <= 1.0))
+        throw std::invalid_argument(where + ": bounds [" + std::to_string(e.lower) + ", " + std::to_string(e.upper) +
+                                    "] m must hold 0 (the configured placement) and lie within [-1, 1] m");
+      if (!(std::isfinite(e.regularization) && e.regularization >= 0.0))
+        throw std::invalid_argument(where + ".regularization must be >= 0 and finite");
     }
   }
 
@@ -473,7 +518,8 @@ void visit_keys(C& c, F&& f) {
   f("beta", "optimize", p.optimize_beta), f("beta", "min", p.beta_min), f("beta", "max", p.beta_max);
   f("beta", "initial", c.beta_initial), f("beta", "control_points", p.beta_control_points);
   f("cost", "a", p.torque_weight), f("cost", "b", p.jerk_weight), f("cost", "c", p.duration_weight);
-  f("cost", "hand_force", c.hand_force_weight);
+  f("cost", "hand_force", c.hand_force_weight), f("cost", "peak_hand_force", c.peak_hand_force_weight);
+  f("environment", "parameters", c.environment);
   f("injury", "passive_moments", c.injury.passive_moments), f("injury", "damping", c.injury.damping);
   f("injury", "uncarried", c.injury.uncarried), f("injury", "held_tolerance", c.injury.held_tolerance);
   f("spline", "degree", p.degree), f("spline", "control_points", p.n_ctrl),
@@ -526,6 +572,8 @@ void read(const json& j, const std::string& where, std::vector<std::string>& val
 /// A name -> value object is merged into the defaults: a file that sets one term keeps the others.
 void read(const json& j, const std::string& where, std::map<std::string, double>& value);
 void read(const json& e, const std::string& where, Placement& p);
+/// environment.parameters: name -> {"lower", "upper", "regularization"} (lower and upper required).
+void read(const json& j, const std::string& where, std::map<std::string, EnvironmentParameter>& value);
 /// phases.list: an array of {"name", "contacts", "duration": {"min", "max", "initial"}, "control_points",
 /// "beta_control_points", "knees"}; absent keys of a phase keep the default phase of that name (or of
 /// that position).
@@ -542,6 +590,7 @@ json write(const T& value) {
   return json(value);
 }
 json write(const Placement& p);
+json write(const std::map<std::string, EnvironmentParameter>& value);
 json write(const std::vector<PhaseConfig>& phases);
 json write(const mcmotion::nlp::IntervalPolynomial& v);
 json write(const mcmotion::nlp::HessianMode& v);

@@ -61,6 +61,9 @@ void apply_injury(mcmotion::nlp::Phase& phase, const ConstantTorqueSplit& split,
 void check_injury(const mcmotion::human::HumanModel& h, const std::vector<mcmotion::Contact>& lift_contacts,
                   const Config& c);
 
+/// \brief The postures along which Ω's rank is checked: `from`, `to` and three blends between them.
+std::vector<Eigen::VectorXd> blended_postures(const Eigen::VectorXd& from, const Eigen::VectorXd& to);
+
 /// \brief The constant-torque rows of a result for the summary: carried, held, Ω's rank and condition.
 nlohmann::json split_json(const ConstantTorqueSplit& s);
 

@@ -21,6 +21,7 @@ struct ScenarioResult {
   std::optional<double> knee_torque;
   std::vector<std::string> passive;  ///< the scenario's passive joints besides the knees (Scenario::passive)
   nlohmann::json constant_torque;    ///< the constant-torque rows carried and held (split_json), once built
+  nlohmann::json parameters = nlohmann::json::object();  ///< the static parameters at x (parameters_json)
   std::string status = "not run";  ///< "converged", "acceptable", or the reason it did not
   std::string write_error;         ///< the scenario's files that could not be written, and why (also in status)
   Eigen::VectorXd x;               ///< the solution X (MotionProblem layout), the last attempt's

@@ -14,6 +14,7 @@
 
 #include <mcmotion/spt/config.hpp>
 #include <mcmotion/spt/injury.hpp>
+#include <mcmotion/spt/objectives.hpp>
 
 namespace mcmotion::spt {
 

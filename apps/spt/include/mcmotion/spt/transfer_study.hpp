@@ -25,6 +25,7 @@ struct TransferResult {
   std::optional<double> knee_torque;
   std::vector<std::string> passive;  ///< Scenario::passive
   nlohmann::json constant_torque = nlohmann::json::array();  ///< per phase: split_json
+  nlohmann::json parameters = nlohmann::json::object();       ///< the static parameters at x (parameters_json)
   std::string status = "not run";
   std::string write_error;
   bool success = false;
