@@ -8,6 +8,8 @@
 #include <sstream>
 #include <string>
 
+#include <unistd.h>
+
 namespace mcmotion::test {
 
 /// \param order "first-order" or "second-order"; \param tol Ipopt's derivative_test_tol
@@ -16,7 +18,9 @@ inline std::string derivative_check_log(nlp::Problem& p, const Eigen::VectorXd& 
                                         double tol) {
   nlp::SolverOptions o;
   o.hessian = nlp::HessianMode::Exact;
-  const std::string log = testing::TempDir() + "/mcmotion_derivative_check_" + order + ".txt";
+  // One file per process: CTest runs the tests that use this helper side by side.
+  const std::string log = testing::TempDir() + "/mcmotion_derivative_check_" + order + "_" +
+                          std::to_string(::getpid()) + ".txt";
   o.string_options["derivative_test"] = order;
   o.numeric_options["derivative_test_tol"] = tol;
   // At x itself: Ipopt's default moves the test point at random by up to 10 per variable
