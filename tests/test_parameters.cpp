@@ -1,13 +1,14 @@
 // Static parameters (nlp/parameters.hpp, MotionProblem::add_parameter, couple_parameter) and the contact
 // resultant constraint (the epigraph of the peak load): values against the problem without parameters (to
 // the bit at θ = 0, by exactly a·θ on the coupled rows elsewhere), a column shared by two phases, J, ∇f
-// and H against central differences, Ipopt's derivative checker at first and second order, a parameter
-// fixed by its bounds against the problem built with its target moved, the epigraph's bound equal to the
-// peak at the optimum and below the paper optimum's peak, and bad input.
+// and H against central differences, Ipopt's derivative checker at first and second order (with passive
+// joint moments as well), a parameter fixed by its bounds against the problem built with its target moved,
+// the epigraph's bound equal to the peak at the optimum and below the paper optimum's peak, and bad input.
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <fstream>
+#include <mcmotion/human/passive_moments.hpp>
 #include <mcmotion/nlp/ipopt_solver.hpp>
 #include <mcmotion/nlp/report.hpp>
 #include <sstream>
@@ -172,6 +173,24 @@ TEST(Parameters, OneColumnIsSharedByThePhasesAndItsDerivativesMatchCentralDiffer
 
 TEST(Parameters, IpoptsDerivativeCheckerFindsNoErrorAtFirstAndSecondOrder) {
   planar_phases::Problem pp = two_phases(true);
+  // With passive joint moments too (multibody/passive_torques.hpp): the published knee and hip flexion
+  // curves on the sitter's knee and hip, their limits moved next to the seated posture so that their
+  // values, slopes and curvatures all show (as in test_passive_problem.cpp).
+  std::vector<PassiveCoordinateMoment> pm;
+  for (const auto& [published, coordinate] :
+       {std::pair<const char*, const char*>{"l_knee", "knee"}, {"l_hip_flexion", "hip"}}) {
+    PassiveCoordinateMoment e = human::published_passive_moment(published, 0.3);
+    e.coordinate = coordinate;
+    const double qs = e.sign * pp.qa[pp.problem->model().idx_v(coordinate)];
+    e.theta_upper = qs + 0.15;
+    e.theta_lower = qs - 0.25;
+    e.k2 = std::min(e.k2, 12.0);
+    e.k4 = std::max(e.k4, -12.0);
+    pm.push_back(e);
+  }
+  const PassiveTorques passive(pp.problem->model(), pm);
+  EXPECT_GT(passive.torques(pp.qa, Eigen::VectorXd::Zero(pp.qa.size())).cwiseAbs().maxCoeff(), 1.0);
+  pp.problem->set_passive_torques(passive);
   Eigen::VectorXd theta(2);
   theta << -0.013, 0.6;
   const Eigen::VectorXd x = moved(pp, theta);
