@@ -327,6 +327,17 @@ TEST(Parameters, BadParametersAndCouplingsAreRefusedByName) {
   e = invalid_argument_of([&] { p.couple_parameter(7, "contact_placement", 0, "seat_z", 1.0); });
   EXPECT_NE(e.find("no phase 7"), std::string::npos) << e;
   p.couple_parameter(0, "contact_placement", 0, "seat_z", 1.0);
+  // Terms and rows by name: the index the values come in, the row of a label, -1 for none.
+  const nlp::Phase& ph = p.phase(0);
+  const int placement = ph.term_index("contact_placement");
+  ASSERT_GE(placement, 0);
+  EXPECT_EQ(ph.terms()[placement]->name(), "contact_placement");
+  EXPECT_EQ(ph.term_index("no_such_term"), -1);
+  const int row = ph.term_row("contact_placement", "hand row 0");
+  ASSERT_GE(row, 0);
+  EXPECT_EQ(ph.terms()[placement]->row_label(row), "hand row 0");
+  EXPECT_EQ(ph.term_row("contact_placement", "elbow row 9"), -1);
+  EXPECT_EQ(ph.term_row("no_such_term", "hand row 0"), -1);
   // A phase with coupled rows needs θ with its variables: its variables alone are refused.
   Eigen::VectorXd x = Eigen::VectorXd::Zero(p.n_variables());
   e = invalid_argument_of([&] { p.phase(0).evaluate_at(p.phase_variables(x, 0), 0.5); });

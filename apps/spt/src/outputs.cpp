@@ -126,7 +126,7 @@ void measure_solution(ScenarioProblem& sp, const Scenario& sc, const Eigen::Vect
   for (const auto& t : cert.terms) r.whole_motion_terms[t.term] = t.excess;
   r.duration = p.duration(x);
   r.beta = p.beta(x);
-  r.body_weight = sp.human.model.total_mass() * sp.human.model.gravity().linear.norm();
+  r.body_weight = sp.human.model.weight();
 }
 
 const std::vector<std::string>& isb_moment_names() {

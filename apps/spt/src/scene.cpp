@@ -192,7 +192,7 @@ nlohmann::json viewer_scene_json(const mcmotion::human::HumanModel& human, const
           {"segments", segments},
           {"contacts", contacts},
           {"environment", env},
-          {"body_weight", m.total_mass() * m.gravity().linear.norm()},
+          {"body_weight", m.weight()},
           {"axes", "x forward, y left, z up (m)"}};
 }
 

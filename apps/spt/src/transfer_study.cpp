@@ -123,7 +123,7 @@ void measure_transfer(TransferProblem& tp, const Scenario& sc, const Eigen::Vect
   const int per_phase = 100;
   const TransferSamples S = sample_transfer(tp, x, per_phase);
   const mcmotion::nlp::TimeMap tm = p.time_map(x);
-  r.body_weight = m.total_mass() * m.gravity().linear.norm();
+  r.body_weight = m.weight();
   r.duration = tm.duration();
   const int lh = index_of(S.contacts, "left_hand"), rh = index_of(S.contacts, "right_hand");
   auto norm_at = [&](int row, int c) { return c < 0 ? 0.0 : S.resultants.block<1, 3>(row, 3 * c).norm(); };
@@ -328,7 +328,7 @@ TransferResult run_transfer(const Config& cfg, const Scenario& sc, const RunOpti
       return opt.progress ? opt.progress(tag, it) : true;
     };
     auto attempt = [&](const Eigen::VectorXd& x0, const mcmotion::nlp::SolveResult* with) {
-      const mcmotion::nlp::SolveResult res = mcmotion::nlp::solve_refined(p, x0, so, refine_options(cfg), with);
+      const mcmotion::nlp::SolveResult res = mcmotion::nlp::solve_refined(p, x0, so, refine_options(cfg, p), with);
       r.iterations += res.iterations;
       r.cost = res.cost;
       r.cost_terms = res.cost_terms;

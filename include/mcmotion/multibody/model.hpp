@@ -73,6 +73,8 @@ class ModelTpl {
     for (const auto& I : inertias_) m += I.mass;
     return m;
   }
+  /// \return the body weight m |g| (N): total_mass() times the magnitude of gravity().linear
+  Scalar weight() const { return total_mass() * gravity_.linear.norm(); }
 
   bool has_body(const std::string& n) const { return body_index_.count(n) > 0; }
   bool has_joint(const std::string& n) const { return joint_index_.count(n) > 0; }

@@ -445,17 +445,10 @@ class MotionProblem : public Problem {
   /// Throws if no phase has it.
   void set_evaluation(const std::string& name, Evaluation evaluation) {
     if (single()) return phases_[0]->set_evaluation(name, evaluation);
-    bool found = false;
+    if (std::none_of(phases_.begin(), phases_.end(), [&](const auto& p) { return p->term_index(name) >= 0; }))
+      throw std::invalid_argument("motion problem: no constraint term called '" + name + "'");
     for (auto& p : phases_)
-      for (const auto& t : p->terms())
-        if (t->name() == name) found = true;
-    if (!found) throw std::invalid_argument("motion problem: no constraint term called '" + name + "'");
-    for (auto& p : phases_)
-      for (const auto& t : p->terms())
-        if (t->name() == name) {
-          p->set_evaluation(name, evaluation);
-          break;
-        }
+      if (p->term_index(name) >= 0) p->set_evaluation(name, evaluation);
   }
   const std::vector<std::shared_ptr<ConstraintTerm>>& terms() const { return only("terms").terms(); }
   const std::vector<std::shared_ptr<IntegrandTerm>>& integrands() const { return only("integrands").integrands(); }
@@ -608,7 +601,7 @@ class MotionProblem : public Problem {
   }
   /// The event rows of a junction into its phases.
   void add_events(const Junction& j, Phase& a, Phase& b) {
-    const double weight = scalar_value(model().total_mass()) * model().gravity().linear.norm();
+    const double weight = scalar_value(model().weight());
     const double scale = j.force_scale > 0.0 ? j.force_scale : std::max(weight, 1e-12);
     for (const auto& c : j.release) {
       a.add_constraint(std::make_shared<ZeroContactForce>(a.distribution(), c, true, scale, j.release_tolerance));

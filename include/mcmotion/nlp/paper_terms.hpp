@@ -62,7 +62,7 @@ inline void add_paper_terms(Phase& p, const PaperTerms& s) {
       std::make_shared<ContactPlacementConstraint>(p.contacts(), s.placement_every_node, s.placement_at_ends));
   if (s.placement_band > 0.0 && !s.placement_every_node && p.settings().nodes_per_span > 1)
     p.add_constraint(std::make_shared<ContactPlacementBand>(p.contacts(), s.placement_band));
-  const double weight = scalar_value(model.total_mass()) * model.gravity().linear.norm();
+  const double weight = scalar_value(model.weight());
   p.add_constraint(std::make_shared<FrictionConstraint>(
                        fd, s.unilateral_epsilon, s.friction_scale > 0.0 ? s.friction_scale : std::max(weight, 1e-12)),
                    s.evaluation);

@@ -180,12 +180,20 @@ class Phase : public Problem {
     if (!found) throw std::invalid_argument("motion problem: no constraint term called '" + term + "' to couple");
     layout_valid_ = false;
   }
-  /// \brief The row of term `term` whose row_label is `label`, -1 if none.
+  /// \brief The index in terms() (and in PointValues::terms) of the first constraint term called `name`.
+  /// \return -1 if there is none
+  int term_index(const std::string& name) const {
+    for (std::size_t t = 0; t < terms_.constraints.size(); ++t)
+      if (terms_.constraints[t]->name() == name) return static_cast<int>(t);
+    return -1;
+  }
+  /// \brief The row of the first term called `term` whose row_label is `label`.
+  /// \return the row (0 ≤ row < that term's dim()), -1 if there is no such term or row
   int term_row(const std::string& term, const std::string& label) const {
-    for (const auto& t : terms_.constraints)
-      if (t->name() == term)
-        for (int r = 0; r < t->dim(); ++r)
-          if (t->row_label(r) == label) return r;
+    const int t = term_index(term);
+    if (t < 0) return -1;
+    for (int r = 0; r < terms_.constraints[t]->dim(); ++r)
+      if (terms_.constraints[t]->row_label(r) == label) return r;
     return -1;
   }
   const std::vector<ParameterCoupling>& parameter_couplings() const { return couplings_; }
@@ -379,8 +387,9 @@ class Phase : public Problem {
   std::vector<PieceTruncation> interval_truncation(const VectorX& x, int points = 9) {
     build_layout();
     check_point(x);  // the pieces' polynomials leave the parameters' constants out: so do the values here
-    return interval_.truncation(parts(), X_.unpack(x), points,
-                                [&](double s) { return pipeline_.values(s, X_.unpack(x), terms_, X_); });
+    const Motion motion = X_.unpack(x);
+    return interval_.truncation(parts(), motion, points,
+                                [&](double s) { return pipeline_.values(s, motion, terms_, X_); });
   }
   /// \brief Whether every interval term's truncation on a piece is within that term's tolerance.
   bool within(const PieceTruncation& tr, const TermValue& tolerance) const {

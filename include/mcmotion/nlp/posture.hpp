@@ -82,7 +82,7 @@ inline PostureResult solve_posture(const Model& model, const std::vector<Contact
     if (beta.size() != fd->n_contacts() || gamma_e.size() != fd->n_constant_torque())
       throw std::invalid_argument(
           "solve_posture: balance needs one beta per contact and one target per constant-torque joint");
-    scale = b.force_scale > 0.0 ? b.force_scale : model.total_mass() * model.gravity().linear.norm();
+    scale = b.force_scale > 0.0 ? b.force_scale : model.weight();
     if (b.torque_limits) limited = fd->torque_limited_coordinates(model);
     nr += 2 * fd->n_points() + static_cast<int>(limited.size());
   }
