@@ -1,9 +1,10 @@
 // Injury levels in the SPT study (apps/spt injury.{hpp,cpp}, docs/injury.md) on the lift and on the whole
 // transfer: every phase's constant-torque rows split by Ω's rank, the hip rotations held in each phase,
 // the passive moments in every phase, and the problem's rows finite with derivatives matching central
-// differences at the transfer's start point.
+// differences at the transfer's start point; the conditional terms over pieces where a phase has them.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <mcmotion/spt/study.hpp>
 #include <mcmotion/spt/transfer_study.hpp>
 
@@ -109,4 +110,47 @@ TEST(SptInjury, ThePeakObjectiveAndThePlacementsAreParametersOfTheLiftAndThePeak
     EXPECT_EQ(J.block(r0, t.parameter_column(0), n, 1).sum(), -2.0 * t.phase(k).n_samples()) << "phase " << k;
   }
   EXPECT_GT(spt::parameters_json(t, start.x).at("peak_hand_force_bound_N").get<double>(), 50.0);
+}
+
+TEST(SptInjury, TheConditionalTermsGoOverPiecesWhereAPhaseHasThemAndTheirOverridesOnlyThere) {
+  spt::Config c = spt::load_config(MCMOTION_SPT_DIR "/injury_levels.json");
+  c.evaluation = "interval";
+  c.interval_terms = {"torque_limit", "held_torque", "hand_peak"};
+  c.refine.term_truncation_tolerance["held_torque"] = 0.05;
+  c.peak_hand_force_weight = 1000.0;
+  const spt::Config again = spt::config_from_json(spt::config_to_json(c));  // the check accepts the names
+  EXPECT_EQ(again.interval_terms, c.interval_terms);
+  const mcmotion::human::HumanModel h = spt::build_human(c);
+  const spt::EndPostures ends = spt::solve_end_postures(h, spt::build_contacts(h, c), c);
+  using mcmotion::nlp::Evaluation;
+  for (const char* name : {"KAH30", "K30"}) {
+    const auto it = std::find_if(c.scenarios.begin(), c.scenarios.end(), [&](const auto& s) { return s.name == name; });
+    ASSERT_NE(it, c.scenarios.end()) << name;
+    const auto lift = spt::build_scenario(c, *it, &ends);
+    const mcmotion::nlp::Phase& ph = lift->problem->phase(0);
+    const bool holds = std::string(name) == "KAH30";
+    const int held = ph.term_index("held_torque"), peak = ph.term_index(spt::kPeakTerm);
+    ASSERT_EQ(held >= 0, holds) << name;
+    if (holds) EXPECT_EQ(ph.evaluation(held), Evaluation::Interval);
+    ASSERT_GE(peak, 0) << name;
+    EXPECT_EQ(ph.evaluation(peak), Evaluation::Interval) << name;
+    EXPECT_EQ(ph.evaluation(ph.term_index("torque_limit")), Evaluation::Interval) << name;
+    EXPECT_EQ(ph.evaluation(ph.term_index("friction")), Evaluation::Grid) << name;
+    // The override of held_torque stays where the term is, and goes where it is not (the library would
+    // refuse an override naming no term of the problem).
+    const mcmotion::nlp::RefineOptions r = spt::refine_options(c, *lift->problem);
+    EXPECT_EQ(r.term_truncation_tolerance.count("held_torque"), holds ? 1u : 0u) << name;
+    EXPECT_EQ(r.term_truncation_tolerance.count("contact_placement_band"), 1u) << name;
+  }
+  // The whole transfer: the held rows and the peak rows over pieces in every phase.
+  const auto kah = std::find_if(c.scenarios.begin(), c.scenarios.end(), [](const auto& s) { return s.name == "KAH30"; });
+  const auto tp = spt::transfer_problem(c, *kah, ends, Eigen::VectorXd());
+  for (int k = 0; k < tp->problem->n_phases(); ++k) {
+    const mcmotion::nlp::Phase& ph = tp->problem->phase(k);
+    const int held = ph.term_index("held_torque"), peak = ph.term_index(spt::kPeakTerm);
+    ASSERT_GE(held, 0) << k;
+    ASSERT_GE(peak, 0) << k;
+    EXPECT_EQ(ph.evaluation(held), Evaluation::Interval) << k;
+    EXPECT_EQ(ph.evaluation(peak), Evaluation::Interval) << k;
+  }
 }

@@ -8,7 +8,7 @@ namespace mcmotion::spt {
 namespace {
 
 double body_weight(const mcmotion::Model& m) {
-  return mcmotion::scalar_value(m.total_mass()) * m.gravity().linear.norm();
+  return mcmotion::scalar_value(m.weight());
 }
 
 std::vector<std::string> hands_of(const mcmotion::nlp::Phase& ph) {
@@ -17,10 +17,6 @@ std::vector<std::string> hands_of(const mcmotion::nlp::Phase& ph) {
     for (const auto& c : ph.contacts())
       if (c.name == h) out.push_back(h);
   return out;
-}
-
-bool has_term(const mcmotion::nlp::Phase& ph, const std::string& name) {
-  return std::any_of(ph.terms().begin(), ph.terms().end(), [&](const auto& t) { return t->name() == name; });
 }
 
 }  // namespace
@@ -74,7 +70,7 @@ void add_environment_parameters(mcmotion::nlp::MotionProblem& p, const Config& c
                                       " row is not imposed");
       const std::string label = std::string(mv.contact) + " row " + std::to_string(mv.axis);
       for (const char* term : {"contact_placement", "contact_placement_band"})
-        if (has_term(ph, term)) p.couple_parameter(0, term, label, name, -mv.sign);
+        if (ph.term_index(term) >= 0) p.couple_parameter(0, term, label, name, -mv.sign);
     }
   }
 }
@@ -85,9 +81,7 @@ void start_peak_bound(const mcmotion::nlp::MotionProblem& p, Eigen::VectorXd& x)
   double peak = 0.0;
   for (int k = 0; k < p.n_phases(); ++k) {
     const mcmotion::nlp::Phase& ph = p.phase(k);
-    int term = -1;
-    for (std::size_t t = 0; t < ph.terms().size(); ++t)
-      if (ph.terms()[t]->name() == kPeakTerm) term = static_cast<int>(t);
+    const int term = ph.term_index(kPeakTerm);
     if (term < 0) continue;
     const Eigen::VectorXd xk = p.phase_point(x, k);
     const double z = x[p.parameter_column(iz)];

@@ -109,10 +109,18 @@ void add_study_terms(mcmotion::nlp::Phase& phase, const mcmotion::nlp::PaperTerm
   mcmotion::nlp::add_paper_terms(phase, terms);
   if (c.hand_force_weight > 0.0) {
     const mcmotion::Model& m = phase.model();
-    const double bw = mcmotion::scalar_value(m.total_mass()) * m.gravity().linear.norm();
+    const double bw = mcmotion::scalar_value(m.weight());
     phase.add_integrand(std::make_shared<mcmotion::nlp::ContactResultantSquaredIntegrand>(
         phase.distribution(), std::vector<std::string>{"right_hand", "left_hand"}, c.hand_force_weight, bw));
   }
+}
+
+void set_interval_terms(mcmotion::nlp::MotionProblem& problem, const Config& c) {
+  if (c.evaluation != "interval") return;
+  for (const auto& name : c.interval_terms)
+    for (int k = 0; k < problem.n_phases(); ++k)
+      if (problem.phase(k).term_index(name) >= 0)
+        problem.phase(k).set_evaluation(name, mcmotion::nlp::Evaluation::Interval);
 }
 
 std::size_t scenario_index(const Config& c, const Scenario& sc) {
@@ -163,8 +171,7 @@ std::unique_ptr<ScenarioProblem> build_scenario(const Config& c, const Scenario&
   }
   add_environment_parameters(*out->problem, c);
   add_peak_hand_force(*out->problem, c);
-  if (c.evaluation == "interval")
-    for (const auto& name : c.interval_terms) out->problem->set_evaluation(name, mcmotion::nlp::Evaluation::Interval);
+  set_interval_terms(*out->problem, c);
   return out;
 }
 

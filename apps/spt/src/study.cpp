@@ -68,7 +68,7 @@ mcmotion::nlp::SolveResult solve_with_retries(const Config& cfg, const Scenario&
     return opt.progress ? opt.progress(tag, it) : true;
   };
   auto attempt = [&](const Eigen::VectorXd& x0, ScenarioResult& out, const mcmotion::nlp::SolveResult* with) {
-    mcmotion::nlp::SolveResult res = mcmotion::nlp::solve_refined(p, x0, so, refine_options(cfg), with);
+    mcmotion::nlp::SolveResult res = mcmotion::nlp::solve_refined(p, x0, so, refine_options(cfg, p), with);
     out.max_truncation = res.max_truncation;
     out.term_truncation = res.term_truncation;
     out.interval_pieces = p.has_interval_terms() ? static_cast<int>(p.pieces().size()) : 0;

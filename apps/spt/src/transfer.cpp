@@ -162,8 +162,6 @@ std::unique_ptr<TransferProblem> build_transfer(const Config& c, const Scenario&
     }
     apply_injury(*phase, out->splits.back(), passive_moments, c);
     add_study_terms(*phase, s, c);
-    if (c.evaluation == "interval")
-      for (const auto& name : c.interval_terms) phase->set_evaluation(name, nlp::Evaluation::Interval);
   }
   double min_sum = 0.0;
   for (const auto& ph : phases) min_sum += ph.duration_min;
@@ -173,6 +171,7 @@ std::unique_ptr<TransferProblem> build_transfer(const Config& c, const Scenario&
                                 "seated postures on the configured seats and handles; the placements are "
                                 "unknowns of the lift study only");
   add_peak_hand_force(*out->problem, c);
+  set_interval_terms(*out->problem, c);
   return out;
 }
 

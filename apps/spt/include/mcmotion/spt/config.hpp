@@ -450,9 +450,11 @@ struct Config {
   }
 
   /// The study's constraint terms (MotionProblem term names): what interval_terms and the term_* maps name.
+  /// The last two are conditional: held_torque where a scenario holds rows the contacts cannot carry,
+  /// hand_peak with cost.peak_hand_force.
   static const std::vector<std::string>& constraint_terms() {
     static const std::vector<std::string> t = {"torque_limit", "contact_placement_band", "friction",
-                                               "contact_placement"};
+                                               "contact_placement", "held_torque", "hand_peak"};
     return t;
   }
   /// A key of an open map (Ipopt option, coordinate): 1 to 64 of [A-Za-z0-9_-]; it ends up in case

@@ -68,6 +68,12 @@ struct ScenarioProblem {
 /// The paper's terms `terms` (nlp::add_paper_terms) and, with cost.hand_force > 0, ∫ Σ_hands |F_hand / BW|² dt.
 void add_study_terms(mcmotion::nlp::Phase& phase, const mcmotion::nlp::PaperTerms& terms, const Config& c);
 
+/// With constraints.evaluation "interval": puts each term of constraints.interval_terms that some phase of
+/// `problem` has over pieces, in every phase that has it. The conditional terms (held_torque where a
+/// scenario holds rows, hand_peak with cost.peak_hand_force) are left out where a phase lacks them. Call it
+/// after every term is added.
+void set_interval_terms(mcmotion::nlp::MotionProblem& problem, const Config& c);
+
 /// Position of `sc` in c.scenarios (by name; 0 if absent), for messages that name the scenario's keys.
 std::size_t scenario_index(const Config& c, const Scenario& sc);
 

@@ -38,6 +38,20 @@ double seconds_since(std::chrono::steady_clock::time_point t0);
 /// The study's Ipopt settings (`solver` section) and interval-mode refinement (`constraints` section).
 inline const mcmotion::nlp::SolverOptions& solver_options(const Config& cfg) { return cfg.solver; }
 inline const mcmotion::nlp::RefineOptions& refine_options(const Config& cfg) { return cfg.refine; }
+/// \return the refinement options for `problem`: the configuration's, without the per-term overrides of
+/// study terms that no phase of `problem` has (the conditional held_torque and hand_peak of
+/// Config::constraint_terms; the configuration check has refused every other name already)
+inline mcmotion::nlp::RefineOptions refine_options(const Config& cfg, const mcmotion::nlp::MotionProblem& problem) {
+  mcmotion::nlp::RefineOptions r = cfg.refine;
+  auto has = [&](const std::string& name) {
+    for (int k = 0; k < problem.n_phases(); ++k)
+      if (problem.phase(k).term_index(name) >= 0) return true;
+    return false;
+  };
+  for (auto* m : {&r.term_truncation_tolerance, &r.term_focus_margin})
+    for (auto it = m->begin(); it != m->end();) it = has(it->first) ? std::next(it) : m->erase(it);
+  return r;
+}
 
 /// An accepted scenario, for its neighbours' warm starts: the solution and its rows' names.
 struct Solved {
