@@ -74,7 +74,9 @@ TEST(SptInjury, ThePeakObjectiveAndThePlacementsAreParametersOfTheLiftAndThePeak
   p.constraint_bounds(lo, hi);
   const std::vector<std::string> keys = p.row_keys();
   for (int r = 0; r < p.n_constraints(); ++r)
-    if (keys[r].find(spt::kPeakTerm) != std::string::npos) EXPECT_LE(g0[r], hi[r]) << keys[r];
+    if (keys[r].find(spt::kPeakTerm) != std::string::npos) {
+      EXPECT_LE(g0[r], hi[r]) << keys[r];
+    }
   // Each placement moves exactly its rows by the offset: handles_y the right hand's y by +θ (the handle
   // moved by −θ) and the left's by −θ; final_seat_z the final back frame's z by −θ.
   Eigen::VectorXd y = x;
@@ -131,7 +133,9 @@ TEST(SptInjury, TheConditionalTermsGoOverPiecesWhereAPhaseHasThemAndTheirOverrid
     const bool holds = std::string(name) == "KAH30";
     const int held = ph.term_index("held_torque"), peak = ph.term_index(spt::kPeakTerm);
     ASSERT_EQ(held >= 0, holds) << name;
-    if (holds) EXPECT_EQ(ph.evaluation(held), Evaluation::Interval);
+    if (holds) {
+      EXPECT_EQ(ph.evaluation(held), Evaluation::Interval);
+    }
     ASSERT_GE(peak, 0) << name;
     EXPECT_EQ(ph.evaluation(peak), Evaluation::Interval) << name;
     EXPECT_EQ(ph.evaluation(ph.term_index("torque_limit")), Evaluation::Interval) << name;
@@ -142,6 +146,12 @@ TEST(SptInjury, TheConditionalTermsGoOverPiecesWhereAPhaseHasThemAndTheirOverrid
     EXPECT_EQ(r.term_truncation_tolerance.count("held_torque"), holds ? 1u : 0u) << name;
     EXPECT_EQ(r.term_truncation_tolerance.count("contact_placement_band"), 1u) << name;
   }
+  // The shipped study of the hips without control asks for the held rows over pieces (docs/injury.md).
+  const spt::Config hips = spt::load_config(MCMOTION_SPT_DIR "/hips_without_control.json");
+  EXPECT_EQ(hips.injury.held_tolerance, 5.0);
+  EXPECT_EQ(std::count(hips.interval_terms.begin(), hips.interval_terms.end(), "held_torque"), 1);
+  ASSERT_EQ(hips.scenarios.size(), 3u);
+  for (const auto& s : hips.scenarios) EXPECT_EQ(s.passive, (std::vector<std::string>{"ankles", "hips"})) << s.name;
   // The whole transfer: the held rows and the peak rows over pieces in every phase.
   const auto kah = std::find_if(c.scenarios.begin(), c.scenarios.end(), [](const auto& s) { return s.name == "KAH30"; });
   const auto tp = spt::transfer_problem(c, *kah, ends, Eigen::VectorXd());
