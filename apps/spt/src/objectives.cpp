@@ -7,10 +7,6 @@
 namespace mcmotion::spt {
 namespace {
 
-double body_weight(const mcmotion::Model& m) {
-  return mcmotion::scalar_value(m.weight());
-}
-
 std::vector<std::string> hands_of(const mcmotion::nlp::Phase& ph) {
   std::vector<std::string> out;
   for (const char* h : {"right_hand", "left_hand"})
@@ -31,7 +27,7 @@ void add_peak_hand_force(mcmotion::nlp::MotionProblem& p, const Config& c) {
     const std::vector<std::string> hands = hands_of(ph);
     if (hands.empty()) continue;
     ph.add_constraint(std::make_shared<mcmotion::nlp::ContactResultantConstraint>(
-        ph.distribution(), hands, body_weight(ph.model()), 0.0, kPeakTerm));
+        ph.distribution(), hands, ph.model().weight(), 0.0, kPeakTerm));
     for (const auto& h : hands) p.couple_parameter(k, kPeakTerm, h, kPeakParameter, -1.0);
   }
 }
@@ -102,7 +98,7 @@ nlohmann::json parameters_json(const mcmotion::nlp::MotionProblem& p, const Eige
   const Eigen::VectorXd theta = p.parameter_values(x);
   for (int i = 0; i < p.n_parameters(); ++i) j[p.parameters()[i].name] = theta[i];
   const int iz = p.parameter_index(kPeakParameter);
-  if (iz >= 0) j["peak_hand_force_bound_N"] = body_weight(p.model()) * std::sqrt(std::max(0.0, theta[iz]));
+  if (iz >= 0) j["peak_hand_force_bound_N"] = p.model().weight() * std::sqrt(std::max(0.0, theta[iz]));
   return j;
 }
 

@@ -109,7 +109,7 @@ void add_study_terms(mcmotion::nlp::Phase& phase, const mcmotion::nlp::PaperTerm
   mcmotion::nlp::add_paper_terms(phase, terms);
   if (c.hand_force_weight > 0.0) {
     const mcmotion::Model& m = phase.model();
-    const double bw = mcmotion::scalar_value(m.weight());
+    const double bw = m.weight();
     phase.add_integrand(std::make_shared<mcmotion::nlp::ContactResultantSquaredIntegrand>(
         phase.distribution(), std::vector<std::string>{"right_hand", "left_hand"}, c.hand_force_weight, bw));
   }
