@@ -1,5 +1,5 @@
 find_package(benchmark REQUIRED)
-foreach(b bench_dynamics bench_trajectory bench_contact bench_nlp bench_phases)
+foreach(b bench_dynamics bench_trajectory bench_contact bench_nlp bench_phases bench_kkt)
   add_executable(mcmotion_${b} ${b}.cpp)
   target_link_libraries(mcmotion_${b} PRIVATE mcmotion::mcmotion mcmotion_build_flags mcmotion_test_support
                         benchmark::benchmark_main)

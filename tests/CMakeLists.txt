@@ -31,7 +31,7 @@ endfunction()
 
 foreach(t test_spatial test_joints test_dynamics test_dynamics_jet test_closed_forms test_kinematics
           test_jet_derivatives test_rnea_derivatives test_urdf test_urdf_hostile test_model test_io test_no_alloc
-          test_trajectory_basis test_trajectory_spline test_contact test_contact_jet test_human test_isb_moments test_nlp test_row_layout test_posture test_taylor test_taylor_pipeline test_interval test_hessian test_phases test_phases_solve test_passive_torques test_passive_problem test_parameters)
+          test_trajectory_basis test_trajectory_spline test_contact test_contact_jet test_human test_isb_moments test_nlp test_row_layout test_posture test_taylor test_taylor_pipeline test_interval test_hessian test_phases test_phases_solve test_passive_torques test_passive_problem test_parameters test_condensed_kkt)
   mcmotion_add_test(${t})
 endforeach()
 

@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> only;
     std::optional<double> knee_torque, mass, height;
     std::optional<int> threads, control_points, max_iterations, beta_control_points, stall_iterations;
-    std::optional<std::string> evaluation, interval_polynomial, hessian;
+    std::optional<std::string> evaluation, interval_polynomial, hessian, kkt_solver;
     std::optional<double> torque_margin;
     bool no_warm_start = false;
     std::string transfer;
@@ -128,6 +128,9 @@ int main(int argc, char** argv) {
   app.add_option("--max-iterations", opt.max_iterations, "override: Ipopt iteration limit");
   app.add_option("--hessian", opt.hessian,
                  "override: Hessian of the Lagrangian, \"auto\", \"exact\" or \"limited-memory\" (docs/nlp.md)");
+  app.add_option("--kkt-solver", opt.kkt_solver,
+                 "override: Ipopt's KKT solver, \"mumps\" or \"condensed\" (dense, inequalities condensed; "
+                 "benchmarks/README.md)");
   app.add_option("--stall-iterations", opt.stall_iterations,
                  "override: stalled-objective acceptance after N iterations (0: off, Ipopt's own tests only)");
   app.add_option("--evaluation", opt.evaluation,
@@ -167,6 +170,7 @@ int main(int argc, char** argv) {
     if (opt.beta_control_points) cfg.problem.beta_control_points = *opt.beta_control_points;
     if (opt.max_iterations) cfg.solver.max_iterations = *opt.max_iterations;
     if (opt.hessian) cfg.solver.hessian = spt::hessian_mode_from(*opt.hessian);
+    if (opt.kkt_solver) cfg.solver.kkt_solver = spt::kkt_solver_from(*opt.kkt_solver);
     if (opt.stall_iterations) cfg.solver.stall_iterations = *opt.stall_iterations;
     if (opt.no_warm_start) cfg.warm_start = false;
     if (opt.evaluation) cfg.evaluation = *opt.evaluation;

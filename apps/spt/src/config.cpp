@@ -18,6 +18,12 @@ mcmotion::nlp::HessianMode hessian_mode_from(const std::string& name) {
                               name + "\"");
 }
 
+mcmotion::nlp::KktSolver kkt_solver_from(const std::string& name) {
+  if (name == "mumps") return mcmotion::nlp::KktSolver::Mumps;
+  if (name == "condensed") return mcmotion::nlp::KktSolver::Condensed;
+  throw std::invalid_argument("spt config: solver.kkt_solver must be \"mumps\" or \"condensed\", not \"" + name + "\"");
+}
+
 namespace detail {
 void reject_unknown(const json& j, const std::set<std::string>& known, const std::string& where) {
   if (!j.is_object()) throw std::invalid_argument("spt config: '" + where + "' must be an object");
@@ -137,6 +143,12 @@ void read(const json& j, const std::string& where, mcmotion::nlp::HessianMode& v
   value = hessian_mode_from(name);
 }
 
+void read(const json& j, const std::string& where, mcmotion::nlp::KktSolver& value) {
+  std::string name;
+  read(j, where, name);
+  value = kkt_solver_from(name);
+}
+
 void read(const json& j, const std::string& where, mcmotion::nlp::SolverOptions& so) {
   if (!j.is_object()) bad_value(where, "must be an object (name: value)");
   so.string_options.clear(), so.integer_options.clear(), so.numeric_options.clear();
@@ -178,6 +190,10 @@ json write(const mcmotion::nlp::HessianMode& v) {
   return v == mcmotion::nlp::HessianMode::Exact  ? "exact"
          : v == mcmotion::nlp::HessianMode::Auto ? "auto"
                                                  : "limited-memory";
+}
+
+json write(const mcmotion::nlp::KktSolver& v) {
+  return v == mcmotion::nlp::KktSolver::Condensed ? "condensed" : "mumps";
 }
 
 json write(const mcmotion::nlp::SolverOptions& so) {

@@ -36,6 +36,7 @@ nlohmann::json profile_json(const mcmotion::nlp::SolveProfile& p) {
           {"ipopt_kkt_seconds", p.kkt_seconds()},
           {"ipopt_other_seconds", p.ipopt_other_seconds()},
           {"ipopt_regularized_iterations", p.regularized_iterations},
+          {"kkt_factorizations", p.factorizations},
           {"ipopt_timers", p.ipopt_timers}};
 }
 

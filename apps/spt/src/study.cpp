@@ -207,15 +207,15 @@ void print_profiles(const std::vector<std::pair<std::string, mcmotion::nlp::Solv
   // Hessian) + Ipopt's KKT work (PDSystemSolverTotal: every factorization and solve, wherever asked for) +
   // Ipopt's other work; then where the KKT solves were asked for (search direction, the adaptive
   // barrier's oracle), the regularized iterations and the problem's size.
-  std::printf("\n%-5s %6s %8s %8s %8s %8s %8s %8s %8s %8s %8s %8s %6s %5s %6s %6s %9s %8s\n", "scen", "iter", "solve s",
-              "f s", "grad s", "g s", "jac s", "hess s", "KKT s", "other s", "dir s", "mu s", "reg it", "n", "m_eq",
-              "m_ineq", "jac nnz", "hess nnz");
+  std::printf("\n%-5s %6s %8s %8s %8s %8s %8s %8s %8s %8s %8s %8s %6s %6s %5s %6s %6s %9s %8s\n", "scen", "iter",
+              "solve s", "f s", "grad s", "g s", "jac s", "hess s", "KKT s", "other s", "dir s", "mu s", "reg it",
+              "fact", "n", "m_eq", "m_ineq", "jac nnz", "hess nnz");
   for (const auto& [name, p] : profiles)
-    std::printf("%-5s %6d %8.1f %8.2f %8.2f %8.2f %8.2f %8.1f %8.1f %8.1f %8.1f %8.1f %6d %5d %6d %6d %9lld %8lld\n",
+    std::printf("%-5s %6d %8.1f %8.2f %8.2f %8.2f %8.2f %8.1f %8.1f %8.1f %8.1f %8.1f %6d %6lld %5d %6d %6d %9lld %8lld\n",
                 name.c_str(), p.iterations, p.total_seconds, p.f.seconds, p.gradient.seconds, p.constraints.seconds,
                 p.jacobian.seconds, p.hessian.seconds, p.kkt_seconds(), p.ipopt_other_seconds(),
                 p.search_direction_seconds, p.ipopt_timer("UpdateBarrierParameter"), p.regularized_iterations,
-                p.variables, p.equality_rows, p.inequality_rows, p.jacobian_nonzeros, p.hessian_nonzeros);
+                p.factorizations, p.variables, p.equality_rows, p.inequality_rows, p.jacobian_nonzeros, p.hessian_nonzeros);
 }
 
 void check_config(const Config& c) {

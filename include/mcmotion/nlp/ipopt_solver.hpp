@@ -17,6 +17,7 @@
 #include <sstream>
 #include <string>
 
+#include "mcmotion/nlp/ipopt_condensed_solver.hpp"
 #include "mcmotion/nlp/problem.hpp"
 #include "mcmotion/nlp/solve_refined.hpp"
 #include "mcmotion/nlp/solve_result.hpp"
@@ -270,7 +271,11 @@ inline void apply_options(Ipopt::IpoptApplication& app, const SolverOptions& opt
   auto integer = [&](const std::string& k, int v) { set(app.Options()->SetIntegerValue(k, v), k, std::to_string(v)); };
   str("sb", "yes");
   integer("print_level", options.print_level);
-  str("linear_solver", "mumps");
+  if (options.kkt_solver == KktSolver::Condensed && !MCMOTION_HAVE_CONDENSED_KKT)
+    throw std::invalid_argument(
+        "solve: kkt_solver Condensed is not built here (Ipopt's internal headers were not found at configure "
+        "time: run scripts/install_deps.sh, then configure again)");
+  str("linear_solver", options.kkt_solver == KktSolver::Condensed ? "custom" : "mumps");
   str("hessian_approximation", exact ? "exact" : "limited-memory");
   integer("max_iter", options.max_iterations);
   real("tol", options.tolerance);
@@ -284,8 +289,10 @@ inline void apply_options(Ipopt::IpoptApplication& app, const SolverOptions& opt
     str("mu_strategy", "monotone");
   }
   for (const auto& [k, v] : options.string_options) {
-    if (k == "linear_solver" && v != "mumps")  // only MUMPS is built here; ma97 aborts the process
-      throw std::invalid_argument("solve: linear_solver '" + v + "' is not available (only mumps)");
+    // Only MUMPS is built here (ma97 aborts the process); SolverOptions::kkt_solver chooses the condensed solver.
+    if (k == "linear_solver" && (v != "mumps" || options.kkt_solver != KktSolver::Mumps))
+      throw std::invalid_argument("solve: linear_solver '" + v +
+                                  "' is not available (only mumps; kkt_solver chooses the condensed solver)");
     str(k, v);
   }
   for (const auto& [k, v] : options.numeric_options) real(k, v);
@@ -331,7 +338,20 @@ inline SolveResult solve(Problem& problem, const Eigen::VectorXd& x0, const Solv
   detail::MotionTNLP* raw = new detail::MotionTNLP(problem, x0, used, warm);
   Ipopt::SmartPtr<Ipopt::TNLP> nlp = raw;
   const auto t0 = std::chrono::steady_clock::now();
-  const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(nlp);
+  Ipopt::ApplicationReturnStatus st;
+#if MCMOTION_HAVE_CONDENSED_KKT
+  Ipopt::SmartPtr<detail::CondensedAugSystemSolver> condensed;
+  if (options.kkt_solver == KktSolver::Condensed) {
+    condensed = new detail::CondensedAugSystemSolver;
+    Ipopt::SmartPtr<Ipopt::NLP> adapter = new Ipopt::TNLPAdapter(nlp, Ipopt::ConstPtr(app->Jnlst()));
+    Ipopt::SmartPtr<Ipopt::AlgorithmBuilder> builder = new Ipopt::AlgorithmBuilder(Ipopt::GetRawPtr(condensed));
+    st = app->OptimizeNLP(adapter, builder);
+  } else {
+    st = app->OptimizeTNLP(nlp);
+  }
+#else
+  st = app->OptimizeTNLP(nlp);
+#endif
   SolveResult r = raw->result_;
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.iterations = raw->iterations_;
@@ -339,6 +359,9 @@ inline SolveResult solve(Problem& problem, const Eigen::VectorXd& x0, const Solv
   r.profile.iterations = r.iterations;
   r.profile.total_seconds = r.seconds;
   describe(problem, r.profile, exact);
+#if MCMOTION_HAVE_CONDENSED_KKT
+  if (Ipopt::IsValid(condensed)) r.profile.factorizations = condensed->factorizations();
+#endif
   if (r.x.size() == 0) {  // Ipopt stopped before finalize (e.g. invalid option or failing start)
     r.x = x0;
     r.status = "Ipopt returned " + std::to_string(static_cast<int>(st));

@@ -42,6 +42,8 @@ struct SolveProfile {
   /// Iterations whose KKT system needed a primal regularization (Ipopt's lg(rg) column not "-"): each
   /// factorized the system at least twice (inertia correction).
   int regularized_iterations = 0;
+  /// Factorizations of the KKT system (the condensed solver counts them; 0 with MUMPS, which does not).
+  long long factorizations = 0;
 
   double evaluation_seconds() const {
     return f.seconds + gradient.seconds + constraints.seconds + jacobian.seconds + hessian.seconds;
@@ -72,6 +74,7 @@ struct SolveProfile {
     backsolve_seconds += o.backsolve_seconds;
     for (const auto& [k, v] : o.ipopt_timers) ipopt_timers[k] += v;
     regularized_iterations += o.regularized_iterations;
+    factorizations += o.factorizations;
     variables = o.variables, equality_rows = o.equality_rows, inequality_rows = o.inequality_rows;
     jacobian_nonzeros = o.jacobian_nonzeros, hessian_nonzeros = o.hessian_nonzeros;
     rows_per_term = o.rows_per_term;

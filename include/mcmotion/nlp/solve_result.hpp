@@ -27,6 +27,13 @@ enum class HessianMode {
   Exact           ///< MotionProblem::lagrangian_hessian (eval_h); std::invalid_argument where a term has none
 };
 
+/// The solver of Ipopt's KKT (augmented) system.
+enum class KktSolver {
+  Mumps,     ///< Ipopt's MUMPS on the whole sparse augmented system (n + 2·m_d + m_c rows)
+  Condensed  ///< The inequality block condensed into the primal one, dense Bunch–Kaufman on n + m_c rows
+             ///< (condensed_kkt.hpp); needs Ipopt's internal headers (MCMOTION_HAVE_CONDENSED_KKT)
+};
+
 struct SolverOptions {
   int max_iterations = 500;
   /// Default Auto, i.e. exact for grid rows and templated terms: on the SPT it converges in 40 iterations
@@ -39,6 +46,9 @@ struct SolverOptions {
   double tolerance = 1e-6;
   double acceptable_tolerance = 1e-4;
   int print_level = 0;
+  /// Default Mumps. Condensed: same iterates up to rounding, far cheaper factorizations when the problem
+  /// has many inequality rows and few variables (benchmarks/README.md, "KKT solver").
+  KktSolver kkt_solver = KktSolver::Mumps;
   std::map<std::string, std::string> string_options;  ///< passed to Ipopt as is
   std::map<std::string, double> numeric_options;
   std::map<std::string, int> integer_options;

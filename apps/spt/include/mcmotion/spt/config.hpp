@@ -494,6 +494,9 @@ mcmotion::nlp::IntervalPolynomial interval_polynomial_from(const std::string& na
 /// "auto", "exact" or "limited-memory" (solver.hessian, --hessian; nlp::HessianMode).
 mcmotion::nlp::HessianMode hessian_mode_from(const std::string& name);
 
+/// "mumps" or "condensed" (solver.kkt_solver, --kkt-solver; nlp::KktSolver).
+mcmotion::nlp::KktSolver kkt_solver_from(const std::string& name);
+
 namespace detail {
 using json = nlohmann::json;
 
@@ -531,7 +534,7 @@ void visit_keys(C& c, F&& f) {
   f("guess", "lift_height", c.lift_height);
   f("boundary", "rest_acceleration", c.rest_acceleration);
   f("solver", "max_iterations", c.solver.max_iterations), f("solver", "tolerance", c.solver.tolerance);
-  f("solver", "hessian", c.solver.hessian);
+  f("solver", "hessian", c.solver.hessian), f("solver", "kkt_solver", c.solver.kkt_solver);
   f("solver", "acceptable_tolerance", c.solver.acceptable_tolerance), f("solver", "ipopt_options", c.solver);
   f("solver", "stall_iterations", c.solver.stall_iterations),
       f("solver", "stall_relative_change", c.solver.stall_relative_change);
@@ -582,6 +585,7 @@ void read(const json& j, const std::string& where, std::map<std::string, Environ
 void read(const json& j, const std::string& where, std::vector<PhaseConfig>& phases);
 void read(const json& j, const std::string& where, mcmotion::nlp::IntervalPolynomial& value);
 void read(const json& j, const std::string& where, mcmotion::nlp::HessianMode& value);
+void read(const json& j, const std::string& where, mcmotion::nlp::KktSolver& value);
 /// solver.ipopt_options: JSON strings, integers and reals into the solver's typed option maps (checked
 /// against Ipopt's registered options by check_config).
 void read(const json& j, const std::string& where, mcmotion::nlp::SolverOptions& so);
@@ -596,6 +600,7 @@ json write(const std::map<std::string, EnvironmentParameter>& value);
 json write(const std::vector<PhaseConfig>& phases);
 json write(const mcmotion::nlp::IntervalPolynomial& v);
 json write(const mcmotion::nlp::HessianMode& v);
+json write(const mcmotion::nlp::KktSolver& v);
 json write(const mcmotion::nlp::SolverOptions& so);
 }  // namespace detail
 
