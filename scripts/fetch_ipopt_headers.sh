@@ -24,11 +24,11 @@ uri="${uri:-http://deb.debian.org/debian}"
 suite="$(. /etc/os-release && echo "${VERSION_CODENAME:-bookworm}")"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
-mkdir -p "$tmp/parts" "$tmp/lists/partial" "$tmp/get"
+mkdir -p "$tmp/parts" "$tmp/lists/partial" "$tmp/cache/archives/partial" "$tmp/get"
 printf 'Types: deb-src\nURIs: %s\nSuites: %s\nComponents: main\nSigned-By: /usr/share/keyrings/debian-archive-keyring.gpg\n' \
   "$uri" "$suite" > "$tmp/parts/mcmotion-src.sources"
 apt_opts=(-o "Dir::Etc::SourceList=/dev/null" -o "Dir::Etc::SourceParts=$tmp/parts" -o "Dir::State::Lists=$tmp/lists"
-          -o "APT::Sandbox::User=root" -qq)
+          -o "Dir::Cache=$tmp/cache" -o "APT::Sandbox::User=$(id -un)" -qq)
 apt-get "${apt_opts[@]}" update
 (cd "$tmp/get" && apt-get "${apt_opts[@]}" source --download-only "coinor-ipopt=$src_version")
 orig="$(ls "$tmp/get"/coinor-ipopt_"$upstream".orig.tar.*)"

@@ -129,6 +129,43 @@ TEST(CondensedKkt, SolvesTheAugmentedSystemAndCountsItsInertiaOnRandomInstances)
   }
 }
 
+// J_dᵀ E⁻¹ J_d by row groups (rows sharing a support of more than kSparseRow columns, one SYRK each) and
+// sparse rows, as an SPT sample's rows are; and by one dense SYRK when no support is shared.
+TEST(CondensedKkt, TheGramOfTheInequalityRowsByGroupsAndSparseRowsEqualsTheDenseOne) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Instance in = random_instance(80, 6, 0, 3, 4.0, 0.0);
+  const int md = 70;
+  in.md = md;
+  in.jd.p = TripletPattern{};
+  in.jd.p.rows = md, in.jd.p.cols = in.n;
+  in.jd.v.clear();
+  in.jd.dense = Eigen::MatrixXd::Zero(md, in.n);
+  for (int r = 0; r < md; ++r) {
+    // rows 0..59: three supports of 45 columns (20 rows each); rows 60..69: 5 columns each
+    const int first = r < 60 ? 15 * (r / 20) : 7 * (r - 60), width = r < 60 ? 45 : 5;
+    for (int j = first; j < first + width; ++j) {
+      const double x = u(rng);
+      in.jd.p.row.push_back(r), in.jd.p.col.push_back(j), in.jd.v.push_back(x);
+      in.jd.dense(r, j) += x;
+    }
+  }
+  in.sigma = Eigen::VectorXd::Constant(md, 1.5);
+  in.g = Eigen::VectorXd::Constant(md, -1e-8);
+  CondensedKkt kkt;
+  kkt.set_structure(in.w.p, in.jc.p, in.jd.p);
+  EXPECT_FALSE(kkt.dense_gram());
+  EXPECT_EQ(kkt.row_group_count(), 3);
+  EXPECT_EQ(kkt.sparse_row_count(), 10);
+  expect_matches_dense(in);
+  // every row its own support, nearly full: one SYRK over all rows
+  Instance full = random_instance(60, 4, 50, 9, 4.0, 0.0);
+  full.jd = random_block(50, 60, 0.95, rng);
+  kkt.set_structure(full.w.p, full.jc.p, full.jd.p);
+  EXPECT_TRUE(kkt.dense_gram());
+  expect_matches_dense(full);
+}
+
 TEST(CondensedKkt, NoInequalityRowsIsThePlainKktSystem) {
   expect_matches_dense(random_instance(7, 3, 0, 5, 2.0, 0.0));
 }

@@ -39,6 +39,9 @@ cfg ipopt_name.json '{"solver": {"ipopt_options": {"no_such_option": "x"}}}'
 expect_bad "Ipopt rejected option 'no_such_option'" -c ipopt_name.json
 cfg ma97.json '{"solver": {"ipopt_options": {"linear_solver": "ma97"}}}'
 expect_bad "linear_solver 'ma97' is not available" -c ma97.json
+cfg kkt.json '{"solver": {"kkt_solver": "pardiso"}}'
+expect_bad "solver.kkt_solver must be \"mumps\" or \"condensed\", not \"pardiso\"" -c kkt.json
+expect_bad "solver.kkt_solver must be \"mumps\" or \"condensed\", not \"ma57\"" --kkt-solver ma57
 cfg epsilon.json '{"friction": {"unilateral_epsilon": -5}}'
 expect_bad "'epsilon.json': motion problem: unilateral_epsilon" -c epsilon.json
 cfg violation.json '{"solver": {"acceptable_violation": -1}}'

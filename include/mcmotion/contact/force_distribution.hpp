@@ -122,6 +122,10 @@ class ForceDistributionTpl {
     }
     row_body_.clear();
     for (int k : rows_) row_body_.push_back(model.coordinate_body(k));
+    point_rows_.assign(point_body_.size(), {});
+    for (std::size_t i = 0; i < point_body_.size(); ++i)
+      for (int r = 0; r < n_rows(); ++r)
+        if (model.in_subtree(row_body_[r], point_body_[i])) point_rows_[i].push_back(r);
     if (n_base_ == 0 && rows_.empty())
       throw std::invalid_argument(
           "force distribution: no floating base and no constant-torque joint: nothing to distribute");
@@ -167,11 +171,8 @@ class ForceDistributionTpl {
       const SE3Tpl<Scalar> oMc = data.oMi[fr.body] * fr.body_T_frame;
       fd.rotations[i] = oMc.rotation;
       fd.positions[i] = oMc.act(point_offset_[i]);
-      for (int r = 0; r < n_rows(); ++r) {
-        if (!model.in_subtree(row_body_[r], point_body_[i])) {
-          fd.C.template block<1, 3>(r, 3 * i).setZero();
-          continue;
-        }
+      fd.C.middleCols(3 * i, 3).setZero();
+      for (const int r : point_rows_[i]) {
         const auto col = data.J.col(rows_[r]);
         const Vector3Tpl<Scalar> v = col.template head<3>() + col.template tail<3>().cross(fd.positions[i]);
         fd.C.template block<1, 3>(r, 3 * i) = (fd.rotations[i].transpose() * v).transpose();
@@ -256,12 +257,24 @@ class ForceDistributionTpl {
   }
   bool solve_impl(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data, const VectorX& D, const VectorX& beta,
                   const VectorX& targets, Data& fd, bool check_condition) const {
+    // Ω = Σ_i C_i W_i⁻¹ C_iᵀ over the rows each point moves (point_rows_, ascending), lower triangle, then
+    // mirrored: explicit products (on Jet and Taylor scalars Eigen's dense product went through its GEMM
+    // kernels, packing included, for these 8 × 3 blocks; benchmarks/README.md, "KKT solver")
     fd.Omega.setZero();
     for (int i = 0; i < n_points(); ++i) {
       const Eigen::Matrix<Scalar, 3, 1> winv = inverse_weights(beta[point_contact_[i]], point_alpha_[i]);
-      const auto Ci = fd.C.middleCols(3 * i, 3);
-      fd.Omega.noalias() += Ci * winv.asDiagonal() * Ci.transpose();
+      const std::vector<int>& rs = point_rows_[i];
+      for (std::size_t a = 0; a < rs.size(); ++a) {
+        const int r = rs[a];
+        const Scalar g0 = fd.C(r, 3 * i) * winv[0], g1 = fd.C(r, 3 * i + 1) * winv[1], g2 = fd.C(r, 3 * i + 2) * winv[2];
+        for (std::size_t b = 0; b <= a; ++b) {
+          const int t = rs[b];
+          fd.Omega(r, t) += g0 * fd.C(t, 3 * i) + g1 * fd.C(t, 3 * i + 1) + g2 * fd.C(t, 3 * i + 2);
+        }
+      }
     }
+    for (int r = 0; r < n_rows(); ++r)
+      for (int t = 0; t < r; ++t) fd.Omega(t, r) = fd.Omega(r, t);
     for (int r = 0; r < n_rows(); ++r) fd.b[r] = D[rows_[r]] - (r < n_base_ ? Scalar(0) : targets[r - n_base_]);
     // Conditioning, on the plain values: LDLT's 1-norm reciprocal condition estimate (cheap; the exact
     // 2-norm figure is omega_condition_number()).
@@ -273,9 +286,13 @@ class ForceDistributionTpl {
     } else {
       fd.lambda = fd.ldlt.solve(fd.b);
     }
-    for (int i = 0; i < n_points(); ++i) {
+    for (int i = 0; i < n_points(); ++i) {  // F_i = W_i⁻¹ C_iᵀ λ over the rows the point moves
       const Eigen::Matrix<Scalar, 3, 1> winv = inverse_weights(beta[point_contact_[i]], point_alpha_[i]);
-      fd.forces[i] = winv.asDiagonal() * (fd.C.middleCols(3 * i, 3).transpose() * fd.lambda);
+      for (int c = 0; c < 3; ++c) {
+        Scalar f(0);
+        for (const int r : point_rows_[i]) f += fd.C(r, 3 * i + c) * fd.lambda[r];
+        fd.forces[i][c] = winv[c] * f;
+      }
       fd.world_forces[i] = fd.rotations[i] * fd.forces[i];
     }
     joint_torques(model, data, D, fd);
@@ -360,6 +377,7 @@ class ForceDistributionTpl {
   std::vector<int> rows_, row_body_;
   std::vector<std::string> row_names_;
   std::vector<int> point_contact_, point_body_;
+  std::vector<std::vector<int>> point_rows_;  ///< per point: the rows of C it moves (its body in the row's subtree)
   std::vector<Vector3Tpl<Scalar>> point_offset_;
   std::vector<Scalar> point_alpha_;
 };

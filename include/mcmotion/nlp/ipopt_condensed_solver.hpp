@@ -8,10 +8,11 @@
 /// Needs Ipopt's internal headers (IpAugSystemSolver.hpp, IpAlgBuilder.hpp, IpTripletHelper.hpp), which
 /// Debian does not install: scripts/install_deps.sh unpacks them from Debian's source package of the same
 /// version, and cmake/mcmotionIpopt.cmake puts them on the include path with BLAS and LAPACK.
-/// MCMOTION_HAVE_CONDENSED_KKT is 1 when they are there, 0 otherwise.
+/// MCMOTION_HAVE_CONDENSED_KKT (kkt_solver.hpp) is 1 when they are there, 0 otherwise.
 
-#if __has_include(<IpAugSystemSolver.hpp>) && __has_include(<IpAlgBuilder.hpp>) && __has_include(<IpTripletHelper.hpp>)
-#define MCMOTION_HAVE_CONDENSED_KKT 1
+#include "mcmotion/nlp/kkt_solver.hpp"
+
+#if MCMOTION_HAVE_CONDENSED_KKT
 
 #include <IpAlgBuilder.hpp>
 #include <IpAugSystemSolver.hpp>
@@ -170,6 +171,4 @@ class CondensedAugSystemSolver : public Ipopt::AugSystemSolver {
 }  // namespace nlp
 }  // namespace mcmotion
 
-#else
-#define MCMOTION_HAVE_CONDENSED_KKT 0
 #endif

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "mcmotion/nlp/kkt_solver.hpp"
 #include "mcmotion/nlp/solve_profile.hpp"
 #include "mcmotion/nlp/term_set.hpp"
 
@@ -25,13 +26,6 @@ enum class HessianMode {
   Auto,  ///< Exact where the problem has second derivatives, else LimitedMemory (SolveResult::hessian says why)
   LimitedMemory,  ///< Ipopt's L-BFGS approximation (no second derivatives needed)
   Exact           ///< MotionProblem::lagrangian_hessian (eval_h); std::invalid_argument where a term has none
-};
-
-/// The solver of Ipopt's KKT (augmented) system.
-enum class KktSolver {
-  Mumps,     ///< Ipopt's MUMPS on the whole sparse augmented system (n + 2·m_d + m_c rows)
-  Condensed  ///< The inequality block condensed into the primal one, dense Bunch–Kaufman on n + m_c rows
-             ///< (condensed_kkt.hpp); needs Ipopt's internal headers (MCMOTION_HAVE_CONDENSED_KKT)
 };
 
 struct SolverOptions {

@@ -213,6 +213,9 @@ struct Config {
     mcmotion::nlp::SolverOptions s;
     s.max_iterations = 800;
     s.stall_iterations = 0, s.stall_relative_change = 1e-5, s.stall_violation = 1e-6;  // Ipopt's own tests
+    // The condensed KKT solver where it is built: the same iterations, 4.7x less KKT time on the study
+    // (benchmarks/README.md, "KKT solver")
+    s.kkt_solver = mcmotion::nlp::best_available_kkt_solver();
     return s;
   }
   static mcmotion::nlp::RefineOptions study_refine() {
