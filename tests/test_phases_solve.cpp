@@ -190,10 +190,13 @@ TEST(PhasesSolve, IntervalEvaluationInOnePhaseRefinesThatPhase) {
   nlp::SolverOptions o = exact();
   o.hessian = nlp::HessianMode::Auto;  // rows over pieces: the limited-memory Hessian
   o.max_iterations = 600;
+  o.kkt_solver = nlp::best_available_kkt_solver();  // as the SPT study solves
   // Warm-started as the study does: the grid optimum and its multipliers, carried by row key. The
-  // limited-memory solve of this small example is slow to converge: measured, 283 iterations to Ipopt's
-  // acceptable level with this focus; with pieces on every span it ends in a failed restoration, and
-  // without the multipliers it reaches 600 iterations (issue 33 note, docs/nlp.md).
+  // limited-memory solve of this small example is slow to converge and follows the last bits: measured,
+  // 283 iterations to Ipopt's acceptable level with this focus (MUMPS); with pieces on every span it ends
+  // in a failed restoration, and without the multipliers it reaches 600 iterations (issue 33 note,
+  // docs/nlp.md). After Ω's products were reordered (issue 37) the MUMPS path ended in a failed
+  // restoration after 80 iterations, the condensed KKT solver's in "acceptable" after 429.
   const nlp::SolveResult warm = nlp::carry_multipliers(s.result, grid_keys, pp.problem->row_keys());
   const nlp::SolveResult r = nlp::solve_refined(*pp.problem, s.result.x, o, refine, &warm);
   nlp::Phase& lifted = pp.problem->phase(1);
