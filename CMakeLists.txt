@@ -7,6 +7,7 @@ option(MCMOTION_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
 option(MCMOTION_BUILD_EXAMPLES "Build the examples" ON)
 option(MCMOTION_BUILD_APPS "Build and install the mcmotion-spt command line (apps/spt)" ON)
 option(MCMOTION_NATIVE "Compile tests, examples and benchmarks with -march=native" OFF)
+option(MCMOTION_EIGEN_ALWAYS_INLINE "Compile the project's binaries with Eigen's EIGEN_STRONG_INLINE as always_inline (cmake/mcmotion_eigen_always_inline.h)" ON)
 option(MCMOTION_SANITIZE "Compile the project's binaries with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MCMOTION_BUILD_FUZZERS "Build the libFuzzer harnesses in fuzz/ (clang)" OFF)
 set(MCMOTION_BUILD_PYTHON AUTO CACHE STRING "Build the Python module: AUTO (when pybind11, NumPy and Python's headers are found), ON, OFF")
@@ -39,6 +40,12 @@ target_compile_options(mcmotion_build_flags INTERFACE -Wall -Wextra -Wpedantic)
 # inlining, so a refactor that changes no arithmetic changed the last bits of the Jacobian (docs/nlp.md,
 # "Phases": one phase bit-identical before and after). Without contraction the bits follow the source.
 target_compile_options(mcmotion_build_flags INTERFACE -ffp-contract=off)
+if(MCMOTION_EIGEN_ALWAYS_INLINE AND NOT MCMOTION_SANITIZE)
+  # Before any Eigen include: the portable build's exact Hessian 3x cheaper (benchmarks/README.md, "The
+  # portable build"). Not in the sanitizer job's -O0 builds, where it would only cost compile time.
+  target_compile_options(mcmotion_build_flags INTERFACE
+    "SHELL:-include \"${CMAKE_CURRENT_SOURCE_DIR}/cmake/mcmotion_eigen_always_inline.h\"")
+endif()
 if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   # GoogleTest's typed-test macros take an empty variadic argument
   target_compile_options(mcmotion_build_flags INTERFACE -Wno-gnu-zero-variadic-macro-arguments)
