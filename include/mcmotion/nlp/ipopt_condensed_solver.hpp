@@ -66,8 +66,8 @@ class CondensedAugSystemSolver : public Ipopt::AugSystemSolver {
       status_ = kkt_.factor(w_values_.data(), W_factor, dx_, sigma_s_, c_, g_, jc_values_.data(), jd_values_.data());
       ts.LinearSystemFactorization().End();
       remember(W, W_factor, D_x, delta_x, D_s, delta_s, *J_c, D_c, delta_c, *J_d, D_d, delta_d);
-      if (status_ == KktStatus::Singular) return Ipopt::SYMSOLVER_SINGULAR;
-      if (check_NegEVals && kkt_.negative_eigenvalues() != numberOfNegEVals) return Ipopt::SYMSOLVER_WRONG_INERTIA;
+      if (status_ == KktStatus::Success && check_NegEVals && kkt_.negative_eigenvalues() != numberOfNegEVals)
+        return Ipopt::SYMSOLVER_WRONG_INERTIA;  // checked on a new factorization only, as Ipopt's own solvers do
     }
     if (status_ == KktStatus::Singular) return Ipopt::SYMSOLVER_SINGULAR;
     auto& ts = IpData().TimingStats();
