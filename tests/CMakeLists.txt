@@ -196,11 +196,14 @@ if(MCMOTION_HAVE_PYTHON)
     set(_py_env PYTHONPATH=${CMAKE_BINARY_DIR}/python PYTHONDONTWRITEBYTECODE=1
         MCMOTION_REFERENCE=$<TARGET_FILE:mcmotion_python_reference> MCMOTION_TEST_DATA_DIR=${CMAKE_CURRENT_SOURCE_DIR}/data
         MCMOTION_SPT_DIR=${PROJECT_SOURCE_DIR}/apps/spt MCMOTION_TEST_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/python_work)
+    if(TARGET mcmotion-spt)  # test_reproducible.py compares the module's bits with the CLI's
+      list(APPEND _py_env MCMOTION_SPT_CLI=$<TARGET_FILE:mcmotion-spt>)
+    endif()
     set(_pytest ${CMAKE_COMMAND} -E env ${_py_env} ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider)
     set(_py ${CMAKE_CURRENT_SOURCE_DIR}/python)
     add_test(NAME python_library COMMAND ${_pytest} ${_py}/test_reference.py ${_py}/test_dynamics.py
              ${_py}/test_model.py ${_py}/test_human_contact.py ${_py}/test_trajectory.py ${_py}/test_hostile.py)
-    add_test(NAME python_spt COMMAND ${_pytest} ${_py}/test_spt.py ${_py}/test_example.py)
+    add_test(NAME python_spt COMMAND ${_pytest} ${_py}/test_spt.py ${_py}/test_example.py ${_py}/test_reproducible.py)
     set_tests_properties(python_library python_spt PROPERTIES TIMEOUT 900 LABELS python)
     add_test(NAME python_install
       COMMAND bash ${_py}/check_install.sh ${Python_EXECUTABLE} ${CMAKE_BINARY_DIR} ${CMAKE_INSTALL_PREFIX}

@@ -19,8 +19,7 @@ Eigen::VectorXd stack(const std::vector<Eigen::Vector3d>& f) {
 }
 }  // namespace
 
-TEST(ForceDistribution, ClosedFormEqualsTheKktSolutionAndBalances) {
-  HumanoidContacts s;
+static void check_closed_form(const HumanoidContacts& s) {
   Data data(s.model);
   ForceDistributionData out(s.fd);
   std::mt19937 rng(1);
@@ -58,6 +57,17 @@ TEST(ForceDistribution, ClosedFormEqualsTheKktSolutionAndBalances) {
     const Eigen::VectorXd sol = K.fullPivLu().solve(rhs);
     EXPECT_LT((stack(out.forces) - sol.head(nf)).norm(), 1e-9 * (1 + sol.head(nf).norm()));
     EXPECT_LT((out.C - C).norm(), 1e-10);
+    // The per-contact form: C_i row r = a_r + w_r × o_i with y_r = (a_r, w_r) in Y, and Ω = C W⁻¹ Cᵀ.
+    for (int c = 0, pt = 0; c < 4; ++c)
+      for (const auto& p : s.contacts[c].points) {
+        for (int r = 0; r < nr; ++r) {
+          const Eigen::Vector3d ar = out.Y.block<1, 3>(r, 6 * c).transpose(), wr = out.Y.block<1, 3>(r, 6 * c + 3).transpose();
+          EXPECT_LT((C.block<1, 3>(r, 3 * pt).transpose() - (ar + wr.cross(p.offset))).norm(), 1e-10);
+        }
+        ++pt;
+      }
+    const Eigen::MatrixXd Omega = C * w.cwiseInverse().asDiagonal() * C.transpose();
+    EXPECT_LT((out.Omega - Omega).norm(), 1e-10 * (1 + Omega.norm()));
     // Eqs. 6 and 7 hold; Γ = D - Jc^T F.
     EXPECT_LT(out.residual_base, 1e-10);
     EXPECT_LT(out.residual_constant, 1e-10);
@@ -69,6 +79,18 @@ TEST(ForceDistribution, ClosedFormEqualsTheKktSolutionAndBalances) {
     EXPECT_GE(out.omega_condition_number(), 1.0);
     EXPECT_LT(out.omega_condition_number(), 1e9);
   }
+}
+
+TEST(ForceDistribution, ClosedFormEqualsTheKktSolutionAndBalances) { check_closed_form(HumanoidContacts{}); }
+
+// A contact of one point (its M_c has rank 3) and one of two points (rank 5): the factor S_c keeps only the
+// positive pivots.
+TEST(ForceDistribution, ContactsOfOneAndTwoPointsToo) {
+  HumanoidContacts s;
+  s.contacts[2].points.resize(1);
+  s.contacts[3].points.resize(2);
+  s.fd = ForceDistribution(s.model, s.contacts, {"l_knee", "r_knee"});
+  check_closed_form(s);
 }
 
 TEST(ForceDistribution, UnitWeightsGiveTheMinimumNormSolution) {

@@ -12,6 +12,18 @@
 /// (our sign of F is the opposite of the paper's, see contact.hpp). Ω is factorized (LDLT), never
 /// inverted. The joint torques are Γ = D − Σ_i J_iᵀ A_i F_i, so Γ_{k_r} = target_r exactly.
 ///
+/// The points of a contact share its frame (rotation A, origin t) and differ by constant offsets o_i, so the
+/// work runs per contact: with y_r = (a_r, w_r), the effects on row r of a unit force and a unit moment at
+/// the frame's origin in contact axes (a_r = Aᵀ(J_v + J_ω × t), w_r = Aᵀ J_ω),
+///   C_i row r = G_i y_r,   G_i = [I, −[o_i]×],   W_i⁻¹ = Dα_i / β,   Dα_i = diag(1/α_i, 1/α_i, 1),
+///   Ω = Σ_c (1/β_c) Y_c M_c Y_cᵀ = Σ_c (1/β_c) Z_c Z_cᵀ,   M_c = Σ_{i∈c} G_iᵀ Dα_i G_i = S_c S_cᵀ
+///   (6 x 6, constant; S_c from its pivoted LDLᵀ, one column per positive pivot),  Z_c = Y_c S_c,
+///   F_i = Dα_i G_i ũ_c,   ũ_c = (1/β_c) Y_cᵀ λ,
+/// so the products with the scalar's derivative parts are per contact, and the points' are with constants.
+/// The solve reads Y (not C); compute_frame_effects skips C for derivative passes. The points' offsets, α
+/// and the contact frames' placements in their bodies are constants of the model: their plain values (as
+/// given to the constructor) are used.
+///
 /// In Euler-angle base coordinates the base rows are the paper's [P̂_i A_i; A_i] rows premultiplied by
 /// the (invertible) transpose of the base motion subspace: the same constraint set, hence the same forces.
 
@@ -19,6 +31,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -45,7 +58,11 @@ struct ForceDistributionDataTpl {
   std::vector<Vector3> world_forces;          ///< per point, world axes
   std::vector<Vector3> positions;             ///< per point, world position
   std::vector<Matrix3Tpl<Scalar>> rotations;  ///< per point: A_i, world rotation of its contact frame
+  std::vector<Vector3> frame_origins;         ///< per contact: world position of its frame's origin
   MatrixX C;          ///< (n_rows x 3 n_points): the effects η (rows: base, then constant torques)
+  MatrixX Y;          ///< (n_rows x 6 n_contacts): per contact, the effects y_r of a unit force (3), then a
+                      ///< unit moment (3), at its frame's origin in contact axes (file comment)
+  MatrixX Z;          ///< (n_rows x 6 n_contacts): Z_c = Y_c S_c per contact (file comment), a buffer of the solve
   MatrixX Omega;      ///< eq. 13
   VectorX b, lambda;  ///< eq. 12 right-hand side and multipliers
   VectorX tau;        ///< Γ = D − Σ J_iᵀ A_i F_i (size nv)
@@ -56,6 +73,20 @@ struct ForceDistributionDataTpl {
   bool ok = false;
   std::string message;           ///< why the solve failed, if it did
   double omega_condition = 0.0;  ///< condition estimate of Ω: max of LDLT's 1-norm estimate and the pivot ratio
+
+  /// \brief The effects and contact geometry (Y, rotations, positions, frame origins, and C unless
+  /// `with_points` is false) of `o`, cast to this scalar (constants): for passes that do not move q, after
+  /// compute_effects at the same q. The solve reads Y, not C.
+  template <typename S>
+  void set_effects(const ForceDistributionDataTpl<S>& o, bool with_points = true) {
+    if (with_points) C = o.C.template cast<Scalar>();
+    Y = o.Y.template cast<Scalar>();
+    for (std::size_t i = 0; i < rotations.size(); ++i) {
+      rotations[i] = o.rotations[i].template cast<Scalar>();
+      positions[i] = o.positions[i].template cast<Scalar>();
+    }
+    for (std::size_t c = 0; c < frame_origins.size(); ++c) frame_origins[c] = o.frame_origins[c].template cast<Scalar>();
+  }
 
   /// \brief Exact 2-norm condition number of Ω (eigenvalue ratio), for diagnostics.
   double omega_condition_number() const {
@@ -96,11 +127,45 @@ class ForceDistributionTpl {
           throw std::invalid_argument("force distribution: contact '" + c.name + "': alpha must be positive");
         point_contact_.push_back(static_cast<int>(&c - contacts_.data()));
         point_body_.push_back(model.frame(c.frame).body);
-        point_offset_.push_back(p.offset);
-        point_alpha_.push_back(p.alpha);
+        Eigen::Vector3d o;
+        for (int k = 0; k < 3; ++k) o[k] = scalar_value(p.offset[k]);
+        point_offset_.push_back(o);
+        point_dalpha_.push_back(1.0 / scalar_value(p.alpha));
       }
       contact_bodies.push_back(model.frame(c.frame).body);
     }
+    for (std::size_t c = 0, i = 0; c < contacts_.size(); ++c) {  // M_c = Σ_i G_iᵀ Dα_i G_i
+      contact_first_.push_back(static_cast<int>(i));
+      const auto& fr = model.frame(contacts_[c].frame);
+      contact_body_.push_back(fr.body);
+      SE3 f;
+      for (int a = 0; a < 3; ++a) {
+        f.translation[a] = scalar_value(fr.body_T_frame.translation[a]);
+        for (int b = 0; b < 3; ++b) f.rotation(a, b) = scalar_value(fr.body_T_frame.rotation(a, b));
+      }
+      contact_frame_.push_back(f);
+      Eigen::Matrix<double, 6, 6> M = Eigen::Matrix<double, 6, 6>::Zero();
+      for (std::size_t k = 0; k < contacts_[c].points.size(); ++k, ++i) {
+        Eigen::Matrix<double, 3, 6> G;
+        G << Eigen::Matrix3d::Identity(), -skew(point_offset_[i]);
+        const Eigen::Vector3d d(point_dalpha_[i], point_dalpha_[i], 1.0);
+        M += G.transpose() * d.asDiagonal() * G;
+      }
+      contact_M_.push_back(M);
+      // S_c with S_c S_cᵀ = M_c (PSD; rank 3 for one point, 6 from three points off a line): pivoted LDLᵀ,
+      // the columns of the zero pivots dropped. Pᵀ L √D is lower triangular up to the permutation.
+      const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(M);
+      const Eigen::Matrix<double, 6, 1> d = ldlt.vectorD();
+      Eigen::Matrix<double, 6, 6> L = ldlt.matrixL();
+      const Eigen::Matrix<double, 6, 6> PL = ldlt.transpositionsP().transpose() * L;
+      std::vector<int> keep;
+      for (int k = 0; k < 6; ++k)
+        if (d[k] > 1e-12 * d.cwiseAbs().maxCoeff()) keep.push_back(k);
+      Eigen::Matrix<double, 6, Eigen::Dynamic> S(6, static_cast<int>(keep.size()));
+      for (std::size_t k = 0; k < keep.size(); ++k) S.col(static_cast<int>(k)) = PL.col(keep[k]) * std::sqrt(d[keep[k]]);
+      contact_S_.push_back(S);
+    }
+    contact_first_.push_back(static_cast<int>(point_body_.size()));
     std::set<int> seen;
     for (const auto& name : constant_torque) {
       const int k = model.idx_v(name);
@@ -122,10 +187,10 @@ class ForceDistributionTpl {
     }
     row_body_.clear();
     for (int k : rows_) row_body_.push_back(model.coordinate_body(k));
-    point_rows_.assign(point_body_.size(), {});
-    for (std::size_t i = 0; i < point_body_.size(); ++i)
+    contact_rows_.assign(contacts_.size(), {});
+    for (std::size_t c = 0; c < contacts_.size(); ++c)
       for (int r = 0; r < n_rows(); ++r)
-        if (model.in_subtree(row_body_[r], point_body_[i])) point_rows_[i].push_back(r);
+        if (model.in_subtree(row_body_[r], contact_bodies[c])) contact_rows_[c].push_back(r);
     if (n_base_ == 0 && rows_.empty())
       throw std::invalid_argument(
           "force distribution: no floating base and no constant-torque joint: nothing to distribute");
@@ -142,9 +207,8 @@ class ForceDistributionTpl {
   int point_contact(int i) const { return point_contact_[i]; }
   /// Index of the first point of contact c (its points are consecutive).
   int contact_first_point(int c) const {
-    int i = 0;
-    for (int k = 0; k < c; ++k) i += static_cast<int>(contacts_.at(k).points.size());
-    return i;
+    if (c < 0 || c >= n_contacts()) throw std::out_of_range("force distribution: no contact " + std::to_string(c));
+    return contact_first_[c];
   }
   /// Actuated coordinates (neither floating base nor constant torque) with a finite effort limit.
   std::vector<int> torque_limited_coordinates(const ModelTpl<Scalar>& model) const {
@@ -158,24 +222,44 @@ class ForceDistributionTpl {
   /// World resultant of contact c's point forces (`world_forces` as in Data::world_forces).
   Vector3Tpl<Scalar> resultant(const std::vector<Vector3Tpl<Scalar>>& world_forces, int c) const {
     Vector3Tpl<Scalar> sum = Vector3Tpl<Scalar>::Zero();
-    const int i0 = contact_first_point(c), n = static_cast<int>(contacts_.at(c).points.size());
-    for (int i = i0; i < i0 + n; ++i) sum += world_forces.at(i);
+    for (int i = contact_first_point(c); i < contact_first_[c + 1]; ++i) sum += world_forces.at(i);
     return sum;
   }
 
-  /// \brief Effects η (the rows of C) and contact geometry, from data.oMi and data.J (after
+  /// \brief Effects η (the rows of C, and Y) and contact geometry, from data.oMi and data.J (after
   /// compute_joint_jacobians for the current q).
   void compute_effects(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data, Data& fd) const {
-    for (int i = 0; i < n_points(); ++i) {
-      const auto& fr = model.frame(contacts_[point_contact_[i]].frame);
-      const SE3Tpl<Scalar> oMc = data.oMi[fr.body] * fr.body_T_frame;
-      fd.rotations[i] = oMc.rotation;
-      fd.positions[i] = oMc.act(point_offset_[i]);
-      fd.C.middleCols(3 * i, 3).setZero();
-      for (const int r : point_rows_[i]) {
+    compute_frame_effects(model, data, fd);
+    for (int c = 0; c < n_contacts(); ++c)
+      for (int r = 0; r < n_rows(); ++r)
+        for (int i = contact_first_[c]; i < contact_first_[c + 1]; ++i)  // G_i y_r = a + w × o_i
+          fd.C.template block<1, 3>(r, 3 * i) =
+              (fd.Y.template block<1, 3>(r, 6 * c).transpose() +
+               cross_constant(fd.Y.template block<1, 3>(r, 6 * c + 3).transpose(), point_offset_[i]))
+                  .transpose();
+  }
+  /// \brief compute_effects without C (the points' effects, which the solve does not read): Y, the rotations,
+  /// positions and frame origins. For derivative passes; C is left as it was.
+  void compute_frame_effects(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data, Data& fd) const {
+    (void)model;
+    for (int c = 0; c < n_contacts(); ++c) {
+      // the contact frame: oMi ∘ body_T_frame, the latter a constant (products with doubles)
+      const Matrix3Tpl<Scalar>& Rb = data.oMi[contact_body_[c]].rotation;
+      const Eigen::Matrix3d& Rf = contact_frame_[c].rotation;
+      Matrix3Tpl<Scalar> R;
+      for (int k = 0; k < 3; ++k) R.col(k) = times_constant(Rb, Rf.col(k));
+      const Vector3Tpl<Scalar> t = data.oMi[contact_body_[c]].translation + times_constant(Rb, contact_frame_[c].translation);
+      fd.frame_origins[c] = t;
+      for (int i = contact_first_[c]; i < contact_first_[c + 1]; ++i) {
+        fd.rotations[i] = R;
+        fd.positions[i] = t + times_constant(R, point_offset_[i]);
+      }
+      fd.Y.middleCols(6 * c, 6).setZero();
+      for (const int r : contact_rows_[c]) {
         const auto col = data.J.col(rows_[r]);
-        const Vector3Tpl<Scalar> v = col.template head<3>() + col.template tail<3>().cross(fd.positions[i]);
-        fd.C.template block<1, 3>(r, 3 * i) = (fd.rotations[i].transpose() * v).transpose();
+        const Vector3Tpl<Scalar> w = col.template tail<3>();
+        fd.Y.template block<1, 3>(r, 6 * c) = (R.transpose() * (col.template head<3>() + w.cross(t))).transpose();
+        fd.Y.template block<1, 3>(r, 6 * c + 3) = (R.transpose() * w).transpose();
       }
     }
   }
@@ -223,8 +307,8 @@ class ForceDistributionTpl {
     const MatrixXN ld = base.ldlt_values.solve(bd);
     for (int r = 0; r < n_rows(); ++r) fd.lambda[r] = Scalar(base.lambda[r], ld.row(r).transpose());
     for (int i = 0; i < n_points(); ++i) {
-      const Eigen::Vector3d winv =
-          inverse_weights(scalar_value(beta[point_contact_[i]]), scalar_value(point_alpha_[i]));
+      const double ib = 1.0 / scalar_value(beta[point_contact_[i]]);
+      const Eigen::Vector3d winv(ib * point_dalpha_[i], ib * point_dalpha_[i], ib);
       const Eigen::Matrix<double, 3, N> Fd = winv.asDiagonal() * (base.C.middleCols(3 * i, 3).transpose() * ld);
       const Eigen::Matrix<double, 3, N> Wd = base.rotations[i] * Fd;
       for (int c = 0; c < 3; ++c) {
@@ -249,29 +333,39 @@ class ForceDistributionTpl {
   }
 
  private:
-  /// W_i⁻¹ = diag(β α, β α, β)⁻¹ (eq. 8).
-  template <typename T>
-  static Eigen::Matrix<T, 3, 1> inverse_weights(const T& beta, const T& alpha) {
-    const T t = T(1) / (beta * alpha);
-    return Eigen::Matrix<T, 3, 1>(t, t, T(1) / beta);
+  /// v × o with a constant o (products of the scalar with doubles only).
+  static MCMOTION_INLINE Vector3Tpl<Scalar> cross_constant(const Vector3Tpl<Scalar>& v, const Eigen::Vector3d& o) {
+    return Vector3Tpl<Scalar>(v[1] * o[2] - v[2] * o[1], v[2] * o[0] - v[0] * o[2], v[0] * o[1] - v[1] * o[0]);
+  }
+  /// R o with a constant o.
+  static MCMOTION_INLINE Vector3Tpl<Scalar> times_constant(const Matrix3Tpl<Scalar>& R, const Eigen::Vector3d& o) {
+    return Vector3Tpl<Scalar>(R(0, 0) * o[0] + R(0, 1) * o[1] + R(0, 2) * o[2], R(1, 0) * o[0] + R(1, 1) * o[1] + R(1, 2) * o[2],
+                              R(2, 0) * o[0] + R(2, 1) * o[1] + R(2, 2) * o[2]);
   }
   bool solve_impl(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data, const VectorX& D, const VectorX& beta,
                   const VectorX& targets, Data& fd, bool check_condition) const {
-    // Ω = Σ_i C_i W_i⁻¹ C_iᵀ over the rows each point moves (point_rows_, ascending), lower triangle, then
-    // mirrored: explicit products (on Jet and Taylor scalars Eigen's dense product went through its GEMM
-    // kernels, packing included, for these 8 × 3 blocks; benchmarks/README.md, "KKT solver")
+    // Ω = Σ_c (1/β_c) Y_c M_c Y_cᵀ over the rows each contact moves (contact_rows_, ascending), lower
+    // triangle, then mirrored: explicit products (on Jet and Taylor scalars Eigen's dense product went through
+    // its GEMM kernels, packing included, for these small blocks; benchmarks/README.md, "KKT solver")
     fd.Omega.setZero();
-    for (int i = 0; i < n_points(); ++i) {
-      const Eigen::Matrix<Scalar, 3, 1> winv = inverse_weights(beta[point_contact_[i]], point_alpha_[i]);
-      const std::vector<int>& rs = point_rows_[i];
-      for (std::size_t a = 0; a < rs.size(); ++a) {
-        const int r = rs[a];
-        const Scalar g0 = fd.C(r, 3 * i) * winv[0], g1 = fd.C(r, 3 * i + 1) * winv[1], g2 = fd.C(r, 3 * i + 2) * winv[2];
-        for (std::size_t b = 0; b <= a; ++b) {
-          const int t = rs[b];
-          fd.Omega(r, t) += g0 * fd.C(t, 3 * i) + g1 * fd.C(t, 3 * i + 1) + g2 * fd.C(t, 3 * i + 2);
+    for (int c = 0; c < n_contacts(); ++c) {  // Ω += (1/β_c) Z_c Z_cᵀ, Z_c = Y_c S_c, over the contact's rows
+      const Scalar ib = Scalar(1) / beta[c];
+      const std::vector<int>& rs = contact_rows_[c];
+      const Eigen::Matrix<double, 6, Eigen::Dynamic>& S = contact_S_[c];
+      const int rank = static_cast<int>(S.cols());
+      for (const int r : rs)
+        for (int k = 0; k < rank; ++k) {
+          Scalar z(0);
+          for (int l = 0; l < 6; ++l)
+            if (S(l, k) != 0.0) z += fd.Y(r, 6 * c + l) * S(l, k);
+          fd.Z(r, 6 * c + k) = z;
         }
-      }
+      for (std::size_t a = 0; a < rs.size(); ++a)
+        for (std::size_t b = 0; b <= a; ++b) {
+          Scalar o = fd.Z(rs[a], 6 * c) * fd.Z(rs[b], 6 * c);
+          for (int k = 1; k < rank; ++k) o += fd.Z(rs[a], 6 * c + k) * fd.Z(rs[b], 6 * c + k);
+          fd.Omega(rs[a], rs[b]) += ib * o;
+        }
     }
     for (int r = 0; r < n_rows(); ++r)
       for (int t = 0; t < r; ++t) fd.Omega(t, r) = fd.Omega(r, t);
@@ -286,14 +380,17 @@ class ForceDistributionTpl {
     } else {
       fd.lambda = fd.ldlt.solve(fd.b);
     }
-    for (int i = 0; i < n_points(); ++i) {  // F_i = W_i⁻¹ C_iᵀ λ over the rows the point moves
-      const Eigen::Matrix<Scalar, 3, 1> winv = inverse_weights(beta[point_contact_[i]], point_alpha_[i]);
-      for (int c = 0; c < 3; ++c) {
-        Scalar f(0);
-        for (const int r : point_rows_[i]) f += fd.C(r, 3 * i + c) * fd.lambda[r];
-        fd.forces[i][c] = winv[c] * f;
+    for (int c = 0; c < n_contacts(); ++c) {  // F_i = Dα_i G_i ũ_c, ũ_c = (1/β_c) Y_cᵀ λ over its rows
+      Eigen::Matrix<Scalar, 6, 1> u = Eigen::Matrix<Scalar, 6, 1>::Zero();
+      for (const int r : contact_rows_[c])
+        for (int k = 0; k < 6; ++k) u[k] += fd.Y(r, 6 * c + k) * fd.lambda[r];
+      u *= Scalar(1) / beta[c];
+      const Vector3Tpl<Scalar> ua = u.template head<3>(), uw = u.template tail<3>();
+      for (int i = contact_first_[c]; i < contact_first_[c + 1]; ++i) {
+        const Vector3Tpl<Scalar> g = ua + cross_constant(uw, point_offset_[i]);
+        fd.forces[i] = Vector3Tpl<Scalar>(g[0] * point_dalpha_[i], g[1] * point_dalpha_[i], g[2]);
+        fd.world_forces[i] = fd.rotations[i] * fd.forces[i];
       }
-      fd.world_forces[i] = fd.rotations[i] * fd.forces[i];
     }
     joint_torques(model, data, D, fd);
     fd.residual_base = 0.0;
@@ -344,10 +441,15 @@ class ForceDistributionTpl {
   /// Γ = D − Σ_i J_iᵀ f_i via subtree sums of the world wrenches (O(n), no contact Jacobian).
   void joint_torques(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data, const VectorX& D, Data& fd) const {
     for (auto& w : fd.subtree_wrench) w.setZero();
-    for (int i = 0; i < n_points(); ++i) {
-      auto& w = fd.subtree_wrench[point_body_[i]];
-      w.linear += fd.world_forces[i];
-      w.angular += fd.positions[i].cross(fd.world_forces[i]);
+    for (int c = 0; c < n_contacts(); ++c) {  // about the origin: t × Σ A F_i + A Σ o_i × F_i
+      Vector3Tpl<Scalar> f = Vector3Tpl<Scalar>::Zero(), m = Vector3Tpl<Scalar>::Zero();
+      for (int i = contact_first_[c]; i < contact_first_[c + 1]; ++i) {
+        f += fd.world_forces[i];
+        m -= cross_constant(fd.forces[i], point_offset_[i]);
+      }
+      auto& w = fd.subtree_wrench[point_body_[contact_first_[c]]];
+      w.linear += f;
+      w.angular += fd.frame_origins[c].cross(f) + fd.rotations[contact_first_[c]] * m;
     }
     for (int b = model.nbodies() - 1; b > 0; --b)
       if (model.parent(b) > 0) fd.subtree_wrench[model.parent(b)] += fd.subtree_wrench[b];
@@ -377,16 +479,22 @@ class ForceDistributionTpl {
   std::vector<int> rows_, row_body_;
   std::vector<std::string> row_names_;
   std::vector<int> point_contact_, point_body_;
-  std::vector<std::vector<int>> point_rows_;  ///< per point: the rows of C it moves (its body in the row's subtree)
-  std::vector<Vector3Tpl<Scalar>> point_offset_;
-  std::vector<Scalar> point_alpha_;
+  std::vector<int> contact_first_;               ///< first point of each contact, then n_points()
+  std::vector<int> contact_body_;                ///< the body of each contact's frame
+  std::vector<SE3> contact_frame_;               ///< each contact frame in its body (constants)
+  std::vector<std::vector<int>> contact_rows_;   ///< per contact: the rows it moves (its body in the row's subtree)
+  std::vector<Eigen::Vector3d> point_offset_;    ///< o_i (constants)
+  std::vector<double> point_dalpha_;             ///< 1 / α_i (constants)
+  std::vector<Eigen::Matrix<double, 6, 6>> contact_M_;  ///< M_c = Σ_i G_iᵀ Dα_i G_i
+  std::vector<Eigen::Matrix<double, 6, Eigen::Dynamic>> contact_S_;  ///< S_c S_cᵀ = M_c (6 x rank)
 };
 
 template <typename Scalar>
 ForceDistributionDataTpl<Scalar>::ForceDistributionDataTpl(const ForceDistributionTpl<Scalar>& fd)
     : forces(fd.n_points(), Vector3::Zero()), world_forces(fd.n_points(), Vector3::Zero()),
       positions(fd.n_points(), Vector3::Zero()), rotations(fd.n_points(), Matrix3Tpl<Scalar>::Identity()),
-      C(MatrixX::Zero(fd.n_rows(), 3 * fd.n_points())), Omega(MatrixX::Zero(fd.n_rows(), fd.n_rows())),
+      frame_origins(fd.n_contacts(), Vector3::Zero()), C(MatrixX::Zero(fd.n_rows(), 3 * fd.n_points())),
+      Y(MatrixX::Zero(fd.n_rows(), 6 * fd.n_contacts())), Z(MatrixX::Zero(fd.n_rows(), 6 * fd.n_contacts())), Omega(MatrixX::Zero(fd.n_rows(), fd.n_rows())),
       b(VectorX::Zero(fd.n_rows())), lambda(VectorX::Zero(fd.n_rows())), tau(VectorX::Zero(fd.nv_)),
       subtree_wrench(fd.nbodies_, ForceTpl<Scalar>::Zero()), ldlt(fd.n_rows()),
       Omega_values(Eigen::MatrixXd::Zero(fd.n_rows(), fd.n_rows())), ldlt_values(fd.n_rows()) {}

@@ -24,15 +24,17 @@ struct Taylor {
   using Coefficient = T;
   std::array<T, K + 1> c;  ///< c[m] multiplies τ^m
 
-  Taylor() { c.fill(T(0)); }
-  explicit Taylor(const T& value) {
+  // Every operation is forced inline (MCMOTION_INLINE): on Taylor<Jet<double, 8>, 1>, the exact Hessian's
+  // scalar, GCC outlined products and sums and copied their 256-byte operands (benchmarks/README.md).
+  MCMOTION_INLINE Taylor() { c.fill(T(0)); }
+  MCMOTION_INLINE explicit Taylor(const T& value) {
     c.fill(T(0));
     c[0] = value;
   }
   template <typename U, typename = std::enable_if_t<std::is_arithmetic<U>::value && !std::is_same<U, T>::value>>
-  explicit Taylor(U value) : Taylor(T(static_cast<double>(value))) {}
+  MCMOTION_INLINE explicit Taylor(U value) : Taylor(T(static_cast<double>(value))) {}
   /// value + slope τ (the independent variable when value = 0, slope = 1)
-  Taylor(const T& value, const T& slope) : Taylor(value) {
+  MCMOTION_INLINE Taylor(const T& value, const T& slope) : Taylor(value) {
     if (K >= 1) c[1] = slope;
   }
 
@@ -43,49 +45,52 @@ struct Taylor {
     return r;
   }
 
-  Taylor& operator+=(const Taylor& o) {
+  MCMOTION_INLINE Taylor& operator+=(const Taylor& o) {
     for (int m = 0; m <= K; ++m) c[m] += o.c[m];
     return *this;
   }
-  Taylor& operator-=(const Taylor& o) {
+  MCMOTION_INLINE Taylor& operator-=(const Taylor& o) {
     for (int m = 0; m <= K; ++m) c[m] -= o.c[m];
     return *this;
   }
-  Taylor& operator*=(const Taylor& o) { return *this = *this * o; }
-  Taylor& operator/=(const Taylor& o) { return *this = *this / o; }
-  Taylor& operator+=(double d) {
+  MCMOTION_INLINE Taylor& operator*=(const Taylor& o) { return *this = *this * o; }
+  MCMOTION_INLINE Taylor& operator/=(const Taylor& o) { return *this = *this / o; }
+  MCMOTION_INLINE Taylor& operator+=(double d) {
     c[0] += T(d);
     return *this;
   }
-  Taylor& operator-=(double d) {
+  MCMOTION_INLINE Taylor& operator-=(double d) {
     c[0] -= T(d);
     return *this;
   }
-  Taylor& operator*=(double d) {
+  MCMOTION_INLINE Taylor& operator*=(double d) {
     for (auto& x : c) x *= d;
     return *this;
   }
-  Taylor& operator/=(double d) { return *this *= 1.0 / d; }
+  MCMOTION_INLINE Taylor& operator/=(double d) { return *this *= 1.0 / d; }
 
-  friend Taylor operator+(const Taylor& a) { return a; }
-  friend Taylor operator-(const Taylor& a) {
+  friend MCMOTION_INLINE Taylor operator+(const Taylor& a) { return a; }
+  friend MCMOTION_INLINE Taylor operator-(const Taylor& a) {
     Taylor r;
     for (int m = 0; m <= K; ++m) r.c[m] = -a.c[m];
     return r;
   }
-  friend Taylor operator+(Taylor a, const Taylor& b) { return a += b; }
-  friend Taylor operator-(Taylor a, const Taylor& b) { return a -= b; }
-  friend Taylor operator+(Taylor a, double d) { return a += d; }
-  friend Taylor operator+(double d, Taylor a) { return a += d; }
-  friend Taylor operator-(Taylor a, double d) { return a -= d; }
-  friend Taylor operator-(double d, const Taylor& a) { return (-a) += d; }
-  friend Taylor operator*(Taylor a, double d) { return a *= d; }
-  friend Taylor operator*(double d, Taylor a) { return a *= d; }
-  friend Taylor operator/(Taylor a, double d) { return a /= d; }
-  friend Taylor operator/(double d, const Taylor& a) { return Taylor(T(d)) / a; }
+  friend MCMOTION_INLINE Taylor operator+(Taylor a, const Taylor& b) { return a += b; }
+  friend MCMOTION_INLINE Taylor operator-(Taylor a, const Taylor& b) { return a -= b; }
+  friend MCMOTION_INLINE Taylor operator+(Taylor a, double d) { return a += d; }
+  friend MCMOTION_INLINE Taylor operator+(double d, Taylor a) { return a += d; }
+  friend MCMOTION_INLINE Taylor operator-(Taylor a, double d) { return a -= d; }
+  friend MCMOTION_INLINE Taylor operator-(double d, const Taylor& a) { return (-a) += d; }
+  friend MCMOTION_INLINE Taylor operator*(Taylor a, double d) { return a *= d; }
+  friend MCMOTION_INLINE Taylor operator*(double d, Taylor a) { return a *= d; }
+  friend MCMOTION_INLINE Taylor operator/(Taylor a, double d) { return a /= d; }
+  friend MCMOTION_INLINE Taylor operator/(double d, const Taylor& a) { return Taylor(T(d)) / a; }
 
   /// Cauchy product, truncated: r_m = Σ_{i≤m} a_i b_{m−i}.
-  friend Taylor operator*(const Taylor& a, const Taylor& b) {
+  friend MCMOTION_INLINE Taylor operator*(const Taylor& a, const Taylor& b) {
+    if constexpr (K == 1) {  // the result's coefficients built in place (no zero fill first); same operations
+      return Taylor(Coefficients{}, a.c[0] * b.c[0], a.c[0] * b.c[1] + a.c[1] * b.c[0]);
+    }
     Taylor r;
     for (int m = 0; m <= K; ++m) {
       T s = a.c[0] * b.c[m];
@@ -95,7 +100,7 @@ struct Taylor {
     return r;
   }
   /// q = a / b: q_m = (a_m − Σ_{i<m} q_i b_{m−i}) / b_0.
-  friend Taylor operator/(const Taylor& a, const Taylor& b) {
+  friend MCMOTION_INLINE Taylor operator/(const Taylor& a, const Taylor& b) {
     Taylor r;
     const T inv = T(1) / b.c[0];
     for (int m = 0; m <= K; ++m) {
@@ -119,6 +124,10 @@ struct Taylor {
   friend bool operator>=(const Taylor& a, double d) { return a.c[0] >= T(d); }
   friend bool operator<(double d, const Taylor& a) { return T(d) < a.c[0]; }
   friend bool operator>(double d, const Taylor& a) { return T(d) > a.c[0]; }
+
+ private:
+  struct Coefficients {};
+  MCMOTION_INLINE Taylor(Coefficients, const T& c0, const T& c1) : c{{c0, c1}} {}
 };
 
 namespace taylor_detail {

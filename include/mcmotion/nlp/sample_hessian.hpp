@@ -104,40 +104,42 @@ class SampleHessian {
     // Constant kinematics and effects of q, for the passes that do not move q.
     for (int b = 1; b < p.model().nbodies(); ++b) hw.data_fixed.oMi[b] = ws.data.oMi[b].cast<H>();
     hw.data_fixed.J = ws.data.J.cast<H>();
-    hw.fdd_fixed.C = ws.fdd.C.cast<H>();
-    for (int i = 0; i < p.distribution().n_points(); ++i) {
-      hw.fdd_fixed.rotations[i] = ws.fdd.rotations[i].cast<H>();
-      hw.fdd_fixed.positions[i] = ws.fdd.positions[i].cast<H>();
-    }
+    hw.fdd_fixed.set_effects(ws.fdd, false);
     const double nan = std::numeric_limits<double>::quiet_NaN();
     hw.v = VectorH::Constant(nv, H(nan));
     hw.a = VectorH::Constant(nv, H(nan));
     hw.targets = p.targets().cast<H>();
-    for (int b0 = 0; b0 < nxi; b0 += kJetWidth) {
-      const int width = std::min(kJetWidth, nxi - b0);
+    // What hw.data and hw.fdd's effects hold: the kinematics of q (constant), of the inner chunk's q
+    // directions alone, or of those and an outer q direction. Effects do not move along β or D, so passes
+    // whose outer direction is not a q reuse the first two; the solve leaves them untouched.
+    enum class Held { Nothing, Fixed, Inner, Outer };
+    // The partial chunk (nξ mod 8 directions) comes first: chunk k runs one pass per direction before its end,
+    // so the narrow chunk costs fewest passes there (the lift's nξ = 74: 160 passes instead of 193).
+    const int first_width = nxi % kJetWidth ? nxi % kJetWidth : kJetWidth;
+    for (int b0 = 0, width = first_width; b0 < nxi; b0 += width, width = kJetWidth) {
       bool inner_q = false;
       for (int e = 0; e < width; ++e) inner_q |= order_[b0 + e] < nv;
+      Held held = Held::Nothing;
       // outer = −1: the state of the inner chunk alone (c₁ = 0), then the free D_k on it
       for (int u = -1; u < b0 + width; ++u) {
         if (u >= 0 && u < n_free_d_) continue;
-        const bool moves_q = inner_q || (u >= 0 && order_[u] < nv);
+        const bool outer_q = u >= 0 && order_[u] < nv;
         hw.q = ws.q.cast<H>();
         hw.D = ws.data.tau.cast<H>();
         hw.beta = bt.cast<H>();
         if (u >= 0) seed(hw, order_[u], nv).c[1].a = 1.0;
         for (int e = 0; e < width; ++e) seed(hw, order_[b0 + e], nv).c[0].v[e] = 1.0;
-        if (moves_q) {  // placements and Jacobian from the twists (kinematics_derivatives.hpp)
-          std::array<int, kJetWidth> inner;
+        const Held need = outer_q ? Held::Outer : inner_q ? Held::Inner : Held::Fixed;
+        if (need == Held::Fixed && held != Held::Fixed) {
+          hw.fdd.set_effects(hw.fdd_fixed, false);
+        } else if (need == Held::Outer || need != held) {  // placements and Jacobian from the twists
+          std::array<int, kJetWidth> inner;                // (kinematics_derivatives.hpp)
           for (int e = 0; e < kJetWidth; ++e) inner[e] = e < width && order_[b0 + e] < nv ? order_[b0 + e] : -1;
-          seed_joint_jacobians_second_order<kJetWidth>(p.model(), ws.data, u >= 0 && order_[u] < nv ? order_[u] : -1,
-                                                       inner, hw.data);
-          distribution_.compute_effects(model_, hw.data, hw.fdd);
-        } else {
-          hw.fdd.C = hw.fdd_fixed.C;
-          hw.fdd.rotations = hw.fdd_fixed.rotations;
-          hw.fdd.positions = hw.fdd_fixed.positions;
+          seed_joint_jacobians_second_order<kJetWidth>(p.model(), ws.data, outer_q ? order_[u] : -1, inner, hw.data);
+          distribution_.compute_frame_effects(model_, hw.data, hw.fdd);
         }
-        const DataTpl<H>& data = moves_q ? hw.data : hw.data_fixed;
+        held = need;
+        const DataTpl<H>& data = need == Held::Fixed ? hw.data_fixed : hw.data;
         if (!distribution_.solve_from_effects(model_, data, hw.D, hw.beta, hw.targets, hw.fdd, false))
           throw EvaluationError("sample " + std::to_string(r.sample) + " (second order): " + hw.fdd.message);
         const SampleView<H> view{model_, data,      distribution_, hw.fdd,  hw.q,  hw.v,

@@ -195,15 +195,11 @@ class SamplePipeline {
         std::array<int, kJetWidth> coordinate;
         for (int d = 0; d < kJetWidth; ++d) coordinate[d] = z0 + d < nv ? z0 + d : -1;
         seed_joint_jacobians<kJetWidth>(model_, ws.data, coordinate, ws.data_j);
-        distribution_j_.compute_effects(model_j_, ws.data_j, ws.fdd_j);
+        distribution_j_.compute_frame_effects(model_j_, ws.data_j, ws.fdd_j);
       } else if (z0 < nv + kJetWidth) {  // first chunk without q directions: constant kinematics and effects
         for (int b = 1; b < model_.nbodies(); ++b) ws.data_j.oMi[b] = ws.data.oMi[b].cast<Jet>();
         ws.data_j.J = ws.data.J.cast<Jet>();
-        ws.fdd_j.C = ws.fdd.C.cast<Jet>();
-        for (int i = 0; i < distribution_.n_points(); ++i) {
-          ws.fdd_j.rotations[i] = ws.fdd.rotations[i].cast<Jet>();
-          ws.fdd_j.positions[i] = ws.fdd.positions[i].cast<Jet>();
-        }
+        ws.fdd_j.set_effects(ws.fdd, false);
       }
       // Ω was checked by the double solve at this point; the Jet passes skip the test.
       const bool moves_beta = z0 + kJetWidth > 3 * nv;
