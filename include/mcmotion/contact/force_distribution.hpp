@@ -115,7 +115,6 @@ class ForceDistributionTpl {
       if (model.joint(i).type == JointType::Floating)
         for (int k = 0; k < 6; ++k) rows_.push_back(model.joint(i).idx_v + k);
     n_base_ = static_cast<int>(rows_.size());
-    std::vector<int> contact_bodies;
     for (const auto& c : contacts_) {
       if (c.frame < 0 || c.frame >= model.nframes())
         throw std::invalid_argument("force distribution: contact '" + c.name + "' has no valid frame");
@@ -132,12 +131,11 @@ class ForceDistributionTpl {
         point_offset_.push_back(o);
         point_dalpha_.push_back(1.0 / scalar_value(p.alpha));
       }
-      contact_bodies.push_back(model.frame(c.frame).body);
+      contact_body_.push_back(model.frame(c.frame).body);
     }
     for (std::size_t c = 0, i = 0; c < contacts_.size(); ++c) {  // M_c = Σ_i G_iᵀ Dα_i G_i
       contact_first_.push_back(static_cast<int>(i));
       const auto& fr = model.frame(contacts_[c].frame);
-      contact_body_.push_back(fr.body);
       SE3 f;
       for (int a = 0; a < 3; ++a) {
         f.translation[a] = scalar_value(fr.body_T_frame.translation[a]);
@@ -151,7 +149,6 @@ class ForceDistributionTpl {
         const Eigen::Vector3d d(point_dalpha_[i], point_dalpha_[i], 1.0);
         M += G.transpose() * d.asDiagonal() * G;
       }
-      contact_M_.push_back(M);
       // S_c with S_c S_cᵀ = M_c (PSD; rank 3 for one point, 6 from three points off a line): pivoted LDLᵀ,
       // the columns of the zero pivots dropped. Pᵀ L √D is lower triangular up to the permutation.
       const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(M);
@@ -177,7 +174,7 @@ class ForceDistributionTpl {
       // Eq. 7 can hold only if the joint is in a closed chain through the environment: some contact in
       // its subtree and the rest of the loop (another contact, or the world for a fixed base) outside.
       bool inside = false, outside = n_base_ == 0;
-      for (int b : contact_bodies) (model.in_subtree(body, b) ? inside : outside) = true;
+      for (int b : contact_body_) (model.in_subtree(body, b) ? inside : outside) = true;
       if (!inside || !outside)
         throw std::invalid_argument(
             "force distribution: constant-torque joint '" + name + "' is not in a closed kinematic chain (" +
@@ -190,7 +187,7 @@ class ForceDistributionTpl {
     contact_rows_.assign(contacts_.size(), {});
     for (std::size_t c = 0; c < contacts_.size(); ++c)
       for (int r = 0; r < n_rows(); ++r)
-        if (model.in_subtree(row_body_[r], contact_bodies[c])) contact_rows_[c].push_back(r);
+        if (model.in_subtree(row_body_[r], contact_body_[c])) contact_rows_[c].push_back(r);
     if (n_base_ == 0 && rows_.empty())
       throw std::invalid_argument(
           "force distribution: no floating base and no constant-torque joint: nothing to distribute");
@@ -344,7 +341,7 @@ class ForceDistributionTpl {
   }
   bool solve_impl(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data, const VectorX& D, const VectorX& beta,
                   const VectorX& targets, Data& fd, bool check_condition) const {
-    // Ω = Σ_c (1/β_c) Y_c M_c Y_cᵀ over the rows each contact moves (contact_rows_, ascending), lower
+    // Ω = Σ_c (1/β_c) Z_c Z_cᵀ over the rows each contact moves (contact_rows_, ascending), lower
     // triangle, then mirrored: explicit products (on Jet and Taylor scalars Eigen's dense product went through
     // its GEMM kernels, packing included, for these small blocks; benchmarks/README.md, "KKT solver")
     fd.Omega.setZero();
@@ -447,7 +444,7 @@ class ForceDistributionTpl {
         f += fd.world_forces[i];
         m -= cross_constant(fd.forces[i], point_offset_[i]);
       }
-      auto& w = fd.subtree_wrench[point_body_[contact_first_[c]]];
+      auto& w = fd.subtree_wrench[contact_body_[c]];
       w.linear += f;
       w.angular += fd.frame_origins[c].cross(f) + fd.rotations[contact_first_[c]] * m;
     }
@@ -485,8 +482,7 @@ class ForceDistributionTpl {
   std::vector<std::vector<int>> contact_rows_;   ///< per contact: the rows it moves (its body in the row's subtree)
   std::vector<Eigen::Vector3d> point_offset_;    ///< o_i (constants)
   std::vector<double> point_dalpha_;             ///< 1 / α_i (constants)
-  std::vector<Eigen::Matrix<double, 6, 6>> contact_M_;  ///< M_c = Σ_i G_iᵀ Dα_i G_i
-  std::vector<Eigen::Matrix<double, 6, Eigen::Dynamic>> contact_S_;  ///< S_c S_cᵀ = M_c (6 x rank)
+  std::vector<Eigen::Matrix<double, 6, Eigen::Dynamic>> contact_S_;  ///< S_c S_cᵀ = M_c = Σ_i G_iᵀ Dα_i G_i (6 x rank)
 };
 
 template <typename Scalar>
